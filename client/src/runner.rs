@@ -1,0 +1,123 @@
+//! The job runner: drives the engine from a case to its end, hands every step's diagnostics
+//! and every frame to an [`Observer`], and summarises the run. `sph run` uses it in-process; the
+//! server will drive the same code, so there is one path from case to results.
+
+use std::time::{Duration, Instant};
+
+use sph_engine::reference::{ShockTube, ShockTubeErrors};
+use sph_engine::{AnySimulation, Diagnostics, EngineError, Frame};
+use sph_proto::Case;
+
+use crate::scene::{reference_from_case, scene_from_case};
+
+/// Receives what a run produces, in order.
+pub trait Observer {
+    /// Every step's diagnostics, from step 0 (the initial state).
+    fn on_diagnostics(&mut self, _d: &Diagnostics) {}
+    /// Full frames: at t = 0, every `frame_interval`, and at the end.
+    fn on_frame(&mut self, _f: &Frame) {}
+    /// Polled every step: `true` stops the run (cancellation).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Default)]
+pub struct Quiet;
+impl Observer for Quiet {}
+
+/// What a finished run measured.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub particles: usize,
+    pub steps: u64,
+    pub wall: Duration,
+    pub first: Diagnostics,
+    pub last: Diagnostics,
+    pub final_frame: Frame,
+    pub shock_tube: Option<ShockTubeErrors>,
+}
+
+impl RunSummary {
+    pub fn particle_steps_per_second(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.wall.as_secs_f64().max(1e-9)
+    }
+
+    /// `(E_end − E_0) / |E_0|`.
+    pub fn energy_drift(&self) -> f64 {
+        (self.last.total_energy - self.first.total_energy)
+            / self.first.total_energy.abs().max(f64::MIN_POSITIVE)
+    }
+
+    /// `|P_end − P_0|`, the change of total linear momentum (walls exchange momentum with the
+    /// fluid, so this is zero only for periodic scenes).
+    pub fn momentum_change(&self) -> f64 {
+        (0..3)
+            .map(|k| (self.last.momentum[k] - self.first.momentum[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// Why a run did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Engine(#[from] EngineError),
+    #[error("{0}")]
+    Reference(String),
+    #[error("cancelled at step {step}")]
+    Cancelled { step: u64 },
+}
+
+/// Runs `case` to its end time.
+pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunError> {
+    let reference: Option<ShockTube> = reference_from_case(case).map_err(RunError::Reference)?;
+    let started = Instant::now();
+    let mut sim = AnySimulation::new(&scene_from_case(case))?;
+    let first = sim.diagnostics();
+    observer.on_diagnostics(&first);
+    observer.on_frame(&output_frame(&sim)?);
+    let interval = case.output.frame_interval;
+    let mut next_frame = interval;
+    let mut last = first;
+    while !sim.finished() {
+        if observer.cancelled() {
+            return Err(RunError::Cancelled {
+                step: sim.step_count(),
+            });
+        }
+        last = sim.step()?;
+        observer.on_diagnostics(&last);
+        if sim.finished() {
+            break;
+        }
+        if sim.time() >= next_frame * (1.0 - 1e-12) {
+            observer.on_frame(&output_frame(&sim)?);
+            while next_frame <= sim.time() * (1.0 + 1e-12) {
+                next_frame += interval;
+            }
+        }
+    }
+    let final_frame = output_frame(&sim)?;
+    observer.on_frame(&final_frame);
+    let wall = started.elapsed();
+    Ok(RunSummary {
+        particles: sim.particle_count(),
+        steps: sim.step_count(),
+        wall,
+        first,
+        last,
+        shock_tube: reference.map(|r| r.errors(&final_frame)),
+        final_frame,
+    })
+}
+
+/// A frame with densities and pressures at the frame's own positions (the integrator keeps
+/// half-step values); computed on a copy so that recording never changes the run.
+fn output_frame(sim: &AnySimulation) -> Result<Frame, EngineError> {
+    let mut copy = sim.clone();
+    copy.refresh_state()?;
+    Ok(copy.frame())
+}

@@ -1,0 +1,130 @@
+//! Maps a validated case (`sph-proto`) onto the engine's scene and reference solution. This is
+//! the only place that knows both vocabularies.
+
+use sph_engine::physics::{Cleary1998, IdealGas, Monaghan1992, Monaghan1997, Price2008, Viscosity};
+use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
+use sph_engine::scene::LatticeBlock;
+use sph_engine::{
+    Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
+};
+use sph_proto as proto;
+
+/// The engine scene of a case.
+pub fn scene_from_case(case: &proto::Case) -> Scene {
+    let blocks = case
+        .blocks
+        .iter()
+        .map(|b| LatticeBlock {
+            min: b.min.clone(),
+            counts: b.counts.clone(),
+            spacing: b.spacing,
+            density: b.density,
+            thermo: match b.initial {
+                proto::Thermo::Pressure(p) => InitialThermo::Pressure(p),
+                proto::Thermo::InternalEnergy(u) => InitialThermo::InternalEnergy(u),
+            },
+            velocity: b.velocity.clone(),
+        })
+        .collect();
+    let proto::Eos::IdealGas { gamma } = case.physics.eos;
+    let sph = &case.sph;
+    Scene {
+        dimension: case.dimension,
+        domain_min: case.domain.min.clone(),
+        domain_max: case.domain.max.clone(),
+        boundaries: case
+            .domain
+            .boundaries
+            .iter()
+            .map(|b| match b {
+                proto::Boundary::Periodic => Boundary::Periodic,
+                proto::Boundary::Wall => Boundary::Wall,
+            })
+            .collect(),
+        blocks,
+        kernel: match sph.kernel {
+            proto::Kernel::CubicSpline => Kernel::CubicSpline,
+            proto::Kernel::QuinticSpline => Kernel::QuinticSpline,
+            proto::Kernel::WendlandC2 => Kernel::WendlandC2,
+            proto::Kernel::WendlandC4 => Kernel::WendlandC4,
+        },
+        eta: sph.eta,
+        smoothing: if sph.adaptive_h {
+            SmoothingLength::Adaptive {
+                tolerance: sph.h_tolerance,
+            }
+        } else {
+            SmoothingLength::Fixed
+        },
+        density: match sph.density {
+            proto::DensityMethod::Summation => DensityMethod::Summation {
+                shepard: sph.shepard,
+            },
+            proto::DensityMethod::Continuity => DensityMethod::Continuity,
+        },
+        integrator: match sph.integrator {
+            proto::Integrator::VerletDkd => Integrator::VerletDkd,
+            proto::Integrator::LeapfrogKdk => Integrator::LeapfrogKdk,
+        },
+        time: TimeControl {
+            end: case.time.end,
+            cfl: case.time.cfl,
+            acceleration_factor: case.time.acceleration_factor,
+            fixed_dt: case.time.fixed_dt,
+            dt_min: case.time.dt_min,
+            max_steps: case.time.max_steps,
+        },
+        eos: IdealGas { gamma },
+        viscosity: match case.physics.viscosity {
+            proto::Viscosity::None => None,
+            proto::Viscosity::Monaghan1992 {
+                alpha,
+                beta,
+                epsilon,
+            } => Some(Viscosity::Monaghan1992(Monaghan1992 {
+                alpha,
+                beta,
+                epsilon,
+            })),
+            proto::Viscosity::Cleary1998 { alpha, epsilon } => {
+                Some(Viscosity::Cleary1998(Cleary1998 { alpha, epsilon }))
+            }
+            proto::Viscosity::Monaghan1997 { alpha, beta } => {
+                Some(Viscosity::Monaghan1997(Monaghan1997 { alpha, beta }))
+            }
+        },
+        conductivity: match case.physics.conductivity {
+            proto::Conductivity::None => None,
+            proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
+        },
+        gravity: case.physics.gravity.clone(),
+    }
+}
+
+/// The exact solution a case declares, if any.
+pub fn reference_from_case(case: &proto::Case) -> Result<Option<ShockTube>, String> {
+    let Some(proto::Reference::ShockTube {
+        diaphragm,
+        axis,
+        left,
+        right,
+        region,
+    }) = &case.reference
+    else {
+        return Ok(None);
+    };
+    let proto::Eos::IdealGas { gamma } = case.physics.eos;
+    let state = |s: &proto::RiemannState| PrimitiveState {
+        density: s.density,
+        velocity: s.velocity,
+        pressure: s.pressure,
+    };
+    let exact = ExactRiemann::solve(state(left), state(right), gamma)
+        .map_err(|e| format!("/reference/shock_tube: {e}"))?;
+    Ok(Some(ShockTube {
+        exact,
+        axis: *axis,
+        diaphragm: *diaphragm,
+        region: *region,
+    }))
+}

@@ -1,0 +1,161 @@
+//! Summation density with the smoothing length from the density (Price 2012, §2.7; NUMERICS.md
+//! "Interpolation"):
+//!
+//! `ρ_a = Σ_b m_b W_ab(h_a)` (the sum includes `b = a`), `h_a = η (m_a/ρ_a)^{1/d}`,
+//! solved together per particle by Newton–Raphson on `f(h) = Σ_b m_b W_ab(h) − m_a (η/h)^d`,
+//! `f'(h) = Σ_b m_b ∂W_ab/∂h + d m_a (η/h)^d / h`, and the grad-h term
+//! `Ω_a = 1 − (∂h_a/∂ρ_a) Σ_b m_b ∂W_ab/∂h_a = 1 + h_a/(d ρ_a) Σ_b m_b ∂W_ab/∂h_a`.
+//!
+//! Optional Shepard normalisation: `ρ̃_a = ρ_a / Σ_b (m_b/ρ_b) W_ab(h_a)`.
+
+use rayon::prelude::*;
+
+use crate::error::EngineError;
+use crate::kernel::Kernel;
+use crate::neighbours::CellGrid;
+use crate::particles::Particles;
+
+const MAX_ITERATIONS: usize = 60;
+
+/// The outcome of a density pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DensityPass {
+    Done,
+    /// Some particle needs a smoothing length above the grid's cap: rebuild with this h.
+    NeedsWiderGrid {
+        h: f64,
+    },
+}
+
+struct Solved {
+    rho: f64,
+    h: f64,
+    omega: f64,
+    wants: Option<f64>,
+}
+
+/// Sums `(Σ m W, Σ m ∂W/∂h)` at smoothing length `h` around particle `a`.
+fn sums<const D: usize>(
+    p: &Particles<D>,
+    grid: &CellGrid<D>,
+    kernel: Kernel,
+    a: usize,
+    h: f64,
+) -> (f64, f64) {
+    let mut rho = 0.0;
+    let mut drho_dh = 0.0;
+    grid.for_each_within(&p.x, &p.x[a], kernel.support() * h, |j, _, r2| {
+        let k = kernel.eval(r2.sqrt(), h, D);
+        rho += p.m[j] * k.w;
+        drho_dh += p.m[j] * k.dw_dh;
+    });
+    (rho, drho_dh)
+}
+
+/// Summation density with `h` either kept (`tolerance = None`) or solved with the density.
+/// `h_cap` is the largest h the grid supports.
+pub fn summation<const D: usize>(
+    p: &mut Particles<D>,
+    grid: &CellGrid<D>,
+    kernel: Kernel,
+    eta: f64,
+    tolerance: Option<f64>,
+    h_cap: f64,
+    step: u64,
+) -> Result<DensityPass, EngineError> {
+    let d = D as f64;
+    let n = p.n_real;
+    let pr: &Particles<D> = p;
+    let solved: Vec<Result<Solved, EngineError>> = (0..n)
+        .into_par_iter()
+        .map(|a| {
+            let Some(tol) = tolerance else {
+                let (rho, _) = sums(pr, grid, kernel, a, pr.h[a]);
+                return Ok(Solved {
+                    rho,
+                    h: pr.h[a],
+                    omega: 1.0,
+                    wants: None,
+                });
+            };
+            let m = pr.m[a];
+            let mut h = pr.h[a].min(h_cap);
+            for _ in 0..MAX_ITERATIONS {
+                let (rho, drho_dh) = sums(pr, grid, kernel, a, h);
+                let rho_h = m * (eta / h).powi(D as i32);
+                let f = rho - rho_h;
+                let fp = drho_dh + d * rho_h / h;
+                let mut h_new = if fp > 0.0 && fp.is_finite() {
+                    h - f / fp
+                } else {
+                    f64::NAN
+                };
+                // Outside a trust region, fall back to the fixed-point update, which always
+                // moves towards the root.
+                if !(h_new > 0.8 * h && h_new < 1.25 * h) {
+                    h_new = (eta * (m / rho).powf(1.0 / d)).clamp(0.8 * h, 1.25 * h);
+                }
+                if (h_new - h).abs() <= tol * h {
+                    let omega = 1.0 + h / (d * rho) * drho_dh;
+                    return Ok(Solved {
+                        rho,
+                        h,
+                        omega,
+                        wants: None,
+                    });
+                }
+                if h_new > h_cap {
+                    return Ok(Solved {
+                        rho,
+                        h,
+                        omega: 1.0,
+                        wants: Some(h_new),
+                    });
+                }
+                h = h_new;
+            }
+            Err(EngineError::SmoothingLength {
+                step,
+                particle: a,
+                iterations: MAX_ITERATIONS,
+                h,
+            })
+        })
+        .collect();
+    let mut wider: Option<f64> = None;
+    for (a, s) in solved.into_iter().enumerate() {
+        let s = s?;
+        if let Some(w) = s.wants {
+            wider = Some(wider.map_or(w, |x: f64| x.max(w)));
+        }
+        p.rho[a] = s.rho;
+        p.h[a] = s.h;
+        if !p.omega.is_empty() {
+            p.omega[a] = s.omega;
+        }
+    }
+    Ok(match wider {
+        Some(h) => DensityPass::NeedsWiderGrid { h },
+        None => DensityPass::Done,
+    })
+}
+
+/// Divides each density by its Shepard sum `Σ_b (m_b/ρ_b) W_ab(h_a)`; ghosts must carry their
+/// parents' densities.
+pub fn shepard<const D: usize>(p: &mut Particles<D>, grid: &CellGrid<D>, kernel: Kernel) {
+    let pr: &Particles<D> = p;
+    let norm: Vec<f64> = (0..pr.n_real)
+        .into_par_iter()
+        .map(|a| {
+            let h = pr.h[a];
+            let mut s = 0.0;
+            grid.for_each_within(&pr.x, &pr.x[a], kernel.support() * h, |j, _, r2| {
+                s += pr.m[j] / pr.rho[j] * kernel.w(r2.sqrt(), h, D);
+            });
+            s
+        })
+        .collect();
+    for (a, s) in norm.into_iter().enumerate() {
+        p.rho[a] /= s;
+    }
+}

@@ -1,0 +1,85 @@
+//! Per-step integrals of the fluid particles: energies, linear and angular momentum, mass and
+//! neighbour statistics. Sums run sequentially in particle order, so they are bit-identical for
+//! any thread count.
+
+use crate::particles::{Particles, Vector};
+
+/// The diagnostics of one step. Vectors are padded to 3 components (absent axes are 0);
+/// angular momentum is about the origin (`L_z` only in 2D, 0 in 1D).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagnostics {
+    pub step: u64,
+    pub t: f64,
+    /// The step that led to `t` (0 before the first step).
+    pub dt: f64,
+    pub kinetic_energy: f64,
+    pub internal_energy: f64,
+    pub potential_energy: f64,
+    pub total_energy: f64,
+    pub momentum: [f64; 3],
+    pub angular_momentum: [f64; 3],
+    pub mass: f64,
+    pub mean_neighbours: f64,
+    pub max_neighbours: u32,
+}
+
+/// Computes the diagnostics of the fluid particles of `p`.
+pub fn measure<const D: usize>(
+    p: &Particles<D>,
+    gravity: Option<&Vector<D>>,
+    step: u64,
+    t: f64,
+    dt: f64,
+) -> Diagnostics {
+    let mut ke = 0.0;
+    let mut ie = 0.0;
+    let mut pe = 0.0;
+    let mut mom = [0.0; 3];
+    let mut ang = [0.0; 3];
+    let mut mass = 0.0;
+    let mut nsum = 0u64;
+    let mut nmax = 0u32;
+    for i in 0..p.n_real {
+        let m = p.m[i];
+        let (x, v) = (pad(&p.x[i]), pad(&p.v[i]));
+        mass += m;
+        ke += 0.5 * m * p.v[i].norm_squared();
+        ie += m * p.u[i];
+        if let Some(g) = gravity {
+            pe -= m * g.dot(&p.x[i]);
+        }
+        for k in 0..3 {
+            mom[k] += m * v[k];
+        }
+        ang[0] += m * (x[1] * v[2] - x[2] * v[1]);
+        ang[1] += m * (x[2] * v[0] - x[0] * v[2]);
+        ang[2] += m * (x[0] * v[1] - x[1] * v[0]);
+        let nb = p.neighbours.get(i).copied().unwrap_or(0);
+        nsum += u64::from(nb);
+        nmax = nmax.max(nb);
+    }
+    let n = p.n_real.max(1) as f64;
+    Diagnostics {
+        step,
+        t,
+        dt,
+        kinetic_energy: ke,
+        internal_energy: ie,
+        potential_energy: pe,
+        total_energy: ke + ie + pe,
+        momentum: mom,
+        angular_momentum: ang,
+        mass,
+        mean_neighbours: nsum as f64 / n,
+        max_neighbours: nmax,
+    }
+}
+
+/// A vector padded to three components.
+pub fn pad<const D: usize>(v: &Vector<D>) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for k in 0..D.min(3) {
+        out[k] = v[k];
+    }
+    out
+}

@@ -1,0 +1,132 @@
+//! The pair loop: symmetric momentum equation with grad-h terms, the internal-energy equation,
+//! the continuity equation, and whichever viscosity, conductivity and body force the scene
+//! enables (NUMERICS.md, "Equations of motion"; Price 2012 eq. 35 and 38):
+//!
+//! `dv_a/dt = −Σ_b m_b [P_a/(Ω_a ρ_a²) ∇_a W_ab(h_a) + P_b/(Ω_b ρ_b²) ∇_a W_ab(h_b) + Π_ab ∇_a W̄_ab] + g`
+//! `du_a/dt = P_a/(Ω_a ρ_a²) Σ_b m_b v_ab·∇_a W_ab(h_a) + ½ Σ_b m_b Π_ab v_ab·∇_a W̄_ab + conductivity`
+//! `dρ_a/dt = Σ_b m_b v_ab·∇_a W̄_ab`
+//!
+//! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. Each pair term is antisymmetric in a and b, so
+//! linear momentum, angular momentum and total energy are conserved up to round-off and the
+//! time integration error.
+
+use rayon::prelude::*;
+
+use crate::kernel::Kernel;
+use crate::neighbours::CellGrid;
+use crate::particles::{Particles, Vector};
+use crate::physics::{PairState, Terms};
+
+/// Rates of one fluid particle.
+#[derive(Debug, Clone, Copy)]
+struct Rates<const D: usize> {
+    a: Vector<D>,
+    du: f64,
+    drho: f64,
+    v_sig: f64,
+    neighbours: u32,
+}
+
+/// Computes `a`, `du`, `drho` (when allocated), `v_sig` and the neighbour counts of the fluid
+/// particles from the state in `p` and the velocities `vel` (fluid and ghosts).
+pub fn compute<const D: usize>(
+    p: &mut Particles<D>,
+    vel: &[Vector<D>],
+    grid: &CellGrid<D>,
+    kernel: Kernel,
+    terms: &Terms<D>,
+) {
+    let zeta = kernel.support();
+    let pr: &Particles<D> = p;
+    let has_omega = !pr.omega.is_empty();
+    let rates: Vec<Rates<D>> = (0..pr.n_real)
+        .into_par_iter()
+        .map(|a| {
+            let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
+            let omega_a = if has_omega { pr.omega[a] } else { 1.0 };
+            let fa = pa / (omega_a * rho_a * rho_a);
+            let mut acc = Vector::<D>::zeros();
+            let mut du = 0.0;
+            let mut drho = 0.0;
+            let mut v_sig = pr.c[a];
+            let mut neighbours = 0u32;
+            grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
+                let hb = pr.h[b];
+                let hmax = ha.max(hb);
+                if r2 >= zeta * zeta * hmax * hmax {
+                    return;
+                }
+                if r2 < zeta * zeta * ha * ha {
+                    neighbours += 1;
+                }
+                if r2 <= 0.0 {
+                    return; // self, or a coincident particle: no direction, no force
+                }
+                let r = r2.sqrt();
+                let dwa = kernel.dw_dr(r, ha, D);
+                let dwb = kernel.dw_dr(r, hb, D);
+                let f_mean = 0.5 * (dwa + dwb);
+                let omega_b = if has_omega { pr.omega[b] } else { 1.0 };
+                let (rho_b, pb) = (pr.rho[b], pr.p[b]);
+                let fb = pb / (omega_b * rho_b * rho_b);
+                let v_ab = vel[a] - vel[b];
+                let vr = v_ab.dot(&r_ab);
+                let m_b = pr.m[b];
+                let mut pi = 0.0;
+                let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
+                if needs_pair {
+                    let s = PairState {
+                        vr,
+                        r2,
+                        h_a: ha,
+                        h_b: hb,
+                        h_mean: 0.5 * (ha + hb),
+                        rho_a,
+                        rho_b,
+                        rho_mean: 0.5 * (rho_a + rho_b),
+                        c_a: pr.c[a],
+                        c_b: pr.c[b],
+                        c_mean: 0.5 * (pr.c[a] + pr.c[b]),
+                        p_a: pa,
+                        p_b: pb,
+                        u_a: pr.u[a],
+                        u_b: pr.u[b],
+                    };
+                    if let Some(visc) = &terms.viscosity {
+                        pi = visc.pi(&s);
+                    }
+                    if let Some(cond) = &terms.conductivity {
+                        du += m_b * cond.du(&s, f_mean);
+                    }
+                }
+                let scalar = fa * dwa + fb * dwb + pi * f_mean;
+                acc -= (m_b * scalar / r) * r_ab;
+                let vr_over_r = vr / r;
+                du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+                drho += m_b * f_mean * vr_over_r;
+                let w = vr_over_r.min(0.0);
+                v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
+            });
+            if let Some(g) = terms.gravity {
+                acc += g;
+            }
+            Rates {
+                a: acc,
+                du,
+                drho,
+                v_sig,
+                neighbours,
+            }
+        })
+        .collect();
+    let has_drho = !p.drho.is_empty();
+    for (i, r) in rates.into_iter().enumerate() {
+        p.a[i] = r.a;
+        p.du[i] = r.du;
+        if has_drho {
+            p.drho[i] = r.drho;
+        }
+        p.v_sig[i] = r.v_sig;
+        p.neighbours[i] = r.neighbours;
+    }
+}

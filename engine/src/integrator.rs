@@ -1,0 +1,99 @@
+//! Time integration, second order and time-reversible for conservative forces.
+//!
+//! **Velocity Verlet, drift–kick–drift** (the notes' scheme):
+//! `r½ = r⁰ + Δt/2 v⁰`, `u½ = u⁰ + Δt/2 u̇⁻½` (and `ρ½` likewise with the continuity equation);
+//! density, h and P at `r½`; forces with the velocity predictor `v½ = v⁰ + Δt/2 a⁻½`;
+//! `v¹ = v⁰ + Δt a½`, `u¹ = u⁰ + Δt u̇½`, `r¹ = r½ + Δt/2 v¹`.
+//!
+//! **Leapfrog, kick–drift–kick**: `v½ = v⁰ + Δt/2 a⁰`, `r¹ = r⁰ + Δt v½`; forces at `r¹` with
+//! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
+//! `u¹ = u½ + Δt/2 u̇¹`.
+
+use crate::config::Integrator;
+use crate::error::EngineError;
+use crate::particles::Vector;
+use crate::simulation::Simulation;
+
+/// Advances `sim` by `dt` with its configured integrator.
+pub(crate) fn advance<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+    match sim.cfg.integrator {
+        Integrator::VerletDkd => drift_kick_drift(sim, dt),
+        Integrator::LeapfrogKdk => kick_drift_kick(sim, dt),
+    }
+}
+
+fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
+    let p = &mut sim.p;
+    for i in 0..p.n_real {
+        let mut x = p.x[i] + dt * p.v[i];
+        let mut v = p.v[i];
+        sim.cfg.domain.confine(&mut x, &mut v);
+        p.x[i] = x;
+        p.v[i] = v;
+    }
+}
+
+fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+    let n = sim.p.n_real;
+    let half = 0.5 * dt;
+    drift(sim, half);
+    let p = &mut sim.p;
+    let u0: Vec<f64> = p.u[..n].to_vec();
+    let rho0: Vec<f64> = p.drho.iter().enumerate().map(|(i, _)| p.rho[i]).collect();
+    for i in 0..n {
+        p.u[i] += half * p.du[i];
+    }
+    for (i, dr) in p.drho.iter().enumerate() {
+        p.rho[i] += half * dr;
+    }
+    let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    sim.update_density()?;
+    let vel = sim.velocities_with_ghosts(&v_pred);
+    sim.update_forces(&vel);
+    let p = &mut sim.p;
+    for i in 0..n {
+        p.v[i] += dt * p.a[i];
+        p.u[i] = u0[i] + dt * p.du[i];
+    }
+    for (i, r0) in rho0.iter().enumerate() {
+        p.rho[i] = r0 + dt * p.drho[i];
+    }
+    drift(sim, half);
+    Ok(())
+}
+
+fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+    let n = sim.p.n_real;
+    let half = 0.5 * dt;
+    let p = &mut sim.p;
+    for i in 0..n {
+        p.v[i] += half * p.a[i];
+        p.u[i] += half * p.du[i];
+    }
+    for (i, dr) in p.drho.iter().enumerate() {
+        p.rho[i] += half * dr;
+    }
+    drift(sim, dt);
+    let p = &mut sim.p;
+    let u_half: Vec<f64> = p.u[..n].to_vec();
+    let rho_half: Vec<f64> = p.drho.iter().enumerate().map(|(i, _)| p.rho[i]).collect();
+    for (i, dr) in p.drho.iter().enumerate() {
+        p.rho[i] += half * dr;
+    }
+    let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    for i in 0..n {
+        p.u[i] += half * p.du[i];
+    }
+    sim.update_density()?;
+    let vel = sim.velocities_with_ghosts(&v_pred);
+    sim.update_forces(&vel);
+    let p = &mut sim.p;
+    for i in 0..n {
+        p.v[i] += half * p.a[i];
+        p.u[i] = u_half[i] + half * p.du[i];
+    }
+    for (i, r) in rho_half.iter().enumerate() {
+        p.rho[i] = r + half * p.drho[i];
+    }
+    Ok(())
+}

@@ -1,0 +1,254 @@
+//! Smoothing kernels `W(r, h) = σ_d / h^d · f(q)`, `q = r / h`.
+//!
+//! Each kernel is given by its shape `f(q)` on `0 ≤ q < ζ` (ζ the support in units of h) and its
+//! normalisation σ_d, so that `∫ W dV = 1` in d dimensions.
+//!
+//! | kernel | f(q) | ζ | σ_1 | σ_2 | σ_3 | reference |
+//! |---|---|---|---|---|---|---|
+//! | cubic spline M4 | 4 − 6q² + 3q³ (q<1); (2−q)³ (q<2) | 2 | 1/6 | 5/(14π) | 1/(4π) | Monaghan & Lattanzio 1985; the notes' form |
+//! | quintic spline M6 | (3−q)⁵ − 6(2−q)⁵ + 15(1−q)⁵ (each term where positive) | 3 | 1/120 | 7/(478π) | 1/(120π) | Price 2012, eq. 13 |
+//! | Wendland C2 | g(q/2), g(x) = (1−x)⁴(1+4x) [1D: (1−x)³(1+3x)] | 2 | 5/8 | 7/(4π) | 21/(16π) | Dehnen & Aly 2012, Table 1 |
+//! | Wendland C4 | g(q/2), g(x) = (1−x)⁶(1+6x+35x²/3) [1D: (1−x)⁵(1+5x+8x²)] | 2 | 3/4 | 9/(4π) | 495/(256π) | Dehnen & Aly 2012, Table 1 |
+//!
+//! The Wendland constants are Dehnen & Aly's σ for support radius H, divided by 2^d because we
+//! write them with support H = 2h. The kernel is a plain enum so the hot loops are not generic
+//! over it.
+
+use std::f64::consts::PI;
+
+/// A smoothing kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    CubicSpline,
+    QuinticSpline,
+    WendlandC2,
+    WendlandC4,
+}
+
+impl Kernel {
+    /// Every kernel, for tests and studies.
+    pub const ALL: [Kernel; 4] = [
+        Kernel::CubicSpline,
+        Kernel::QuinticSpline,
+        Kernel::WendlandC2,
+        Kernel::WendlandC4,
+    ];
+
+    /// Support radius in units of h: W(r, h) = 0 for r ≥ ζ h.
+    pub fn support(self) -> f64 {
+        match self {
+            Kernel::QuinticSpline => 3.0,
+            _ => 2.0,
+        }
+    }
+
+    /// Normalisation σ_d for dimension `d` (1, 2 or 3).
+    pub fn sigma(self, d: usize) -> f64 {
+        match (self, d) {
+            (Kernel::CubicSpline, 1) => 1.0 / 6.0,
+            (Kernel::CubicSpline, 2) => 5.0 / (14.0 * PI),
+            (Kernel::CubicSpline, _) => 1.0 / (4.0 * PI),
+            (Kernel::QuinticSpline, 1) => 1.0 / 120.0,
+            (Kernel::QuinticSpline, 2) => 7.0 / (478.0 * PI),
+            (Kernel::QuinticSpline, _) => 1.0 / (120.0 * PI),
+            (Kernel::WendlandC2, 1) => 5.0 / 8.0,
+            (Kernel::WendlandC2, 2) => 7.0 / (4.0 * PI),
+            (Kernel::WendlandC2, _) => 21.0 / (16.0 * PI),
+            (Kernel::WendlandC4, 1) => 3.0 / 4.0,
+            (Kernel::WendlandC4, 2) => 9.0 / (4.0 * PI),
+            (Kernel::WendlandC4, _) => 495.0 / (256.0 * PI),
+        }
+    }
+
+    /// The shape f(q) and its derivative f'(q), for dimension `d`.
+    #[inline]
+    pub fn shape(self, q: f64, d: usize) -> (f64, f64) {
+        match self {
+            Kernel::CubicSpline => {
+                if q < 1.0 {
+                    (4.0 - 6.0 * q * q + 3.0 * q * q * q, q * (9.0 * q - 12.0))
+                } else if q < 2.0 {
+                    let t = 2.0 - q;
+                    (t * t * t, -3.0 * t * t)
+                } else {
+                    (0.0, 0.0)
+                }
+            }
+            Kernel::QuinticSpline => {
+                let mut f = 0.0;
+                let mut df = 0.0;
+                let mut add = |t: f64, c: f64| {
+                    if t > 0.0 {
+                        let t2 = t * t;
+                        f += c * t2 * t2 * t;
+                        df -= 5.0 * c * t2 * t2;
+                    }
+                };
+                add(3.0 - q, 1.0);
+                add(2.0 - q, -6.0);
+                add(1.0 - q, 15.0);
+                (f, df)
+            }
+            Kernel::WendlandC2 => {
+                let x = 0.5 * q;
+                if x >= 1.0 {
+                    return (0.0, 0.0);
+                }
+                let t = 1.0 - x;
+                if d == 1 {
+                    (t * t * t * (1.0 + 3.0 * x), 0.5 * (-12.0 * x * t * t))
+                } else {
+                    let t3 = t * t * t;
+                    (t3 * t * (1.0 + 4.0 * x), 0.5 * (-20.0 * x * t3))
+                }
+            }
+            Kernel::WendlandC4 => {
+                let x = 0.5 * q;
+                if x >= 1.0 {
+                    return (0.0, 0.0);
+                }
+                let t = 1.0 - x;
+                let t2 = t * t;
+                let t4 = t2 * t2;
+                if d == 1 {
+                    (
+                        t4 * t * (1.0 + 5.0 * x + 8.0 * x * x),
+                        0.5 * (-14.0 * x * (1.0 + 4.0 * x) * t4),
+                    )
+                } else {
+                    (
+                        t4 * t2 * (1.0 + 6.0 * x + 35.0 / 3.0 * x * x),
+                        0.5 * (-56.0 / 3.0 * x * (1.0 + 5.0 * x) * t4 * t),
+                    )
+                }
+            }
+        }
+    }
+
+    /// W(r, h) in dimension `d`.
+    #[inline]
+    pub fn w(self, r: f64, h: f64, d: usize) -> f64 {
+        let hinv = 1.0 / h;
+        self.sigma(d) * hinv.powi(d as i32) * self.shape(r * hinv, d).0
+    }
+
+    /// ∂W/∂r (≤ 0); `∇_a W_ab = ∂W/∂r · r_ab / |r_ab|`.
+    #[inline]
+    pub fn dw_dr(self, r: f64, h: f64, d: usize) -> f64 {
+        let hinv = 1.0 / h;
+        self.sigma(d) * hinv.powi(d as i32 + 1) * self.shape(r * hinv, d).1
+    }
+
+    /// ∂W/∂h = −σ_d / h^(d+1) · (d f(q) + q f'(q)).
+    #[inline]
+    pub fn dw_dh(self, r: f64, h: f64, d: usize) -> f64 {
+        let hinv = 1.0 / h;
+        let q = r * hinv;
+        let (f, df) = self.shape(q, d);
+        -self.sigma(d) * hinv.powi(d as i32 + 1) * (d as f64 * f + q * df)
+    }
+
+    /// W, ∂W/∂r and ∂W/∂h together, sharing one shape evaluation.
+    #[inline]
+    pub fn eval(self, r: f64, h: f64, d: usize) -> KernelValue {
+        let hinv = 1.0 / h;
+        let q = r * hinv;
+        let (f, df) = self.shape(q, d);
+        let norm = self.sigma(d) * hinv.powi(d as i32);
+        KernelValue {
+            w: norm * f,
+            dw_dr: norm * hinv * df,
+            dw_dh: -norm * hinv * (d as f64 * f + q * df),
+        }
+    }
+}
+
+/// The kernel and its derivatives at one separation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelValue {
+    pub w: f64,
+    pub dw_dr: f64,
+    pub dw_dh: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ∫ g(r) dV over all space by the midpoint rule in the radial coordinate, with the
+    /// d-dimensional shell measure (2, 2πr, 4πr²).
+    fn radial_integral(d: usize, support: f64, g: impl Fn(f64) -> f64) -> f64 {
+        let n = 200_000;
+        let dr = support / n as f64;
+        let shell = |r: f64| match d {
+            1 => 2.0,
+            2 => 2.0 * PI * r,
+            _ => 4.0 * PI * r * r,
+        };
+        (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                g(r) * shell(r) * dr
+            })
+            .sum()
+    }
+
+    #[test]
+    fn every_kernel_is_normalised_in_every_dimension() {
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                for h in [0.37, 1.0, 2.5] {
+                    let m0 = radial_integral(d, k.support() * h, |r| k.w(r, h, d));
+                    assert!((m0 - 1.0).abs() < 1e-8, "{k:?} d={d} h={h}: ∫W = {m0}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn second_moment_and_gradient_are_consistent() {
+        // ∫ r ∂W/∂r dV = −d ∫ W dV = −d (integration by parts), a check of f' against f.
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                let h = 0.8;
+                let m = radial_integral(d, k.support() * h, |r| r * k.dw_dr(r, h, d));
+                assert!((m + d as f64).abs() < 1e-6, "{k:?} d={d}: {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                let h = 1.3;
+                for i in 1..60 {
+                    let r = i as f64 * k.support() * h / 60.0;
+                    let e = 1e-6;
+                    let fd_r = (k.w(r + e, h, d) - k.w(r - e, h, d)) / (2.0 * e);
+                    let fd_h = (k.w(r, h + e, d) - k.w(r, h - e, d)) / (2.0 * e);
+                    let v = k.eval(r, h, d);
+                    assert!((v.dw_dr - fd_r).abs() < 1e-6, "{k:?} d={d} r={r}");
+                    assert!((v.dw_dh - fd_h).abs() < 1e-6, "{k:?} d={d} r={r}");
+                    let same = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(1e-300);
+                    assert!(same(v.w, k.w(r, h, d)));
+                    assert!(same(v.dw_dr, k.dw_dr(r, h, d)));
+                    assert!(same(v.dw_dh, k.dw_dh(r, h, d)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn kernels_vanish_at_the_support_and_decrease() {
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                assert_eq!(k.w(k.support(), 1.0, d), 0.0);
+                assert_eq!(k.w(k.support() + 0.1, 1.0, d), 0.0);
+                assert!(k.w(0.0, 1.0, d) > 0.0);
+                assert!(k.dw_dr(0.5, 1.0, d) < 0.0);
+                assert_eq!(k.dw_dr(0.0, 1.0, d), 0.0);
+            }
+        }
+    }
+}

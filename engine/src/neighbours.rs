@@ -1,0 +1,368 @@
+//! Linked-cell neighbour search (Hockney & Eastwood 1988; the notes' "bins of side 2h_max").
+//!
+//! Space is cut into cells at least as wide as the search radius; particles are binned by a
+//! counting sort (O(N), stable, so the order within a cell is the particle order and every
+//! sum over neighbours is deterministic). A particle's neighbours lie in its own and the
+//! adjacent cells (3^d). Periodic axes wrap the cell index and the separation (minimum image),
+//! which is exact while the radius is at most half the periodic width.
+
+use rayon::prelude::*;
+
+use crate::particles::Vector;
+
+/// Cells over an axis-aligned box.
+#[derive(Debug, Clone)]
+pub struct CellGrid<const D: usize> {
+    lo: Vector<D>,
+    /// Width of the box along each axis (the period on periodic axes).
+    width: Vector<D>,
+    side: Vector<D>,
+    inv_side: Vector<D>,
+    dims: [usize; D],
+    periodic: [bool; D],
+    /// `order[start[c]..start[c + 1]]` are the particles of cell `c`.
+    start: Vec<u32>,
+    order: Vec<u32>,
+    /// Largest smoothing length of each cell's particles (empty unless built with h).
+    cell_h: Vec<f64>,
+    h_max: f64,
+}
+
+/// The cells to visit along one axis: `len` consecutive cells from `first`, wrapped on periodic
+/// axes.
+#[derive(Debug, Clone, Copy, Default)]
+struct AxisRange {
+    first: usize,
+    len: usize,
+}
+
+impl<const D: usize> CellGrid<D> {
+    /// Bins `x` into cells of side ≥ `side` over `[lo, hi]`, at most about `4 N + 64` cells.
+    /// Positions outside the box are clamped into the edge cells (still found, just with more
+    /// candidates). Searches may use any radius up to half the width of a periodic axis.
+    pub fn build(
+        x: &[Vector<D>],
+        lo: Vector<D>,
+        hi: Vector<D>,
+        periodic: [bool; D],
+        side: f64,
+    ) -> Self {
+        Self::build_with_h(x, None, lo, hi, periodic, side)
+    }
+
+    /// As [`CellGrid::build`], also recording the largest `h` per cell so that
+    /// [`CellGrid::for_each_pair`] can skip cells that cannot hold a partner.
+    pub fn build_with_h(
+        x: &[Vector<D>],
+        h: Option<&[f64]>,
+        lo: Vector<D>,
+        hi: Vector<D>,
+        periodic: [bool; D],
+        side: f64,
+    ) -> Self {
+        let width = hi - lo;
+        let max_cells = (4 * x.len() + 64) as f64;
+        let mut side = side.max(f64::MIN_POSITIVE);
+        let count = |s: f64| -> f64 { (0..D).map(|k| (width[k] / s).floor().max(1.0)).product() };
+        if count(side) > max_cells {
+            side *= (count(side) / max_cells).powf(1.0 / D as f64);
+            while count(side) > max_cells {
+                side *= 1.01;
+            }
+        }
+        let mut dims = [1usize; D];
+        let mut sides = Vector::<D>::zeros();
+        let mut inv_side = Vector::<D>::zeros();
+        for k in 0..D {
+            let n = (width[k] / side).floor().max(1.0) as usize;
+            dims[k] = n;
+            sides[k] = width[k] / n as f64;
+            inv_side[k] = n as f64 / width[k];
+        }
+        let mut grid = CellGrid {
+            lo,
+            width,
+            side: sides,
+            inv_side,
+            dims,
+            periodic,
+            start: Vec::new(),
+            order: Vec::new(),
+            cell_h: Vec::new(),
+            h_max: 0.0,
+        };
+        let ncells: usize = dims.iter().product();
+        let cell: Vec<u32> = x.par_iter().map(|p| grid.cell_of(p) as u32).collect();
+        let mut start = vec![0u32; ncells + 1];
+        for &c in &cell {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..ncells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut order = vec![0u32; x.len()];
+        for (i, &c) in cell.iter().enumerate() {
+            order[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        if let Some(h) = h {
+            let mut cell_h = vec![0.0f64; ncells];
+            for (i, &c) in cell.iter().enumerate() {
+                cell_h[c as usize] = cell_h[c as usize].max(h[i]);
+            }
+            grid.h_max = h.iter().copied().fold(0.0, f64::max);
+            grid.cell_h = cell_h;
+        }
+        grid.start = start;
+        grid.order = order;
+        grid
+    }
+
+    /// The largest h the grid was built with (0 without h).
+    pub fn h_max(&self) -> f64 {
+        self.h_max
+    }
+
+    fn coord(&self, p: &Vector<D>, k: usize) -> usize {
+        let c = ((p[k] - self.lo[k]) * self.inv_side[k]).floor();
+        c.clamp(0.0, (self.dims[k] - 1) as f64) as usize
+    }
+
+    fn cell_of(&self, p: &Vector<D>) -> usize {
+        let mut c = 0;
+        for k in (0..D).rev() {
+            c = c * self.dims[k] + self.coord(p, k);
+        }
+        c
+    }
+
+    /// The separation `a − b`, wrapped to the minimum image on periodic axes.
+    #[inline]
+    pub fn separation(&self, a: &Vector<D>, b: &Vector<D>) -> Vector<D> {
+        let mut d = a - b;
+        for k in 0..D {
+            if self.periodic[k] {
+                let w = self.width[k];
+                if d[k] > 0.5 * w {
+                    d[k] -= w;
+                } else if d[k] < -0.5 * w {
+                    d[k] += w;
+                }
+            }
+        }
+        d
+    }
+
+    /// Per axis, the cells within `radius` of `xa`, each once.
+    fn ranges(&self, xa: &Vector<D>, radius: f64) -> [AxisRange; D] {
+        let mut out = [AxisRange::default(); D];
+        for k in 0..D {
+            let n = self.dims[k];
+            let c = self.coord(xa, k);
+            let reach = (radius * self.inv_side[k]).ceil() as usize;
+            out[k] = if self.periodic[k] {
+                if 2 * reach + 1 >= n {
+                    AxisRange { first: 0, len: n }
+                } else {
+                    AxisRange {
+                        first: (c + n - reach) % n,
+                        len: 2 * reach + 1,
+                    }
+                }
+            } else {
+                let first = c.saturating_sub(reach);
+                AxisRange {
+                    first,
+                    len: (c + reach).min(n - 1) - first + 1,
+                }
+            };
+        }
+        out
+    }
+
+    /// Squared distance from `xa` to the nearest point of cell `coords` (minimum image).
+    fn cell_distance2(&self, xa: &Vector<D>, coords: &[usize; D]) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..D {
+            let lo = self.lo[k] + coords[k] as f64 * self.side[k];
+            let mut d = if xa[k] < lo {
+                lo - xa[k]
+            } else if xa[k] > lo + self.side[k] {
+                xa[k] - lo - self.side[k]
+            } else {
+                0.0
+            };
+            if self.periodic[k] {
+                d = d.min(self.width[k] - self.side[k] - d).max(0.0);
+            }
+            d2 += d * d;
+        }
+        d2
+    }
+
+    /// Visits the cells of `ranges` (last axis slowest); `f` gets the cell's index and
+    /// coordinates and returns whether to scan it.
+    #[inline]
+    fn for_each_cell(&self, ranges: &[AxisRange; D], mut f: impl FnMut(usize, &[usize; D])) {
+        let mut idx = [0usize; D];
+        let mut coords = [0usize; D];
+        loop {
+            let mut cell = 0;
+            for k in (0..D).rev() {
+                let c = (ranges[k].first + idx[k]) % self.dims[k];
+                coords[k] = c;
+                cell = cell * self.dims[k] + c;
+            }
+            f(cell, &coords);
+            let mut k = 0;
+            loop {
+                if k == D {
+                    return;
+                }
+                idx[k] += 1;
+                if idx[k] < ranges[k].len {
+                    break;
+                }
+                idx[k] = 0;
+                k += 1;
+            }
+        }
+    }
+
+    #[inline]
+    fn scan(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        cell: usize,
+        r2max: f64,
+        f: &mut impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let (s, e) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+        for &j in &self.order[s..e] {
+            let j = j as usize;
+            let r = self.separation(xa, &x[j]);
+            let r2 = r.norm_squared();
+            if r2 < r2max {
+                f(j, r, r2);
+            }
+        }
+    }
+
+    /// Calls `f(j, r_aj, |r_aj|²)` for every particle `j` (including `a` itself if it is in `x`)
+    /// with `|r_aj| < radius`. The order is fixed: cells in stencil order, particles by index
+    /// within a cell.
+    #[inline]
+    pub fn for_each_within(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        radius: f64,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let ranges = self.ranges(xa, radius);
+        let r2max = radius * radius;
+        self.for_each_cell(&ranges, |cell, _| self.scan(x, xa, cell, r2max, &mut f));
+    }
+
+    /// Calls `f(j, r_aj, |r_aj|²)` for every `j` with `|r_aj| < ζ max(h_a, h_j)`, and possibly
+    /// some farther ones (the caller filters by the exact pair radius). Needs a grid built with
+    /// h; cells whose particles are all too small and too far are skipped.
+    #[inline]
+    pub fn for_each_pair(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        h_a: f64,
+        zeta: f64,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let reach = zeta * h_a.max(self.h_max);
+        let ranges = self.ranges(xa, reach);
+        self.for_each_cell(&ranges, |cell, coords| {
+            let r = zeta * h_a.max(self.cell_h[cell]);
+            if self.start[cell] == self.start[cell + 1] || self.cell_distance2(xa, coords) >= r * r
+            {
+                return;
+            }
+            self.scan(x, xa, cell, r * r, &mut f);
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn brute<const D: usize>(x: &[Vector<D>], a: usize, r: f64, grid: &CellGrid<D>) -> Vec<usize> {
+        (0..x.len())
+            .filter(|&j| grid.separation(&x[a], &x[j]).norm() < r)
+            .collect()
+    }
+
+    fn check<const D: usize>(pts: Vec<[f64; D]>, radii: Vec<f64>, periodic: [bool; D]) {
+        let x: Vec<Vector<D>> = pts.iter().map(|p| Vector::<D>::from(*p)).collect();
+        let lo = Vector::<D>::zeros();
+        let hi = Vector::<D>::repeat(1.0);
+        let rmax = radii.iter().cloned().fold(0.0, f64::max);
+        // Cells smaller than the largest radius, so searches span several cells.
+        let grid = CellGrid::build_with_h(&x, Some(&radii), lo, hi, periodic, 0.5 * rmax);
+        for (a, &ra) in radii.iter().enumerate() {
+            // Pair search: every j within max(r_a, r_j) must be offered.
+            let mut offered = Vec::new();
+            grid.for_each_pair(&x, &x[a], ra, 1.0, |j, _, _| offered.push(j));
+            let n = offered.len();
+            offered.sort_unstable();
+            offered.dedup();
+            assert_eq!(n, offered.len(), "a pair candidate was offered twice");
+            for j in 0..x.len() {
+                let r = grid.separation(&x[a], &x[j]).norm();
+                if r < ra.max(radii[j]) {
+                    assert!(offered.contains(&j), "pair ({a}, {j}) at {r} missed");
+                }
+            }
+            let mut found = Vec::new();
+            grid.for_each_within(&x, &x[a], ra, |j, r, r2| {
+                assert!((r2 - r.norm_squared()).abs() < 1e-15);
+                found.push(j);
+            });
+            let n = found.len();
+            found.sort_unstable();
+            found.dedup();
+            assert_eq!(n, found.len(), "a neighbour was visited twice");
+            assert_eq!(found, brute(&x, a, ra, &grid), "particle {a}, radius {ra}");
+        }
+    }
+
+    fn case<const D: usize>() -> impl Strategy<Value = (Vec<[f64; D]>, Vec<f64>, [bool; D])> {
+        (1usize..120).prop_flat_map(|n| {
+            (
+                prop::collection::vec(prop::array::uniform::<_, D>(0.0..1.0f64), n),
+                prop::collection::vec(0.01..0.5f64, n),
+                prop::array::uniform::<_, D>(any::<bool>()),
+            )
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn matches_brute_force_1d((p, r, per) in case::<1>()) { check(p, r, per); }
+        #[test]
+        fn matches_brute_force_2d((p, r, per) in case::<2>()) { check(p, r, per); }
+        #[test]
+        fn matches_brute_force_3d((p, r, per) in case::<3>()) { check(p, r, per); }
+    }
+
+    #[test]
+    fn periodic_wrap_finds_neighbours_across_the_seam() {
+        let x = vec![Vector::<1>::new(0.01), Vector::<1>::new(0.99)];
+        let grid = CellGrid::build(&x, Vector::zeros(), Vector::repeat(1.0), [true], 0.1);
+        let mut seen = vec![];
+        grid.for_each_within(&x, &x[0], 0.1, |j, r, _| seen.push((j, r[0])));
+        assert_eq!(seen.len(), 2);
+        let (_, r) = seen.iter().find(|(j, _)| *j == 1).unwrap();
+        assert!((r - 0.02).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,120 @@
+//! The particle store: a structure of arrays.
+//!
+//! The first `n_real` entries are the fluid particles; after them come the ghost particles of
+//! the mirror walls (see `boundary.rs`), rebuilt before every density evaluation. Fields that the
+//! case's physics does not use stay empty (never allocated): `omega` only with adaptive h,
+//! `drho` only with the continuity equation.
+
+use nalgebra::SVector;
+
+/// A vector of the simulation's dimension.
+pub type Vector<const D: usize> = SVector<f64, D>;
+
+/// Structure-of-arrays particle state.
+#[derive(Debug, Clone, Default)]
+pub struct Particles<const D: usize> {
+    /// Number of fluid particles; indices `n_real..` are ghosts.
+    pub n_real: usize,
+    pub x: Vec<Vector<D>>,
+    pub v: Vec<Vector<D>>,
+    /// Acceleration (fluid particles only).
+    pub a: Vec<Vector<D>>,
+    pub m: Vec<f64>,
+    pub rho: Vec<f64>,
+    pub p: Vec<f64>,
+    /// Sound speed.
+    pub c: Vec<f64>,
+    /// Specific internal energy.
+    pub u: Vec<f64>,
+    /// du/dt (fluid particles only).
+    pub du: Vec<f64>,
+    pub h: Vec<f64>,
+    /// Grad-h correction Ω (adaptive h only; empty otherwise, meaning Ω = 1).
+    pub omega: Vec<f64>,
+    /// dρ/dt (continuity density only).
+    pub drho: Vec<f64>,
+    /// Neighbours within the particle's own support, from the last density pass.
+    pub neighbours: Vec<u32>,
+    /// Fastest signal velocity seen by the particle in the last force pass (for the CFL limit).
+    pub v_sig: Vec<f64>,
+    /// For a ghost, the fluid particle it mirrors (`ghost_of[i - n_real]`).
+    pub ghost_of: Vec<u32>,
+}
+
+impl<const D: usize> Particles<D> {
+    /// Total count, fluid plus ghosts.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Drops the ghosts, keeping the fluid particles.
+    pub fn remove_ghosts(&mut self) {
+        let n = self.n_real;
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.m.truncate(n);
+        self.rho.truncate(n);
+        self.p.truncate(n);
+        self.c.truncate(n);
+        self.u.truncate(n);
+        self.h.truncate(n);
+        if !self.omega.is_empty() {
+            self.omega.truncate(n);
+        }
+        self.ghost_of.clear();
+    }
+
+    /// Appends a ghost mirroring fluid particle `of` at position `x` with velocity `v`.
+    pub fn push_ghost(&mut self, of: usize, x: Vector<D>, v: Vector<D>) {
+        self.x.push(x);
+        self.v.push(v);
+        self.m.push(self.m[of]);
+        self.rho.push(self.rho[of]);
+        self.p.push(self.p[of]);
+        self.c.push(self.c[of]);
+        self.u.push(self.u[of]);
+        self.h.push(self.h[of]);
+        if !self.omega.is_empty() {
+            self.omega.push(self.omega[of]);
+        }
+        self.ghost_of.push(of as u32);
+    }
+
+    /// Copies the thermodynamic state of every ghost's parent onto the ghost.
+    pub fn refresh_ghosts(&mut self) {
+        for (k, &of) in self.ghost_of.iter().enumerate() {
+            let (g, of) = (self.n_real + k, of as usize);
+            self.rho[g] = self.rho[of];
+            self.p[g] = self.p[of];
+            self.c[g] = self.c[of];
+            self.u[g] = self.u[of];
+            self.h[g] = self.h[of];
+            if !self.omega.is_empty() {
+                self.omega[g] = self.omega[of];
+            }
+        }
+    }
+
+    /// Bytes held by the particle arrays (capacity), for memory reports.
+    pub fn bytes(&self) -> usize {
+        let v = std::mem::size_of::<Vector<D>>();
+        let f = std::mem::size_of::<f64>();
+        (self.x.capacity() + self.v.capacity() + self.a.capacity()) * v
+            + (self.m.capacity()
+                + self.rho.capacity()
+                + self.p.capacity()
+                + self.c.capacity()
+                + self.u.capacity()
+                + self.du.capacity()
+                + self.h.capacity()
+                + self.omega.capacity()
+                + self.drho.capacity()
+                + self.v_sig.capacity())
+                * f
+            + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4
+    }
+}

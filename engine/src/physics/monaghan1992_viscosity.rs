@@ -1,0 +1,27 @@
+//! Artificial viscosity of Monaghan & Gingold 1983 / Monaghan 1992 (ARA&A 30:543, eq. 4.1–4.2):
+//!
+//! `Π_ab = (−α c̄_ab μ_ab + β μ_ab²) / ρ̄_ab` for approaching pairs (`v_ab·r_ab < 0`), else 0,
+//! `μ_ab = h̄_ab v_ab·r_ab / (r_ab² + ε h̄_ab²)`.
+//!
+//! α (bulk, ~1 for shocks) and β (von Neumann–Richtmyer, ~2, against interpenetration) are
+//! dimensionless; ε ≈ 0.01 keeps μ finite as r → 0. Π has units of P/ρ².
+
+use super::PairState;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Monaghan1992 {
+    pub alpha: f64,
+    pub beta: f64,
+    pub epsilon: f64,
+}
+
+impl Monaghan1992 {
+    #[inline]
+    pub fn pi(&self, s: &PairState) -> f64 {
+        if s.vr >= 0.0 {
+            return 0.0;
+        }
+        let mu = s.h_mean * s.vr / (s.r2 + self.epsilon * s.h_mean * s.h_mean);
+        (-self.alpha * s.c_mean * mu + self.beta * mu * mu) / s.rho_mean
+    }
+}

@@ -1,0 +1,27 @@
+//! Signal-velocity artificial viscosity of Monaghan 1997 (JCP 136:298, eq. 4.6–4.8):
+//!
+//! `Π_ab = −(α/2) v_sig w_ab / ρ̄_ab` for approaching pairs (`w_ab = v_ab·r̂_ab < 0`), else 0,
+//! `v_sig = c_a + c_b − β w_ab`.
+//!
+//! Written with the signal speed of a Riemann problem between the two particles, it needs no ε
+//! and its energy term is a proper dissipation. α ≈ 1 and β ≈ 2 for shocks.
+
+use super::PairState;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Monaghan1997 {
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+impl Monaghan1997 {
+    #[inline]
+    pub fn pi(&self, s: &PairState) -> f64 {
+        if s.vr >= 0.0 || s.r2 <= 0.0 {
+            return 0.0;
+        }
+        let w = s.vr / s.r2.sqrt();
+        let v_sig = s.c_a + s.c_b - self.beta * w;
+        -0.5 * self.alpha * v_sig * w / s.rho_mean
+    }
+}

@@ -1,0 +1,24 @@
+//! Artificial thermal conductivity of Price 2008 (JCP 227:10040, eq. 28 with the signal speed of
+//! eq. 31), which smooths the internal energy across contact discontinuities so the pressure
+//! stays continuous there:
+//!
+//! `du_a/dt += Σ_b m_b α_u v_sig,u (u_a − u_b) F̄_ab / ρ̄_ab`, `v_sig,u = sqrt(|P_a − P_b| / ρ̄_ab)`,
+//!
+//! where `F̄_ab = r̂_ab·∇_a W̄_ab ≤ 0`, so heat flows from the hotter particle to the colder. The
+//! pair terms are antisymmetric: total energy is conserved.
+
+use super::PairState;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Price2008 {
+    pub alpha_u: f64,
+}
+
+impl Price2008 {
+    /// The pair's contribution to `du_a/dt`, without the factor `m_b`; `f_mean` is F̄_ab.
+    #[inline]
+    pub fn du(&self, s: &PairState, f_mean: f64) -> f64 {
+        let v_sig = ((s.p_a - s.p_b).abs() / s.rho_mean).sqrt();
+        self.alpha_u * v_sig * (s.u_a - s.u_b) * f_mean / s.rho_mean
+    }
+}

@@ -1,0 +1,7 @@
+//! Exact and analytic reference solutions, and the error norms against them.
+
+pub mod riemann;
+pub mod shock_tube;
+
+pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
+pub use shock_tube::{ShockTube, ShockTubeErrors};

@@ -1,0 +1,409 @@
+//! One simulation in `D` dimensions: the state, and the evaluation of densities and forces that
+//! the integrators call. The engine does no I/O and is deterministic for any thread count.
+
+use crate::boundary::Boundary;
+use crate::config::{Config, DensityMethod, SmoothingLength};
+use crate::density::{self, DensityPass};
+use crate::diagnostics::{self, Diagnostics};
+use crate::error::EngineError;
+use crate::forces;
+use crate::integrator;
+use crate::neighbours::CellGrid;
+use crate::particles::{Particles, Vector};
+use crate::timestep::{self, StepLimit};
+
+/// The initial thermodynamic state of one particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InitialThermo {
+    /// The pressure is honoured exactly at t = 0: u is set from it and the summed density.
+    Pressure(f64),
+    InternalEnergy(f64),
+}
+
+/// Initial fluid particles.
+#[derive(Debug, Clone, Default)]
+pub struct InitialParticles<const D: usize> {
+    pub x: Vec<Vector<D>>,
+    pub v: Vec<Vector<D>>,
+    pub m: Vec<f64>,
+    /// The nominal density, which sets the initial h (and ρ with the continuity equation).
+    pub rho: Vec<f64>,
+    pub thermo: Vec<InitialThermo>,
+}
+
+/// Margin of the neighbour grid over the current largest support, so h can grow during the
+/// Newton–Raphson iteration without a rebuild.
+const GRID_MARGIN: f64 = 1.25;
+
+/// A running simulation.
+#[derive(Debug, Clone)]
+pub struct Simulation<const D: usize> {
+    pub(crate) cfg: Config<D>,
+    pub(crate) p: Particles<D>,
+    pub(crate) grid: Option<CellGrid<D>>,
+    pub(crate) step: u64,
+    pub(crate) t: f64,
+    pub(crate) last_dt: f64,
+    pub(crate) next: StepLimit,
+    /// Width of the wall ghost band of the current grid: the largest support it serves.
+    pub(crate) band: f64,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Sets up the particles, computes the initial densities, pressures and forces.
+    pub fn new(cfg: Config<D>, init: InitialParticles<D>) -> Result<Self, EngineError> {
+        let n = init.x.len();
+        if n == 0 {
+            return Err(EngineError::InvalidScene("no particles".into()));
+        }
+        if [
+            init.v.len(),
+            init.m.len(),
+            init.rho.len(),
+            init.thermo.len(),
+        ]
+        .iter()
+        .any(|&l| l != n)
+        {
+            return Err(EngineError::InvalidScene(
+                "particle arrays differ in length".into(),
+            ));
+        }
+        let d = D as f64;
+        let h: Vec<f64> = (0..n)
+            .map(|i| cfg.eta * (init.m[i] / init.rho[i]).powf(1.0 / d))
+            .collect();
+        let adaptive = matches!(cfg.smoothing, SmoothingLength::Adaptive { .. });
+        let continuity = cfg.density == DensityMethod::Continuity;
+        let mut p = Particles {
+            n_real: n,
+            x: init.x,
+            v: init.v,
+            a: vec![Vector::zeros(); n],
+            m: init.m,
+            rho: init.rho.clone(),
+            p: vec![0.0; n],
+            c: vec![0.0; n],
+            u: vec![0.0; n],
+            du: vec![0.0; n],
+            h,
+            omega: if adaptive && !continuity {
+                vec![1.0; n]
+            } else {
+                Vec::new()
+            },
+            drho: if continuity { vec![0.0; n] } else { Vec::new() },
+            neighbours: vec![0; n],
+            v_sig: vec![0.0; n],
+            ghost_of: Vec::new(),
+        };
+        for i in 0..n {
+            let (mut x, mut v) = (p.x[i], p.v[i]);
+            cfg.domain.confine(&mut x, &mut v);
+            p.x[i] = x;
+            p.v[i] = v;
+            if let InitialThermo::InternalEnergy(u) = init.thermo[i] {
+                p.u[i] = u;
+            }
+        }
+        let mut sim = Simulation {
+            cfg,
+            p,
+            grid: None,
+            step: 0,
+            t: 0.0,
+            last_dt: 0.0,
+            next: StepLimit {
+                dt: 0.0,
+                particle: 0,
+                limiter: "cfl",
+            },
+            band: 0.0,
+        };
+        sim.update_density()?;
+        let eos = sim.cfg.terms.eos;
+        for (i, th) in init.thermo.iter().enumerate() {
+            if let InitialThermo::Pressure(p0) = *th {
+                sim.p.u[i] = eos.internal_energy(sim.p.rho[i], p0);
+            }
+        }
+        let vel = sim.velocities_with_ghosts(&sim.p.v.clone());
+        sim.update_forces(&vel);
+        sim.check()?;
+        sim.next = timestep::next(&sim.p, &sim.cfg.time);
+        Ok(sim)
+    }
+
+    pub fn config(&self) -> &Config<D> {
+        &self.cfg
+    }
+
+    /// The particle state; fluid particles are `0..n_real`, then ghosts.
+    pub fn particles(&self) -> &Particles<D> {
+        &self.p
+    }
+
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// True once the end time is reached.
+    pub fn finished(&self) -> bool {
+        self.t >= self.cfg.time.end * (1.0 - 1e-12)
+    }
+
+    /// The diagnostics of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        diagnostics::measure(
+            &self.p,
+            self.cfg.terms.gravity.as_ref(),
+            self.step,
+            self.t,
+            self.last_dt,
+        )
+    }
+
+    /// Advances one step and returns its diagnostics.
+    pub fn step(&mut self) -> Result<Diagnostics, EngineError> {
+        let time = self.cfg.time;
+        if self.step >= time.max_steps {
+            return Err(EngineError::StepLimit {
+                max_steps: time.max_steps,
+                t: self.t,
+                end: time.end,
+            });
+        }
+        let next = self.next;
+        if next.dt.is_nan() || next.dt < time.dt_min {
+            return Err(EngineError::TimestepCollapse {
+                step: self.step + 1,
+                dt: next.dt,
+                floor: time.dt_min,
+                particle: next.particle,
+                limiter: next.limiter,
+            });
+        }
+        let remaining = time.end - self.t;
+        // Avoid a sliver of a last step: stretch or split the final two evenly.
+        let dt = if next.dt >= remaining {
+            remaining
+        } else if next.dt > 0.5 * remaining {
+            0.5 * remaining
+        } else {
+            next.dt
+        };
+        integrator::advance(self, dt)?;
+        self.step += 1;
+        self.t = if dt == remaining {
+            time.end
+        } else {
+            self.t + dt
+        };
+        self.last_dt = dt;
+        self.check()?;
+        self.next = timestep::next(&self.p, &self.cfg.time);
+        Ok(self.diagnostics())
+    }
+
+    /// Recomputes density, pressure and sound speed at the current positions, for output at the
+    /// end of a step (the integrators leave the half-step densities otherwise).
+    pub fn refresh_state(&mut self) -> Result<(), EngineError> {
+        if self.cfg.density != DensityMethod::Continuity {
+            self.update_density()?;
+        }
+        self.apply_eos();
+        Ok(())
+    }
+
+    /// Builds ghosts and the grid, then the density and h of every fluid particle.
+    pub(crate) fn update_density(&mut self) -> Result<(), EngineError> {
+        let d = D as f64;
+        let zeta = self.cfg.kernel.support();
+        if let DensityMethod::Continuity = self.cfg.density {
+            if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+                for i in 0..self.p.n_real {
+                    self.p.h[i] = self.cfg.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
+                }
+            }
+            let h_max = self.h_max();
+            self.build_grid(zeta * h_max * 1.000001, h_max)?;
+            return Ok(());
+        }
+        let tolerance = match self.cfg.smoothing {
+            SmoothingLength::Adaptive { tolerance } => Some(tolerance),
+            SmoothingLength::Fixed => None,
+        };
+        let mut h_needed = self.h_max();
+        let margin = if tolerance.is_some() {
+            GRID_MARGIN
+        } else {
+            1.000001
+        };
+        let mut h_cap = h_needed * margin;
+        for _ in 0..8 {
+            self.build_grid(zeta * h_cap, h_needed)?;
+            let cap = self.band / zeta;
+            let grid = self.grid.take().expect("grid just built");
+            let pass = density::summation(
+                &mut self.p,
+                &grid,
+                self.cfg.kernel,
+                self.cfg.eta,
+                tolerance,
+                cap,
+                self.step,
+            );
+            self.grid = Some(grid);
+            match pass? {
+                DensityPass::Done => {
+                    if let DensityMethod::Summation { shepard: true } = self.cfg.density {
+                        self.p.refresh_ghosts();
+                        let grid = self.grid.as_ref().expect("grid");
+                        density::shepard(&mut self.p, grid, self.cfg.kernel);
+                    }
+                    return Ok(());
+                }
+                DensityPass::NeedsWiderGrid { h } => {
+                    h_needed = h;
+                    h_cap = h * GRID_MARGIN;
+                }
+            }
+        }
+        Err(EngineError::SmoothingLength {
+            step: self.step,
+            particle: 0,
+            iterations: 0,
+            h: h_cap,
+        })
+    }
+
+    fn h_max(&self) -> f64 {
+        self.p.h[..self.p.n_real]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    }
+
+    /// Makes the wall ghosts for a band `radius` wide (the largest support a particle may reach
+    /// during this evaluation; it may shrink to half a periodic width as long as the support of
+    /// `h_needed` still fits) and the neighbour grid.
+    fn build_grid(&mut self, radius: f64, h_needed: f64) -> Result<(), EngineError> {
+        let domain = &self.cfg.domain;
+        let width = domain.width();
+        let zeta = self.cfg.kernel.support();
+        let mut radius = radius;
+        for k in 0..D {
+            if domain.boundaries[k] == Boundary::Periodic && radius > 0.5 * width[k] {
+                let support = zeta * h_needed;
+                if support > 0.5 * width[k] {
+                    return Err(EngineError::PeriodicTooNarrow {
+                        step: self.step,
+                        axis: k,
+                        support,
+                        width: width[k],
+                    });
+                }
+                radius = 0.5 * width[k];
+            }
+        }
+        domain.make_ghosts(&mut self.p, radius);
+        self.band = radius;
+        let (lo, hi) = domain.grid_box(radius);
+        // Cells sized for the smallest support; larger supports span several cells.
+        let h_min = self.p.h[..self.p.n_real]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        self.grid = Some(CellGrid::build_with_h(
+            &self.p.x,
+            Some(&self.p.h),
+            lo,
+            hi,
+            domain.periodic(),
+            zeta * h_min,
+        ));
+        Ok(())
+    }
+
+    /// Pressure and sound speed of the fluid particles from their density and energy.
+    pub(crate) fn apply_eos(&mut self) {
+        let eos = self.cfg.terms.eos;
+        for i in 0..self.p.n_real {
+            let (p, c) = eos.pressure_and_sound_speed(self.p.rho[i], self.p.u[i]);
+            self.p.p[i] = p;
+            self.p.c[i] = c;
+        }
+    }
+
+    /// Fluid velocities `v` extended with the mirrored velocities of the current ghosts.
+    pub(crate) fn velocities_with_ghosts(&self, v: &[Vector<D>]) -> Vec<Vector<D>> {
+        let mut vel = v[..self.p.n_real].to_vec();
+        vel.resize(self.p.len(), Vector::zeros());
+        self.cfg.domain.mirror_velocities(&self.p, &mut vel);
+        vel
+    }
+
+    /// EOS, ghost refresh and the pair forces with velocities `vel`.
+    pub(crate) fn update_forces(&mut self, vel: &[Vector<D>]) {
+        self.apply_eos();
+        self.p.refresh_ghosts();
+        let grid = self.grid.as_ref().expect("grid built by update_density");
+        forces::compute(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+    }
+
+    /// Fails on the first non-finite or non-physical value of a fluid particle.
+    fn check(&self) -> Result<(), EngineError> {
+        let p = &self.p;
+        let step = self.step;
+        let bad = |particle, quantity, value| EngineError::NonFinite {
+            step,
+            particle,
+            quantity,
+            value,
+        };
+        for i in 0..p.n_real {
+            for k in 0..D {
+                if !p.x[i][k].is_finite() {
+                    return Err(bad(i, "position", p.x[i][k]));
+                }
+                if !p.v[i][k].is_finite() {
+                    return Err(bad(i, "velocity", p.v[i][k]));
+                }
+                if !p.a[i][k].is_finite() {
+                    return Err(bad(i, "acceleration", p.a[i][k]));
+                }
+            }
+            for (q, v) in [
+                ("density", p.rho[i]),
+                ("internal energy", p.u[i]),
+                ("smoothing length", p.h[i]),
+                ("pressure", p.p[i]),
+            ] {
+                if !v.is_finite() {
+                    return Err(bad(i, q, v));
+                }
+            }
+            if p.rho[i] <= 0.0 {
+                return Err(EngineError::Unphysical {
+                    step,
+                    particle: i,
+                    quantity: "density",
+                    value: p.rho[i],
+                });
+            }
+            if p.u[i] < 0.0 {
+                return Err(EngineError::Unphysical {
+                    step,
+                    particle: i,
+                    quantity: "internal energy",
+                    value: p.u[i],
+                });
+            }
+        }
+        Ok(())
+    }
+}

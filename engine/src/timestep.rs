@@ -1,0 +1,56 @@
+//! The time step: the minimum over particles of the CFL and acceleration limits (NUMERICS.md,
+//! "Time integration"; Monaghan 1992 §10):
+//!
+//! `Δt_CFL = C h_a / v_sig,a`, `v_sig,a = max_b ½(c_a + c_b) − min(0, v_ab·r̂_ab)` (the notes'
+//! signal velocity), and `Δt_acc = C_a sqrt(h_a / |a_a|)`. A fixed step overrides both.
+//! The physical-viscosity limit `C_ν h²/ν` joins when a case has a physical viscosity.
+
+use crate::config::TimeControl;
+use crate::particles::Particles;
+
+/// A proposed step and which particle and limit set it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepLimit {
+    pub dt: f64,
+    pub particle: usize,
+    pub limiter: &'static str,
+}
+
+/// The next time step from the last force evaluation.
+pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl) -> StepLimit {
+    if let Some(dt) = time.fixed_dt {
+        return StepLimit {
+            dt,
+            particle: 0,
+            limiter: "fixed",
+        };
+    }
+    let mut best = StepLimit {
+        dt: f64::INFINITY,
+        particle: 0,
+        limiter: "cfl",
+    };
+    for i in 0..p.n_real {
+        let h = p.h[i];
+        let cfl = time.cfl * h / p.v_sig[i];
+        if cfl < best.dt || cfl.is_nan() {
+            best = StepLimit {
+                dt: cfl,
+                particle: i,
+                limiter: "cfl",
+            };
+        }
+        let a = p.a[i].norm();
+        if a > 0.0 {
+            let acc = time.acceleration_factor * (h / a).sqrt();
+            if acc < best.dt || acc.is_nan() {
+                best = StepLimit {
+                    dt: acc,
+                    particle: i,
+                    limiter: "acceleration",
+                };
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,33 @@
+//! Bit-identical results for any rayon thread count.
+
+mod common;
+
+use sph_engine::*;
+
+fn run_with_threads(scene: &Scene, threads: usize) -> Frame {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| common::run(scene).frame())
+}
+
+#[test]
+fn results_are_bit_identical_with_one_and_two_threads() {
+    for d in [1usize, 2, 3] {
+        let n = [0, 300, 24, 9][d];
+        let mut scene = common::uniform_gas(d, n, Boundary::Wall);
+        // A pressure jump so that something happens.
+        let mut hot = scene.blocks[0].clone();
+        scene.blocks[0].counts[0] = n / 2;
+        hot.min[0] = 0.5;
+        hot.counts[0] = n - n / 2;
+        hot.thermo = InitialThermo::Pressure(3.0);
+        scene.blocks.push(hot);
+        scene.time.end = 0.15;
+        let a = run_with_threads(&scene, 1);
+        let b = run_with_threads(&scene, 2);
+        assert!(a.step > 5);
+        assert_eq!(a, b, "{d}D differs between 1 and 2 threads");
+    }
+}

@@ -1,0 +1,190 @@
+//! The case JSON as it travels on the wire (`…Spec` types).
+//!
+//! These types only describe the shape of the document: serde rejects unknown keys and
+//! mistyped values, and fills in every documented default. Whether the values make sense is
+//! checked by [`crate::validate_case`], which turns a [`CaseSpec`] into a [`crate::Case`].
+//!
+//! The doc comments on the fields are the descriptions of the published JSON Schema
+//! (`proto/case.schema.json`, `GET /v1/schema/case`).
+
+mod physics;
+mod sph;
+
+pub use physics::{ConductivitySpec, EosSpec, PhysicsSpec, ViscositySpec};
+pub use sph::{DensitySpec, IntegratorSpec, KernelSpec, SmoothingSpec, SphSpec};
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A simulation case: the domain, the particles that fill it, the physics and numerics, how
+/// long to run and what to record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Name of the case: 1 to 128 characters from `A-Z a-z 0-9 _ . -`.
+    #[schemars(length(min = 1, max = 128), regex(pattern = r"^[A-Za-z0-9_.\-]+$"))]
+    pub name: String,
+    /// Number of space dimensions: 1, 2 or 3. Every vector in the case has this many entries.
+    #[schemars(range(min = 1, max = 3))]
+    pub dimension: u8,
+    /// The simulation box and what happens at its faces.
+    pub domain: DomainSpec,
+    /// Blocks of particles, at least one; each fills a box with a regular lattice. Blocks must
+    /// lie inside the domain and must not overlap.
+    #[schemars(length(min = 1))]
+    pub particles: Vec<BlockSpec>,
+    /// Physical model: equation of state, viscosity, conductivity, gravity. Default: every
+    /// field at its own default.
+    #[serde(default)]
+    pub physics: PhysicsSpec,
+    /// SPH numerics: kernel, smoothing length, density estimate, integrator. Default: every
+    /// field at its own default.
+    #[serde(default)]
+    pub sph: SphSpec,
+    /// End time and time-step control.
+    pub time: TimeSpec,
+    /// What is recorded. Default: every field at its own default.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// Exact solution to compare the run with. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceSpec>,
+}
+
+/// The simulation domain: an axis-aligned box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner, `dimension` entries.
+    pub min: Vec<f64>,
+    /// Upper corner, `dimension` entries, each greater than the matching `min`.
+    pub max: Vec<f64>,
+    /// Boundary condition on each axis (both faces), `dimension` entries.
+    pub boundaries: Vec<BoundarySpec>,
+}
+
+/// Boundary condition on one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundarySpec {
+    /// Particles leaving through one face re-enter through the opposite one.
+    Periodic,
+    /// A reflecting solid wall at both faces.
+    Wall,
+}
+
+/// A block of particles on a regular lattice filling a box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BlockSpec {
+    /// The box the lattice fills; it must lie inside the domain.
+    #[serde(rename = "box")]
+    pub region: BoxSpec,
+    /// Lattice spacing (> 0). Particles sit at `min + (i + 1/2)·spacing` on every axis, so the
+    /// box extent along each axis must be a whole number of spacings. Particle mass is
+    /// `density·spacing^dimension`.
+    pub spacing: f64,
+    /// Initial mass density (> 0).
+    pub density: f64,
+    /// Initial pressure (> 0). Give exactly one of `pressure` and `internal_energy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
+    /// Initial specific internal energy (> 0). Give exactly one of `pressure` and
+    /// `internal_energy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub internal_energy: Option<f64>,
+    /// Initial velocity, `dimension` entries. Default: zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// An axis-aligned box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Lower corner, `dimension` entries.
+    pub min: Vec<f64>,
+    /// Upper corner, `dimension` entries, each greater than the matching `min`.
+    pub max: Vec<f64>,
+}
+
+/// End time and time-step control.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Simulation end time (> 0).
+    pub end: f64,
+    /// Courant factor of the signal-velocity limit, in (0, 1]. Default: 0.3.
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Factor of the acceleration limit `dt ≤ f·sqrt(h/|a|)`, in (0, 1]. Default: 0.25.
+    #[serde(default = "default_acceleration_factor")]
+    pub acceleration_factor: f64,
+    /// Fixed time step, in (0, end]; when set, the CFL and acceleration limits are ignored.
+    /// Default: none (adaptive step).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Smallest allowed step, in (0, end); the run fails when the step falls below it.
+    /// Default: end·1e-10.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_min: Option<f64>,
+    /// Maximum number of steps before the run fails (≥ 1, and at most the server's limit).
+    /// Default: 10000000.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+/// What is recorded.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Simulation time between recorded particle frames (> 0); frames are also recorded at
+    /// t = 0 and at the end. Default: end/20.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame_interval: Option<f64>,
+}
+
+/// An exact solution to compare the run with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum ReferenceSpec {
+    /// The exact solution of a Riemann problem (shock tube) along one axis.
+    ShockTube {
+        /// Initial position of the diaphragm along `axis`, strictly inside the domain.
+        diaphragm: f64,
+        /// The axis of the tube, less than `dimension`. Default: 0.
+        #[serde(default)]
+        axis: usize,
+        /// State on the low side of the diaphragm.
+        left: RiemannStateSpec,
+        /// State on the high side of the diaphragm.
+        right: RiemannStateSpec,
+        /// Interval `[from, to]` along `axis` over which errors are measured, inside the
+        /// domain. Default: the domain along `axis`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        region: Option<[f64; 2]>,
+    },
+}
+
+/// A uniform gas state on one side of a Riemann problem.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RiemannStateSpec {
+    /// Density (> 0).
+    pub density: f64,
+    /// Velocity along the tube axis. Default: 0.
+    #[serde(default)]
+    pub velocity: f64,
+    /// Pressure (> 0).
+    pub pressure: f64,
+}
+
+fn default_cfl() -> f64 {
+    0.3
+}
+fn default_acceleration_factor() -> f64 {
+    0.25
+}
+fn default_max_steps() -> u64 {
+    10_000_000
+}

@@ -1,0 +1,69 @@
+//! `sph-proto`: the wire types of the SPH service and their validation.
+//!
+//! A case arrives as JSON ([`CaseSpec`] and friends, with serde defaults and unknown keys
+//! rejected), and is validated once into a [`Case`] whose invariants hold by construction:
+//! finite numbers, vectors of `dimension` entries, non-empty boxes inside the domain and
+//! apart from each other, whole lattices, a particle count within [`Limits`], every default
+//! resolved. The crate knows nothing of the engine, HTTP or tokio.
+//!
+//! ```
+//! use sph_proto::{parse_case, Limits};
+//! let json = r#"{
+//!   "name": "tiny", "dimension": 1,
+//!   "domain": { "min": [0.0], "max": [1.0], "boundaries": ["periodic"] },
+//!   "particles": [{ "box": { "min": [0.0], "max": [1.0] }, "spacing": 0.1,
+//!                   "density": 1.0, "pressure": 1.0 }],
+//!   "time": { "end": 0.1 }
+//! }"#;
+//! let case = parse_case(json, &Limits::default()).unwrap();
+//! assert_eq!(case.particle_count(), 10);
+//! assert_eq!(case.sph.eta, 1.2); // the cubic spline's default
+//! ```
+//!
+//! Errors carry RFC 6901 pointers: [`CaseError::Json`] for text that does not have the
+//! case's shape (a server's 400), [`CaseError::Invalid`] with every problem for values that
+//! are not acceptable (422); [`CaseError::errors`] lists them as `{pointer, detail}`.
+
+mod case;
+mod case_spec;
+mod error;
+mod schema;
+mod validate;
+
+pub use case::{
+    Block, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel, Limits,
+    Output, Physics, Reference, RiemannState, Sph, Thermo, Time, Viscosity,
+};
+pub use case_spec::{
+    BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec, DomainSpec, EosSpec,
+    IntegratorSpec, KernelSpec, OutputSpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec,
+    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec,
+};
+pub use error::{CaseError, FieldError, ValidationErrors};
+pub use schema::{case_schema, case_schema_text};
+pub use validate::validate_case;
+
+/// Parses case JSON into its wire form, without validating the values.
+///
+/// Fails with [`CaseError::Json`] on a syntax error, a mistyped value, a missing required key
+/// or an unknown key, pointing at where serde stopped.
+pub fn parse_case_spec(json: &str) -> Result<CaseSpec, CaseError> {
+    let mut de = serde_json::Deserializer::from_str(json);
+    let spec: CaseSpec =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| CaseError::Json {
+            pointer: error::pointer_of(e.path()),
+            detail: e.inner().to_string(),
+        })?;
+    // Trailing characters after the document are a syntax error too.
+    de.end().map_err(|e| CaseError::Json {
+        pointer: String::new(),
+        detail: e.to_string(),
+    })?;
+    Ok(spec)
+}
+
+/// Parses and validates case JSON: the entry point of the CLI and the server.
+pub fn parse_case(json: &str, limits: &Limits) -> Result<Case, CaseError> {
+    let spec = parse_case_spec(json)?;
+    Ok(validate_case(&spec, limits)?)
+}
