@@ -11,7 +11,10 @@ pub enum EngineError {
         quantity: &'static str,
         value: f64,
     },
-    #[error("step {step}: particle {particle} has a non-physical {quantity} ({value})")]
+    #[error(
+        "step {step}: unstable: particle {particle} has a non-physical {quantity} ({value}); \
+         try a smaller time step or Courant number"
+    )]
     Unphysical {
         step: u64,
         particle: usize,

@@ -1,0 +1,109 @@
+//! The `sph` binary as a user drives it: exit codes and one readable line per failure.
+
+use std::process::{Command, Output};
+
+fn sph(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("sph runs")
+}
+
+fn preset(name: &str) -> String {
+    format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Writes the sod_1d preset changed by `edit` to a temporary file.
+fn variant(tag: &str, edit: impl FnOnce(&mut serde_json::Value)) -> std::path::PathBuf {
+    let mut case: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(preset("sod_1d")).unwrap()).unwrap();
+    edit(&mut case);
+    let path = std::env::temp_dir().join(format!("sph-cli-{}-{tag}.json", std::process::id()));
+    std::fs::write(&path, case.to_string()).unwrap();
+    path
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn validate_accepts_every_preset() {
+    for name in ["sod_1d", "sod_2d", "sod_3d"] {
+        let o = sph(&["validate", &preset(name)]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("valid"));
+    }
+}
+
+#[test]
+fn an_invalid_case_exits_2_with_one_line_naming_the_field() {
+    let bad = variant("neg-spacing", |c| {
+        c["particles"][1]["spacing"] = (-0.01).into()
+    });
+    for cmd in ["validate", "run"] {
+        let o = sph(&[cmd, bad.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{cmd}");
+        let err = stderr(&o);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("/particles/1/spacing: must be > 0, got -0.01"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn an_unknown_key_is_named() {
+    let bad = variant("unknown", |c| c["time"]["ends"] = 0.1.into());
+    let o = sph(&["validate", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("/time/ends") && err.contains("unknown field"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_missing_file_or_bad_arguments_exit_2() {
+    assert_eq!(
+        sph(&["run", "/nonexistent/case.json"]).status.code(),
+        Some(2)
+    );
+    assert_eq!(sph(&["run"]).status.code(), Some(2));
+    assert_eq!(sph(&["frobnicate"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_run_with_a_far_too_large_fixed_step_fails_loudly_with_exit_1() {
+    // 0.01 is ~35× the CFL step of the preset: the run must stop with the step, the particle and
+    // the quantity, not produce NaN.
+    let bad = variant("big-dt", |c| c["time"]["dt"] = 0.01.into());
+    let o = sph(&["run", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("unstable") && err.contains("step ") && err.contains("particle "),
+        "{err}"
+    );
+}
+
+#[test]
+fn run_prints_the_summary_and_writes_the_final_state() {
+    let out = std::env::temp_dir().join(format!("sph-cli-{}-final.csv", std::process::id()));
+    let o = sph(&[
+        "run",
+        &preset("sod_1d"),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(summary["particles"], 450);
+    assert!(summary["shock_tube"]["l1_density"].as_f64().unwrap() <= 0.0045);
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(csv.lines().count(), 451);
+    assert!(csv.starts_with("x,y,z,vx,vy,vz,rho,p,u,h,m"));
+}
