@@ -32,47 +32,25 @@ fn l1(case: &Value) -> f64 {
 
 #[test]
 fn every_option_stays_accurate() {
-    let variants: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
-        (
-            "monaghan1992",
-            Box::new(|c| c["physics"]["viscosity"] = json!({"monaghan1992": {}})),
-        ),
-        (
-            "cleary1998",
-            Box::new(|c| c["physics"]["viscosity"] = json!({"cleary1998": {}})),
-        ),
-        (
-            "no conductivity",
-            Box::new(|c| c["physics"]["conductivity"] = json!("none")),
-        ),
-        (
-            "leapfrog_kdk",
-            Box::new(|c| c["sph"]["integrator"] = json!("leapfrog_kdk")),
-        ),
-        (
-            "continuity",
-            Box::new(|c| c["sph"]["density"] = json!("continuity")),
-        ),
-        ("shepard", Box::new(|c| c["sph"]["shepard"] = json!(true))),
-        (
-            "cubic_spline",
-            Box::new(|c| c["sph"]["kernel"] = json!("cubic_spline")),
-        ),
-        (
-            "wendland_c2",
-            Box::new(|c| c["sph"]["kernel"] = json!("wendland_c2")),
-        ),
-        (
-            "wendland_c4",
-            Box::new(|c| c["sph"]["kernel"] = json!("wendland_c4")),
-        ),
+    let variants = [
+        ("/physics/viscosity", json!({"monaghan1992": {}})),
+        ("/physics/viscosity", json!({"cleary1998": {}})),
+        ("/physics/conductivity", json!("none")),
+        ("/sph/integrator", json!("leapfrog_kdk")),
+        ("/sph/density", json!("continuity")),
+        ("/sph/shepard", json!(true)),
+        ("/sph/kernel", json!("cubic_spline")),
+        ("/sph/kernel", json!("wendland_c2")),
+        ("/sph/kernel", json!("wendland_c4")),
     ];
     let mut failures = vec![];
-    for (name, edit) in &variants {
+    for (pointer, value) in &variants {
         let mut case = sod();
-        edit(&mut case);
+        let (parent, key) = pointer.rsplit_once('/').unwrap();
+        case.pointer_mut(parent).unwrap()[key] = value.clone();
+        let name = format!("{pointer} = {value}");
         let e = l1(&case);
-        println!("{name:>16}: L1(ρ) = {e:.5}");
+        println!("{name}: L1(ρ) = {e:.5}");
         if e > 0.00675 {
             failures.push(format!("{name}: {e}"));
         }
