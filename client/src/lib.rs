@@ -1,8 +1,6 @@
-//! `sph-client`: the `sph` command line, and the job runner it shares with the server.
+//! `sph-client`: the `sph` command line.
 
 pub mod output;
-pub mod runner;
-pub mod scene;
 
 /// Reads and validates a case file.
 pub fn load_case(path: &std::path::Path) -> Result<sph_proto::Case, LoadError> {

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use sph_client::runner::{self, Observer, RunSummary};
-use sph_engine::{Diagnostics, Frame};
+use sph_proto::DiagnosticsRecord;
+use sph_runner::ObserverError;
+use sph_runner::{self as runner, Observer, RunSummary};
 
 #[derive(Debug, Parser)]
 #[command(name = "sph", version, about = "Run and inspect SPH simulation cases")]
@@ -89,14 +90,14 @@ struct Progress {
 }
 
 impl Observer for Progress {
-    fn on_diagnostics(&mut self, d: &Diagnostics) {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
         if d.step.is_multiple_of(16) || d.t >= self.end {
             self.bar.set_position((d.t / self.end * 1000.0) as u64);
             self.bar
                 .set_message(format!("step {} t {:.4}/{}", d.step, d.t, self.end));
         }
+        Ok(())
     }
-    fn on_frame(&mut self, _f: &Frame) {}
 }
 
 fn run(path: PathBuf, output: Option<PathBuf>, threads: Option<usize>, json: bool) -> ExitCode {

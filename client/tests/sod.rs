@@ -2,8 +2,8 @@
 //! `sph run`: case JSON → validation → runner → engine.
 
 use serde_json::Value;
-use sph_client::runner::{self, Quiet, RunSummary};
 use sph_engine::reference::ShockTube;
+use sph_runner::{self as runner, Quiet, RunSummary};
 
 fn preset(name: &str) -> Value {
     let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -12,7 +12,7 @@ fn preset(name: &str) -> Value {
 
 fn run(case: &Value) -> (RunSummary, ShockTube) {
     let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
-    let tube = sph_client::scene::reference_from_case(&case)
+    let tube = sph_runner::scene::reference_from_case(&case)
         .unwrap()
         .unwrap();
     (runner::run(&case, &mut Quiet).unwrap(), tube)

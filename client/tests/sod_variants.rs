@@ -5,7 +5,7 @@
 //! checked on a mild tube instead.
 
 use serde_json::{json, Value};
-use sph_client::runner::{self, Quiet};
+use sph_runner::{self as runner, Quiet};
 
 fn sod() -> Value {
     let path = format!("{}/../cases/sod_1d.json", env!("CARGO_MANIFEST_DIR"));

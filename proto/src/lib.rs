@@ -27,7 +27,10 @@
 mod case;
 mod case_spec;
 mod error;
+mod job;
+pub mod mcap_layout;
 mod schema;
+mod stream;
 mod validate;
 
 pub use case::{
@@ -40,7 +43,9 @@ pub use case_spec::{
     SmoothingSpec, SphSpec, TimeSpec, ViscositySpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
+pub use job::{JobInfo, JobList, JobStatus};
 pub use schema::{case_schema, case_schema_text};
+pub use stream::{DiagnosticsRecord, StatusRecord, StreamMessage, Vec3};
 pub use validate::validate_case;
 
 /// Parses case JSON into its wire form, without validating the values.

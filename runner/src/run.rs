@@ -6,16 +6,29 @@ use std::time::{Duration, Instant};
 
 use sph_engine::reference::{ShockTube, ShockTubeErrors};
 use sph_engine::{AnySimulation, Diagnostics, EngineError, Frame};
-use sph_proto::Case;
+use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
+
+use crate::records::diagnostics_record;
 
 use crate::scene::{reference_from_case, scene_from_case};
 
+/// Why an observer could not take what it was given (a full disk, say); it stops the run.
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Receives what a run produces, in order.
 pub trait Observer {
-    /// Every step's diagnostics, from step 0 (the initial state).
-    fn on_diagnostics(&mut self, _d: &Diagnostics) {}
-    /// Full frames: at t = 0, every `frame_interval`, and at the end.
-    fn on_frame(&mut self, _f: &Frame) {}
+    /// Every step's diagnostics, from step 0 (the initial state), steps contiguous.
+    fn on_diagnostics(&mut self, _d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    /// Full frames of the fluid particles: at t = 0, every `frame_interval`, and at the end.
+    fn on_frame(&mut self, _f: &Frame) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    /// Status changes of the job (`running`, then the terminal status), from [`crate::run_job`].
+    fn on_status(&mut self, _s: &StatusRecord) -> Result<(), ObserverError> {
+        Ok(())
+    }
     /// Polled every step: `true` stops the run (cancellation).
     fn cancelled(&self) -> bool {
         false
@@ -69,6 +82,8 @@ pub enum RunError {
     Reference(String),
     #[error("cancelled at step {step}")]
     Cancelled { step: u64 },
+    #[error("output failed: {0}")]
+    Output(ObserverError),
 }
 
 /// Runs `case` to its end time.
@@ -77,8 +92,12 @@ pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunEr
     let started = Instant::now();
     let mut sim = AnySimulation::new(&scene_from_case(case))?;
     let first = sim.diagnostics();
-    observer.on_diagnostics(&first);
-    observer.on_frame(&output_frame(&sim)?);
+    observer
+        .on_diagnostics(&diagnostics_record(&first))
+        .map_err(RunError::Output)?;
+    observer
+        .on_frame(&output_frame(&sim)?)
+        .map_err(RunError::Output)?;
     let interval = case.output.frame_interval;
     let mut next_frame = interval;
     let mut last = first;
@@ -89,19 +108,23 @@ pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunEr
             });
         }
         last = sim.step()?;
-        observer.on_diagnostics(&last);
+        observer
+            .on_diagnostics(&diagnostics_record(&last))
+            .map_err(RunError::Output)?;
         if sim.finished() {
             break;
         }
         if sim.time() >= next_frame * (1.0 - 1e-12) {
-            observer.on_frame(&output_frame(&sim)?);
+            observer
+                .on_frame(&output_frame(&sim)?)
+                .map_err(RunError::Output)?;
             while next_frame <= sim.time() * (1.0 + 1e-12) {
                 next_frame += interval;
             }
         }
     }
     let final_frame = output_frame(&sim)?;
-    observer.on_frame(&final_frame);
+    observer.on_frame(&final_frame).map_err(RunError::Output)?;
     let wall = started.elapsed();
     Ok(RunSummary {
         particles: sim.particle_count(),

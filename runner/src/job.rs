@@ -1,0 +1,143 @@
+//! One job from start to terminal status: the status changes, the run, and its MCAP recording.
+//! `sphd`'s job threads and `sph run -o FILE.mcap` both call [`run_job`].
+
+use std::path::{Path, PathBuf};
+
+use sph_engine::Frame;
+use sph_proto::{Case, DiagnosticsRecord, JobStatus, StatusRecord};
+
+use crate::recorder::Recorder;
+use crate::run::{run, Observer, ObserverError, RunError, RunSummary};
+
+/// What to run.
+#[derive(Debug, Clone, Copy)]
+pub struct JobSpec<'a> {
+    pub case: &'a Case,
+    /// The case as submitted, stored in the recording so it replays on its own.
+    pub case_json: &'a str,
+    /// Where the finished recording goes (written as `…​.partial` until the end), if anywhere.
+    pub recording: Option<&'a Path>,
+}
+
+/// How a job ended.
+#[derive(Debug)]
+pub struct JobOutcome {
+    /// The terminal status (succeeded, failed or cancelled).
+    pub status: StatusRecord,
+    pub summary: Option<RunSummary>,
+    /// The finished recording.
+    pub recording: Option<PathBuf>,
+}
+
+/// Feeds the recorder first (it must never miss a step), then the caller's observer.
+struct Tee<'a> {
+    recorder: Option<&'a mut Recorder>,
+    inner: &'a mut dyn Observer,
+    last: Option<DiagnosticsRecord>,
+}
+
+impl Observer for Tee<'_> {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        self.last = Some(*d);
+        if let Some(r) = self.recorder.as_deref_mut() {
+            r.diagnostics(d)?;
+        }
+        self.inner.on_diagnostics(d)
+    }
+    fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
+        if let Some(r) = self.recorder.as_deref_mut() {
+            r.particles(f)?;
+        }
+        self.inner.on_frame(f)
+    }
+    fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
+        if let Some(r) = self.recorder.as_deref_mut() {
+            r.status(s)?;
+        }
+        self.inner.on_status(s)
+    }
+    fn cancelled(&self) -> bool {
+        self.inner.cancelled()
+    }
+}
+
+/// Runs a job to its terminal status. Never panics on bad input; every failure ends up in the
+/// returned status with a readable reason.
+pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
+    let failed = |step: u64, t: f64, e: String| StatusRecord {
+        status: JobStatus::Failed,
+        step,
+        t,
+        error: Some(e),
+    };
+    let mut recorder = match spec.recording {
+        Some(path) => match Recorder::create(path, spec.case_json) {
+            Ok(r) => Some(r),
+            Err(e) => {
+                let status = failed(0, 0.0, format!("cannot create the recording: {e}"));
+                let _ = observer.on_status(&status);
+                return JobOutcome {
+                    status,
+                    summary: None,
+                    recording: None,
+                };
+            }
+        },
+        None => None,
+    };
+    let mut tee = Tee {
+        recorder: recorder.as_mut(),
+        inner: observer,
+        last: None,
+    };
+    let running = StatusRecord {
+        status: JobStatus::Running,
+        step: 0,
+        t: 0.0,
+        error: None,
+    };
+    let result = match tee.on_status(&running) {
+        Ok(()) => run(spec.case, &mut tee),
+        Err(e) => Err(RunError::Output(e)),
+    };
+    let (step, t) = tee.last.map_or((0, 0.0), |d| (d.step, d.t));
+    let (status, summary) = match result {
+        Ok(s) => (
+            StatusRecord {
+                status: JobStatus::Succeeded,
+                step: s.steps,
+                t: s.last.t,
+                error: None,
+            },
+            Some(s),
+        ),
+        Err(RunError::Cancelled { step }) => (
+            StatusRecord {
+                status: JobStatus::Cancelled,
+                step,
+                t,
+                error: Some("cancelled".into()),
+            },
+            None,
+        ),
+        Err(e) => (failed(step, t, e.to_string()), None),
+    };
+    let mut status = status;
+    let mut recording = None;
+    if let Some(mut r) = recorder {
+        let finished = r
+            .status(&status)
+            .map_err(|e| e.to_string())
+            .and_then(|()| r.finish().map_err(|e| e.to_string()));
+        match finished {
+            Ok(path) => recording = Some(path),
+            Err(e) => status = failed(status.step, status.t, format!("recording failed: {e}")),
+        }
+    }
+    let _ = observer.on_status(&status);
+    JobOutcome {
+        status,
+        summary,
+        recording,
+    }
+}

@@ -1,0 +1,11 @@
+//! `sph-runner`: the one job runner. `sphd` and `sph run` both drive the engine through
+//! [`run`], so a case gives the same diagnostics, frames and recording either way.
+
+mod job;
+pub mod recorder;
+pub mod records;
+mod run;
+pub mod scene;
+
+pub use job::{run_job, JobOutcome, JobSpec};
+pub use run::{run, Observer, ObserverError, Quiet, RunError, RunSummary};
