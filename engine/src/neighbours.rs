@@ -119,6 +119,24 @@ impl<const D: usize> CellGrid<D> {
         grid
     }
 
+    /// Recomputes the per-cell largest h after the smoothing lengths changed (the density pass
+    /// moves h after the grid is built); positions must be those the grid was built from.
+    pub fn refresh_h(&mut self, h: &[f64]) {
+        let ncells = self.start.len() - 1;
+        let cell_h: Vec<f64> = (0..ncells)
+            .into_par_iter()
+            .map(|c| {
+                let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
+                self.order[s..e]
+                    .iter()
+                    .map(|&j| h[j as usize])
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        self.h_max = h.iter().copied().fold(0.0, f64::max);
+        self.cell_h = cell_h;
+    }
+
     /// The largest h the grid was built with (0 without h).
     pub fn h_max(&self) -> f64 {
         self.h_max

@@ -351,6 +351,8 @@ impl<const D: usize> Simulation<D> {
     pub(crate) fn update_forces(&mut self, vel: &[Vector<D>]) {
         self.apply_eos();
         self.p.refresh_ghosts();
+        let grid = self.grid.as_mut().expect("grid built by update_density");
+        grid.refresh_h(&self.p.h);
         let grid = self.grid.as_ref().expect("grid built by update_density");
         forces::compute(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
     }
