@@ -1,6 +1,10 @@
 //! `sph-client`: the `sph` command line.
 
+pub mod api;
+pub mod commands;
+pub mod follow;
 pub mod output;
+pub mod plot;
 
 /// Reads and validates a case file.
 pub fn load_case(path: &std::path::Path) -> Result<sph_proto::Case, LoadError> {

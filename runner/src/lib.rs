@@ -3,6 +3,7 @@
 
 mod job;
 pub mod recorder;
+pub mod recording;
 pub mod records;
 mod run;
 pub mod scene;

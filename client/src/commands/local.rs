@@ -1,0 +1,177 @@
+//! `sph run` and `sph validate`: no server involved.
+
+use std::path::Path;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_proto::DiagnosticsRecord;
+use sph_runner::{run_job, JobSpec, Observer, ObserverError, RunSummary};
+
+use super::Failure;
+
+/// A progress bar over simulation time.
+struct Progress {
+    bar: ProgressBar,
+    end: f64,
+}
+
+impl Observer for Progress {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        if d.step.is_multiple_of(16) || d.t >= self.end {
+            self.bar.set_position((d.t / self.end * 1000.0) as u64);
+            self.bar
+                .set_message(format!("step {} t {:.4}/{}", d.step, d.t, self.end));
+        }
+        Ok(())
+    }
+}
+
+pub fn validate(path: &Path, json: bool) -> Result<(), Failure> {
+    let c = crate::load_case(path)?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"valid": true, "name": c.name, "particles": c.particle_count()})
+        );
+    } else {
+        println!(
+            "{}: valid, {} particles in {}D",
+            path.display(),
+            c.particle_count(),
+            c.dimension
+        );
+    }
+    Ok(())
+}
+
+pub fn run(
+    path: &Path,
+    output: Option<&Path>,
+    threads: Option<usize>,
+    json: bool,
+) -> Result<(), Failure> {
+    let case = crate::load_case(path)?;
+    let case_json = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
+    let csv = output.is_some_and(|o| o.extension().is_some_and(|e| e == "csv"));
+    let recording = output.filter(|_| !csv);
+    if let Some(r) = recording {
+        if r.extension().is_none_or(|e| e != "mcap") {
+            return Err(Failure::usage(format!(
+                "{}: the output must end in .mcap or .csv",
+                r.display()
+            )));
+        }
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| Failure::usage(format!("cannot start {threads:?} threads: {e}")))?;
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta} {msg}",
+        )
+        .expect("valid template"),
+    );
+    let mut progress = Progress {
+        bar: bar.clone(),
+        end: case.time.end,
+    };
+    let spec = JobSpec {
+        case: &case,
+        case_json: &case_json,
+        recording,
+    };
+    let outcome = pool.install(|| run_job(spec, &mut progress));
+    bar.finish_and_clear();
+    let Some(summary) = outcome.summary else {
+        let why = outcome.status.error.unwrap_or_default();
+        return Err(Failure::failed(format!(
+            "{}: run {}: {why}",
+            case.name,
+            outcome.status.status.as_str()
+        )));
+    };
+    if let (true, Some(out)) = (csv, output) {
+        crate::output::write_csv(out, &summary.final_frame)
+            .map_err(|e| Failure::failed(format!("{}: {e}", out.display())))?;
+    }
+    let threads = pool.current_num_threads();
+    if json {
+        let mut v = summary_json(&case.name, &summary, threads);
+        if let Some(r) = &outcome.recording {
+            v["recording"] = r.display().to_string().into();
+        }
+        println!("{v}");
+    } else {
+        print_summary(&case.name, &summary, threads);
+        if let Some(r) = &outcome.recording {
+            println!("  recording      {}", r.display());
+        }
+    }
+    Ok(())
+}
+
+fn summary_json(name: &str, s: &RunSummary, threads: usize) -> serde_json::Value {
+    let mut v = serde_json::json!({
+        "name": name,
+        "particles": s.particles,
+        "steps": s.steps,
+        "t": s.last.t,
+        "threads": threads,
+        "wall_seconds": s.wall.as_secs_f64(),
+        "particle_steps_per_second": s.particle_steps_per_second(),
+        "energy_drift": s.energy_drift(),
+        "momentum_change": s.momentum_change(),
+        "mean_neighbours": s.last.mean_neighbours,
+    });
+    if let Some(e) = &s.shock_tube {
+        v["shock_tube"] = serde_json::json!({
+            "l1_density": e.l1_density, "l1_velocity": e.l1_velocity,
+            "l1_pressure": e.l1_pressure, "l1_internal_energy": e.l1_internal_energy,
+            "linf_density": e.linf_density, "particles": e.particles,
+            "shock_position": e.shock_position, "exact_shock_position": e.exact_shock_position,
+        });
+    }
+    v
+}
+
+fn print_summary(name: &str, s: &RunSummary, threads: usize) {
+    println!(
+        "{name}: {} particles, {} steps to t = {}",
+        s.particles, s.steps, s.last.t
+    );
+    println!(
+        "  wall time      {:.3} s on {threads} threads ({:.3e} particle-steps/s)",
+        s.wall.as_secs_f64(),
+        s.particle_steps_per_second()
+    );
+    println!("  energy drift   {:+.3e} (relative)", s.energy_drift());
+    println!(
+        "  momentum Δ     {:.3e} (walls exchange momentum; 0 when periodic)",
+        s.momentum_change()
+    );
+    println!(
+        "  neighbours     {:.1} mean, {} max",
+        s.last.mean_neighbours, s.last.max_neighbours
+    );
+    if let Some(e) = &s.shock_tube {
+        println!(
+            "  L1 vs exact    (particle mean over the reference region, {} particles)",
+            e.particles
+        );
+        println!("    density          {:.5}", e.l1_density);
+        println!("    velocity         {:.5}", e.l1_velocity);
+        println!("    pressure         {:.5}", e.l1_pressure);
+        println!("    internal energy  {:.5}", e.l1_internal_energy);
+        if let (Some(x), Some(xe)) = (e.shock_position, e.exact_shock_position) {
+            println!(
+                "  shock at       x = {x:.4} (exact {xe:.4}, off by {:+.4})",
+                x - xe
+            );
+        }
+    }
+}

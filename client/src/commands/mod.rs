@@ -1,0 +1,60 @@
+//! The subcommands of `sph`, each returning a [`Failure`] with its exit code.
+
+mod local;
+mod plot;
+mod remote;
+mod replay;
+
+pub use local::{run, validate};
+pub use plot::plot;
+pub use remote::{cancel, delete, download, list, status, submit, watch};
+pub use replay::{replay_file, replay_job};
+
+use crate::api::ApiError;
+
+/// A command's failure: exit code 1 (a job failed, the server refused) or 2 (usage, invalid
+/// input), and one readable line.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: u8,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn usage(message: impl Into<String>) -> Self {
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
+    }
+    pub fn failed(message: impl Into<String>) -> Self {
+        Failure {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<ApiError> for Failure {
+    fn from(e: ApiError) -> Self {
+        // A server that says the request is malformed or invalid (400/413/422) means usage.
+        let code = match &e {
+            ApiError::Problem(line)
+                if ["400 ", "413 ", "422 "].iter().any(|p| line.starts_with(p)) =>
+            {
+                2
+            }
+            _ => 1,
+        };
+        Failure {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<crate::LoadError> for Failure {
+    fn from(e: crate::LoadError) -> Self {
+        Failure::usage(e.to_string())
+    }
+}

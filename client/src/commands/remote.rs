@@ -1,0 +1,122 @@
+//! Commands that talk to `sphd`.
+
+use std::path::Path;
+
+use sph_proto::JobInfo;
+
+use super::Failure;
+use crate::api::Api;
+use crate::follow::{read_stream, Display};
+
+fn print_job(j: &JobInfo, json: bool) {
+    if json {
+        println!("{}", serde_json::to_string(j).unwrap_or_default());
+    } else {
+        let why = j
+            .error
+            .as_deref()
+            .map(|e| format!("  ({e})"))
+            .unwrap_or_default();
+        println!(
+            "{}  {:<10} {:<20} step {:>8}  t {:.4}/{}{why}",
+            j.id,
+            j.status.as_str(),
+            j.name,
+            j.step,
+            j.t,
+            j.t_end
+        );
+    }
+}
+
+pub fn submit(api: &Api, path: &Path, follow: bool, json: bool) -> Result<(), Failure> {
+    crate::load_case(path)?; // refuse locally what the server would refuse, with the same pointers
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
+    let job = api.submit(&text)?;
+    if !follow {
+        print_job(&job, json);
+        return Ok(());
+    }
+    if !json {
+        println!("submitted {} ({})", job.id, job.name);
+    }
+    watch_job(api, &job, None, json)
+}
+
+fn watch_job(api: &Api, job: &JobInfo, every: Option<u64>, json: bool) -> Result<(), Failure> {
+    let mut display = Display::new(json, job.t_end);
+    let query = every.map(|n| format!("every={n}")).unwrap_or_default();
+    let url = api.ws_url(&format!("/v1/jobs/{}/stream", job.id), &query);
+    read_stream(&url, api.token(), |m| display.show(m)).map_err(Failure::failed)?;
+    if display.finish() {
+        Ok(())
+    } else {
+        let s = display.last_status.as_ref();
+        Err(Failure::failed(format!(
+            "job {} {}{}",
+            job.id,
+            s.map_or("ended without a status", |s| s.status.as_str()),
+            s.and_then(|s| s.error.as_deref())
+                .map(|e| format!(": {e}"))
+                .unwrap_or_default()
+        )))
+    }
+}
+
+pub fn watch(api: &Api, id: &str, every: Option<u64>, json: bool) -> Result<(), Failure> {
+    if every == Some(0) {
+        return Err(Failure::usage("--every must be ≥ 1"));
+    }
+    let job = api.status(id)?;
+    watch_job(api, &job, every, json)
+}
+
+pub fn list(api: &Api, limit: usize, json: bool) -> Result<(), Failure> {
+    let page = api.list(limit, None)?;
+    for j in &page.jobs {
+        print_job(j, json);
+    }
+    if page.jobs.is_empty() && !json {
+        println!("no jobs");
+    }
+    Ok(())
+}
+
+pub fn status(api: &Api, id: &str, json: bool) -> Result<(), Failure> {
+    print_job(&api.status(id)?, json);
+    Ok(())
+}
+
+pub fn cancel(api: &Api, id: &str, json: bool) -> Result<(), Failure> {
+    api.cancel(id)?;
+    if json {
+        println!("{}", serde_json::json!({"id": id, "cancel": "requested"}));
+    } else {
+        println!("cancellation of {id} requested");
+    }
+    Ok(())
+}
+
+pub fn delete(api: &Api, id: &str, json: bool) -> Result<(), Failure> {
+    api.delete(id)?;
+    if json {
+        println!("{}", serde_json::json!({"id": id, "deleted": true}));
+    } else {
+        println!("deleted {id}");
+    }
+    Ok(())
+}
+
+pub fn download(api: &Api, id: &str, out: &Path, json: bool) -> Result<(), Failure> {
+    let n = api.download(id, out)?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"id": id, "path": out.display().to_string(), "bytes": n})
+        );
+    } else {
+        println!("{} ({n} bytes)", out.display());
+    }
+    Ok(())
+}

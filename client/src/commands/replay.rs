@@ -1,0 +1,118 @@
+//! `sph replay`: a recording's diagnostics timeline, from a file or from the server.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use sph_proto::{DiagnosticsRecord, StreamMessage};
+
+use super::Failure;
+use crate::api::Api;
+use crate::follow::read_stream;
+
+/// Prints one diagnostics row (or its JSON line).
+fn row(d: &DiagnosticsRecord, e0: f64, json: bool) {
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string(&StreamMessage::Diagnostics(*d)).unwrap_or_default()
+        );
+    } else {
+        let drift = (d.total_energy - e0) / e0.abs().max(f64::MIN_POSITIVE);
+        println!(
+            "{:>8} {:>12.6} {:>11.3e} {:>13.6e} {:>13.6e} {:>13.6e} {:>+10.2e} {:>11.3e} {:>11.3e} {:>11.3e}",
+            d.step, d.t, d.dt, d.kinetic_energy, d.internal_energy, d.total_energy, drift,
+            d.momentum.x, d.momentum.y, d.momentum.z
+        );
+    }
+}
+
+fn header(json: bool) {
+    if !json {
+        println!(
+            "{:>8} {:>12} {:>11} {:>13} {:>13} {:>13} {:>10} {:>11} {:>11} {:>11}",
+            "step", "t", "dt", "kinetic", "internal", "total", "ΔE/E", "px", "py", "pz"
+        );
+    }
+}
+
+/// Paces rows so that simulation time advances `speed` times faster than wall time.
+struct Pacer {
+    speed: f64,
+    start: Instant,
+    t0: Option<f64>,
+}
+
+impl Pacer {
+    fn wait(&mut self, t: f64) {
+        if self.speed <= 0.0 {
+            return;
+        }
+        let t0 = *self.t0.get_or_insert(t);
+        let due = Duration::from_secs_f64(((t - t0) / self.speed).max(0.0));
+        if let Some(left) = due.checked_sub(self.start.elapsed()) {
+            std::thread::sleep(left);
+        }
+    }
+}
+
+pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
+    let rec = sph_runner::recording::read(path)
+        .map_err(|e| Failure::failed(format!("{}: {e}", path.display())))?;
+    header(json);
+    let e0 = rec.diagnostics.first().map_or(1.0, |d| d.total_energy);
+    let mut pacer = Pacer {
+        speed,
+        start: Instant::now(),
+        t0: None,
+    };
+    for d in &rec.diagnostics {
+        pacer.wait(d.t);
+        row(d, e0, json);
+    }
+    if let Some(s) = rec.statuses.last() {
+        if json {
+            println!(
+                "{}",
+                serde_json::to_string(&StreamMessage::Status(s.clone())).unwrap_or_default()
+            );
+        } else {
+            let why = s
+                .error
+                .as_deref()
+                .map(|e| format!(": {e}"))
+                .unwrap_or_default();
+            println!("{} at step {}, t = {}{why}", s.status.as_str(), s.step, s.t);
+        }
+    }
+    Ok(())
+}
+
+pub fn replay_job(api: &Api, id: &str, speed: f64, json: bool) -> Result<(), Failure> {
+    let url = api.ws_url(&format!("/v1/jobs/{id}/replay"), &format!("speed={speed}"));
+    header(json);
+    let mut e0 = None;
+    let mut last_status = None;
+    read_stream(&url, api.token(), |m| match m {
+        StreamMessage::Diagnostics(d) => row(&d, *e0.get_or_insert(d.total_energy), json),
+        StreamMessage::Status(s) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string(&StreamMessage::Status(s.clone())).unwrap_or_default()
+                );
+            }
+            last_status = Some(s);
+        }
+        StreamMessage::Lagged { .. } => {}
+    })
+    .map_err(Failure::failed)?;
+    if let (Some(s), false) = (&last_status, json) {
+        let why = s
+            .error
+            .as_deref()
+            .map(|e| format!(": {e}"))
+            .unwrap_or_default();
+        println!("{} at step {}, t = {}{why}", s.status.as_str(), s.step, s.t);
+    }
+    Ok(())
+}

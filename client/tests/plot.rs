@@ -1,0 +1,232 @@
+//! `sph plot`'s drawing: a short Sod run drawn to SVG and PNG.
+
+use std::path::Path;
+
+use sph_client::plot::{self, PlotInput};
+use sph_engine::reference::ShockTube;
+use sph_engine::Frame;
+use sph_proto::DiagnosticsRecord;
+use sph_runner::{Observer, ObserverError};
+
+/// Collects every step's diagnostics.
+#[derive(Debug, Default)]
+struct Diagnostics(Vec<DiagnosticsRecord>);
+
+impl Observer for Diagnostics {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        self.0.push(*d);
+        Ok(())
+    }
+}
+
+/// The Sod 1D preset run to t = 0.05.
+fn short_sod() -> (String, Vec<DiagnosticsRecord>, Frame, ShockTube) {
+    let path = format!("{}/../cases/sod_1d.json", env!("CARGO_MANIFEST_DIR"));
+    let mut case: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    case["time"]["end"] = 0.05.into();
+    let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
+    let tube = sph_runner::scene::reference_from_case(&case)
+        .unwrap()
+        .expect("sod_1d declares a shock tube");
+    let mut diagnostics = Diagnostics::default();
+    let summary = sph_runner::run(&case, &mut diagnostics).unwrap();
+    (case.name.clone(), diagnostics.0, summary.final_frame, tube)
+}
+
+/// `SPH_PLOT_KEEP=DIR` keeps the figures in DIR for a look; else `temp`.
+fn kept_or(temp: &Path) -> std::path::PathBuf {
+    std::env::var_os("SPH_PLOT_KEEP").map_or(temp.to_path_buf(), Into::into)
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+        "{} is not a PNG",
+        path.display()
+    );
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .unwrap();
+    let info = reader.info();
+    (info.width, info.height)
+}
+
+#[test]
+fn a_sod_run_draws_to_svg_and_png_with_the_profiles() {
+    let (name, diagnostics, frame, tube) = short_sod();
+    assert!(diagnostics.len() > 10, "{} steps", diagnostics.len());
+    let input = PlotInput {
+        title: &name,
+        diagnostics: &diagnostics,
+        final_frame: Some(&frame),
+        shock_tube: Some(&tube),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = kept_or(dir.path());
+
+    let svg_path = out.join("sod.svg");
+    plot::plot(&input, &svg_path).unwrap();
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let trimmed = svg.trim();
+    assert!(trimmed.starts_with("<svg") || trimmed.starts_with("<?xml"));
+    assert!(trimmed.ends_with("</svg>"));
+    assert_eq!(
+        svg.matches("<text").count(),
+        svg.matches("</text>").count(),
+        "every text element is closed"
+    );
+    assert_eq!(svg.matches('<').count(), svg.matches('>').count());
+    for label in [
+        "sod_1d",
+        "t = 0.05",
+        "kinetic",
+        "internal",
+        "total",
+        "(E − E₀)/|E₀|",
+        "p_x",
+        "Density ρ",
+        "Velocity v",
+        "Pressure P",
+        "Specific internal energy u",
+        "particles",
+        "exact (Riemann)",
+    ] {
+        assert!(svg.contains(label), "the SVG lacks {label:?}");
+    }
+    // No gravity, and a 1D tube has no angular momentum about the origin.
+    assert!(!svg.contains("potential"));
+    assert!(!svg.contains("|L|"));
+
+    let png_path = out.join("sod.png");
+    plot::plot(&input, &png_path).unwrap();
+    let size = plot::canvas_size(&input);
+    assert_eq!(png_size(&png_path), size);
+    assert!(size.1 > size.0 / 2, "the profile panels make it tall");
+}
+
+#[test]
+fn without_a_reference_only_the_diagnostics_are_drawn() {
+    let (name, diagnostics, frame, _) = short_sod();
+    let input = PlotInput {
+        title: &name,
+        diagnostics: &diagnostics,
+        final_frame: Some(&frame),
+        shock_tube: None,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("no_reference.PNG");
+    plot::plot(&input, &path).unwrap();
+    let size = png_size(&path);
+    assert_eq!(size, plot::canvas_size(&input));
+    let with = PlotInput {
+        shock_tube: None,
+        ..input
+    };
+    assert_eq!(plot::canvas_size(&with), size);
+
+    let svg_path = dir.path().join("no_reference.svg");
+    plot::plot(&input, &svg_path).unwrap();
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    assert!(svg.contains("kinetic") && !svg.contains("Density"));
+}
+
+#[test]
+fn an_unknown_extension_is_an_error_that_names_it() {
+    let (name, diagnostics, frame, tube) = short_sod();
+    let input = PlotInput {
+        title: &name,
+        diagnostics: &diagnostics,
+        final_frame: Some(&frame),
+        shock_tube: Some(&tube),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for file in ["plot.jpg", "plot.pdf", "plot.svg.gz"] {
+        let path = dir.path().join(file);
+        let err = plot::plot(&input, &path).unwrap_err().to_string();
+        let ext = file.rsplit('.').next().unwrap();
+        assert!(err.contains(&format!(".{ext}")), "{file}: {err}");
+        assert!(err.contains(".svg") && err.contains(".png"), "{err}");
+        assert!(!path.exists());
+    }
+    let err = plot::plot(&input, &dir.path().join("plot"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no file extension"), "{err}");
+}
+
+#[test]
+fn no_diagnostics_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = PlotInput {
+        title: "empty",
+        diagnostics: &[],
+        final_frame: None,
+        shock_tube: None,
+    };
+    assert!(plot::plot(&input, &dir.path().join("empty.svg")).is_err());
+}
+
+#[test]
+fn decimation_bounds_the_points_and_keeps_the_ends_and_the_extremes() {
+    let n = 1_000_000;
+    let mut points: Vec<(f64, f64)> = (0..n)
+        .map(|i| (i as f64, (i as f64 * 1e-3).sin()))
+        .collect();
+    points[123_457].1 = 5.0;
+    points[876_543].1 = -7.0;
+    let d = plot::decimate(&points, plot::MAX_LINE_POINTS);
+    assert!(d.len() <= plot::MAX_LINE_POINTS, "{}", d.len());
+    assert!(d.len() >= plot::MAX_LINE_POINTS - 4, "{}", d.len());
+    assert_eq!(d[0], points[0]);
+    assert_eq!(*d.last().unwrap(), points[n - 1]);
+    assert!(d.windows(2).all(|w| w[0].0 < w[1].0), "order kept");
+    assert!(d.contains(&points[123_457]) && d.contains(&points[876_543]));
+    // Short series are kept whole.
+    assert_eq!(plot::decimate(&points[..100], 2000), points[..100].to_vec());
+}
+
+#[test]
+fn a_long_run_plots_quickly() {
+    // 300k steps of synthetic diagnostics with a slow drift and an angular momentum.
+    let n = 300_000;
+    let diagnostics: Vec<DiagnosticsRecord> = (0..n)
+        .map(|i| {
+            let t = i as f64 * 1e-5;
+            DiagnosticsRecord {
+                step: i as u64,
+                t,
+                dt: 1e-5,
+                kinetic_energy: 0.5 + 0.1 * (t * 20.0).sin(),
+                internal_energy: 2.0 - 0.1 * (t * 20.0).sin(),
+                potential_energy: -0.25,
+                total_energy: 2.25 + 1e-7 * t,
+                momentum: [1e-3 * t, -2e-3 * t, 0.0].into(),
+                angular_momentum: [0.0, 0.0, 0.3 + t].into(),
+                mass: 1.0,
+                mean_neighbours: 30.0,
+                max_neighbours: 40,
+            }
+        })
+        .collect();
+    let input = PlotInput {
+        title: "synthetic",
+        diagnostics: &diagnostics,
+        final_frame: None,
+        shock_tube: None,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = kept_or(dir.path());
+    let started = std::time::Instant::now();
+    let svg_path = out.join("long.svg");
+    plot::plot(&input, &svg_path).unwrap();
+    plot::plot(&input, &out.join("long.png")).unwrap();
+    println!("two plots of {n} steps in {:?}", started.elapsed());
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    for label in ["potential", "p_y", "|L| (right axis)"] {
+        assert!(svg.contains(label), "the SVG lacks {label:?}");
+    }
+    // Decimated: a few lines of at most 2000 points each, not 300k.
+    assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
+}

@@ -1,0 +1,97 @@
+//! `sphd`'s configuration: command-line flags, each also read from an `SPHD_*` variable.
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+use clap::Parser;
+use sph_proto::Limits;
+
+/// The SPH simulation server: REST jobs, live WebSocket diagnostics, MCAP recordings.
+#[derive(Debug, Clone, Parser)]
+#[command(name = "sphd", version, about)]
+pub struct Config {
+    /// Address to listen on.
+    #[arg(long, env = "SPHD_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: SocketAddr,
+
+    /// Data directory: jobs live in DATA/jobs/{id}/.
+    #[arg(long, env = "SPHD_DATA", default_value = "sphd-data")]
+    pub data: PathBuf,
+
+    /// Jobs running at once; more wait in the FIFO queue.
+    #[arg(long, env = "SPHD_MAX_JOBS", default_value_t = 1,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_jobs: u32,
+
+    /// Threads of the rayon pool that all jobs share (0: one per core).
+    #[arg(long, env = "SPHD_THREADS", default_value_t = 0)]
+    pub threads: usize,
+
+    /// Jobs allowed to wait in the queue; beyond that a submission gets 503.
+    #[arg(long, env = "SPHD_QUEUE", default_value_t = 64)]
+    pub queue: usize,
+
+    /// Largest request body in bytes (413 beyond).
+    #[arg(long, env = "SPHD_MAX_BODY", default_value_t = 1 << 20)]
+    pub max_body: usize,
+
+    /// Largest number of particles a case may ask for (422 beyond).
+    #[arg(long, env = "SPHD_MAX_PARTICLES", default_value_t = 2_000_000)]
+    pub max_particles: usize,
+
+    /// Largest `time.max_steps` a case may ask for (422 beyond).
+    #[arg(long, env = "SPHD_MAX_STEPS", default_value_t = 10_000_000)]
+    pub max_steps: u64,
+
+    /// Largest recording in bytes: a job whose MCAP file grows past it fails.
+    #[arg(long, env = "SPHD_MAX_RECORDING_BYTES", default_value_t = 8 << 30)]
+    pub max_recording_bytes: u64,
+
+    /// Bearer token required by every mutating endpoint (POST, DELETE); none if unset.
+    #[arg(long, env = "SPHD_TOKEN", hide_env_values = true)]
+    pub token: Option<String>,
+
+    /// Live messages buffered per job for each watcher before it gets `lagged`.
+    #[arg(long, env = "SPHD_STREAM_BUFFER", default_value_t = 4096,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub stream_buffer: u64,
+}
+
+impl Config {
+    /// The configuration with every default, for `data` (tests start from this).
+    pub fn with_data(data: impl Into<PathBuf>) -> Self {
+        let mut config = Config::parse_from(["sphd"]);
+        config.data = data.into();
+        config
+    }
+
+    /// The limits every submitted case is validated against.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_particles: self.max_particles,
+            max_steps: self.max_steps,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_match_the_design() {
+        let c = Config::parse_from(["sphd"]);
+        assert_eq!(c.bind.to_string(), "127.0.0.1:8080");
+        assert_eq!(c.max_jobs, 1);
+        assert_eq!(c.queue, 64);
+        assert!(c.token.is_none());
+    }
+
+    #[test]
+    fn flags_override_defaults() {
+        let c = Config::parse_from(["sphd", "--max-jobs", "3", "--queue", "2", "--token", "t"]);
+        assert_eq!((c.max_jobs, c.queue), (3, 2));
+        assert_eq!(c.token.as_deref(), Some("t"));
+        assert!(Config::try_parse_from(["sphd", "--max-jobs", "0"]).is_err());
+    }
+}

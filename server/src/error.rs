@@ -1,0 +1,164 @@
+//! `ApiError`: every error a handler returns, answered as RFC 9457 `application/problem+json`.
+//! Internal failures are logged with their cause and answered with a generic detail.
+
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use sph_proto::{CaseError, FieldError};
+
+/// The media type of problem details (RFC 9457).
+pub const PROBLEM_JSON: &str = "application/problem+json";
+
+/// Seconds a client is told to wait when the queue is full.
+pub const RETRY_AFTER_SECONDS: u32 = 5;
+
+/// Why a request was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum ApiError {
+    /// A body that is not a case's JSON (400), with where parsing stopped.
+    #[error("malformed case JSON")]
+    MalformedCase(Vec<FieldError>),
+    /// A well-formed case whose values are not acceptable (422).
+    #[error("invalid case")]
+    InvalidCase(Vec<FieldError>),
+    /// A bad query parameter or body that is not UTF-8 (400).
+    #[error("{0}")]
+    BadRequest(String),
+    #[error("request body larger than {limit} bytes")]
+    PayloadTooLarge { limit: usize },
+    #[error("missing or wrong bearer token")]
+    Unauthorized,
+    #[error("no job {0}")]
+    NoSuchJob(String),
+    #[error("{0}")]
+    NotFound(String),
+    /// The job is not in a state that allows this (409).
+    #[error("{0}")]
+    Conflict(String),
+    #[error("the queue is full ({0} jobs waiting)")]
+    QueueFull(usize),
+    /// A failure of the server itself: logged, never shown.
+    #[error("internal error")]
+    Internal(#[from] anyhow::Error),
+}
+
+impl ApiError {
+    pub fn internal(e: impl Into<anyhow::Error>) -> Self {
+        ApiError::Internal(e.into())
+    }
+
+    pub fn status(&self) -> StatusCode {
+        match self {
+            ApiError::MalformedCase(_) | ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
+            ApiError::InvalidCase(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
+            ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::NoSuchJob(_) | ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+            ApiError::Conflict(_) => StatusCode::CONFLICT,
+            ApiError::QueueFull(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+        }
+    }
+}
+
+impl From<CaseError> for ApiError {
+    fn from(e: CaseError) -> Self {
+        match &e {
+            CaseError::Json { .. } => ApiError::MalformedCase(e.errors()),
+            CaseError::Invalid(_) => ApiError::InvalidCase(e.errors()),
+        }
+    }
+}
+
+/// One entry of a problem's `errors`.
+#[derive(Debug, Serialize)]
+struct Pointed<'a> {
+    pointer: &'a str,
+    detail: &'a str,
+}
+
+/// An RFC 9457 problem details object, extended with `errors` for cases.
+#[derive(Debug, Serialize)]
+struct Problem<'a> {
+    #[serde(rename = "type")]
+    kind: &'static str,
+    title: &'a str,
+    status: u16,
+    detail: String,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    errors: Vec<Pointed<'a>>,
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let status = self.status();
+        if let ApiError::Internal(e) = &self {
+            tracing::error!(error = format!("{e:#}"), "internal error");
+        }
+        let fields: &[FieldError] = match &self {
+            ApiError::MalformedCase(f) | ApiError::InvalidCase(f) => f,
+            _ => &[],
+        };
+        let detail = match fields {
+            [one] => format!("{self}: {one}"),
+            [] => self.to_string(),
+            many => format!("{self}: {} problems", many.len()),
+        };
+        let problem = Problem {
+            kind: "about:blank",
+            title: status.canonical_reason().unwrap_or("error"),
+            status: status.as_u16(),
+            detail,
+            errors: fields
+                .iter()
+                .map(|f| Pointed {
+                    pointer: &f.pointer,
+                    detail: &f.detail,
+                })
+                .collect(),
+        };
+        let body = serde_json::to_vec(&problem).unwrap_or_default();
+        let mut response = (status, body).into_response();
+        let headers = response.headers_mut();
+        headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
+        match self {
+            ApiError::QueueFull(_) => {
+                headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_SECONDS));
+            }
+            ApiError::Unauthorized => {
+                headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
+            }
+            _ => {}
+        }
+        response
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn internal_errors_hide_their_cause() {
+        let e = ApiError::internal(anyhow::anyhow!("disk /secret/path full"));
+        assert_eq!(e.status(), StatusCode::INTERNAL_SERVER_ERROR);
+        assert!(!e.to_string().contains("secret"));
+    }
+
+    #[test]
+    fn case_errors_map_to_400_and_422() {
+        let json = CaseError::Json {
+            pointer: "/x".into(),
+            detail: "unknown field".into(),
+        };
+        assert_eq!(ApiError::from(json).status(), StatusCode::BAD_REQUEST);
+        let invalid = CaseError::Invalid(sph_proto::ValidationErrors(vec![FieldError::new(
+            "/time/end",
+            "must be > 0",
+        )]));
+        assert_eq!(
+            ApiError::from(invalid).status(),
+            StatusCode::UNPROCESSABLE_ENTITY
+        );
+    }
+}

@@ -1,0 +1,90 @@
+//! One job as the server holds it: its public info, its cancellation flag and, while it is
+//! queued or running, the hub its watchers subscribe to.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use sph_proto::{JobInfo, JobStatus, StatusRecord};
+
+use crate::ids::now_rfc3339;
+use crate::stream::Hub;
+
+#[derive(Debug)]
+pub struct Job {
+    pub id: String,
+    info: Mutex<JobInfo>,
+    cancel: AtomicBool,
+    hub: Mutex<Option<Arc<Hub>>>,
+}
+
+impl Job {
+    pub fn new(info: JobInfo, hub: Option<Arc<Hub>>) -> Job {
+        Job {
+            id: info.id.clone(),
+            info: Mutex::new(info),
+            cancel: AtomicBool::new(false),
+            hub: Mutex::new(hub),
+        }
+    }
+
+    /// A snapshot of the job's info.
+    pub fn info(&self) -> JobInfo {
+        lock(&self.info).clone()
+    }
+
+    pub fn status(&self) -> JobStatus {
+        lock(&self.info).status
+    }
+
+    /// The live hub, while the job has one (queued or running, or just finished).
+    pub fn hub(&self) -> Option<Arc<Hub>> {
+        lock(&self.hub).clone()
+    }
+
+    /// Forgets the hub once the job is finished: later watchers read the recording.
+    pub fn drop_hub(&self) {
+        lock(&self.hub).take();
+    }
+
+    /// Asks the running job to stop at its next step.
+    pub fn request_cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn cancel_requested(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    /// Records the step the job has reached.
+    pub fn progress(&self, step: u64, t: f64) {
+        let mut info = lock(&self.info);
+        info.step = step;
+        info.t = t;
+    }
+
+    /// Applies a status change and returns the updated info.
+    pub fn apply(&self, s: &StatusRecord) -> JobInfo {
+        let mut info = lock(&self.info);
+        apply_status(&mut info, s);
+        info.clone()
+    }
+}
+
+/// `info` after the status change `s`: status, step, time, error and timestamps.
+pub fn apply_status(info: &mut JobInfo, s: &StatusRecord) {
+    info.status = s.status;
+    info.step = s.step;
+    info.t = s.t;
+    info.error.clone_from(&s.error);
+    if s.status == JobStatus::Running && info.started.is_none() {
+        info.started = Some(now_rfc3339());
+    }
+    if s.status.is_terminal() {
+        info.finished = Some(now_rfc3339());
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    // Every update is a plain assignment: the data stays consistent after a panic elsewhere.
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}

@@ -1,0 +1,160 @@
+//! The driver of one job: its own std thread, which runs [`sph_runner::run_job`] inside the
+//! shared rayon pool and feeds the job's info, `status.json` and hub from the observer.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use sph_engine::Frame;
+use sph_proto::{DiagnosticsRecord, JobStatus, StatusRecord, StreamMessage};
+use sph_runner::{run_job, JobSpec, Observer, ObserverError};
+
+use super::queue::Pending;
+use super::{Job, Manager, Store};
+use crate::stream::Hub;
+
+/// The recording's size is checked at every frame and at least every this many steps.
+const SIZE_CHECK_STEPS: u64 = 1000;
+
+/// Starts the job's driver thread; the job's run slot is released when it ends.
+pub(super) fn spawn(manager: Arc<Manager>, pending: Pending) {
+    let name = format!("job-{}", pending.job.id);
+    let job = Arc::clone(&pending.job);
+    let thread_manager = Arc::clone(&manager);
+    let started = std::thread::Builder::new().name(name).spawn(move || {
+        drive(&thread_manager, pending);
+        thread_manager.job_ended();
+    });
+    if let Err(e) = started {
+        tracing::error!(job = job.id, error = %e, "cannot start a job thread");
+        let status = failed(0, 0.0, "the server could not start the job".into());
+        let mut observer = JobObserver::new(&manager, &job);
+        let _ = observer.on_status(&status);
+        job.drop_hub();
+        manager.job_ended();
+    }
+}
+
+fn drive(manager: &Manager, pending: Pending) {
+    let Pending {
+        job,
+        case,
+        case_json,
+    } = pending;
+    let span = tracing::info_span!("job", id = job.id);
+    let _entered = span.enter();
+    tracing::info!(particles = case.particle_count(), "job started");
+    let recording = manager.store.recording(&job.id);
+    let mut observer = JobObserver::new(manager, &job);
+    let spec = JobSpec {
+        case: &case,
+        case_json: &case_json,
+        recording: Some(&recording),
+    };
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        manager.pool.install(|| run_job(spec, &mut observer))
+    }));
+    match outcome {
+        Ok(outcome) => tracing::info!(
+            status = outcome.status.status.as_str(),
+            step = outcome.status.step,
+            error = outcome.status.error,
+            "job ended"
+        ),
+        Err(_) => {
+            tracing::error!("the job panicked");
+            let info = job.info();
+            let reason = "internal error".to_string();
+            let partial = manager.store.partial(&job.id);
+            if partial.exists() {
+                if let Err(e) = crate::recorded::recover(&partial, &reason) {
+                    tracing::warn!(error = format!("{e:#}"), "partial recording not recovered");
+                }
+            }
+            let _ = observer.on_status(&failed(info.step, info.t, reason));
+        }
+    }
+    job.drop_hub();
+}
+
+fn failed(step: u64, t: f64, error: String) -> StatusRecord {
+    StatusRecord {
+        status: JobStatus::Failed,
+        step,
+        t,
+        error: Some(error),
+    }
+}
+
+/// Feeds a job's progress to its info, its `status.json` and its watchers.
+struct JobObserver {
+    job: Arc<Job>,
+    hub: Option<Arc<Hub>>,
+    store: Store,
+    partial: PathBuf,
+    max_recording_bytes: u64,
+    next_size_check: u64,
+}
+
+impl JobObserver {
+    fn new(manager: &Manager, job: &Arc<Job>) -> JobObserver {
+        JobObserver {
+            job: Arc::clone(job),
+            hub: job.hub(),
+            store: manager.store.clone(),
+            partial: manager.store.partial(&job.id),
+            max_recording_bytes: manager.settings.max_recording_bytes,
+            next_size_check: SIZE_CHECK_STEPS,
+        }
+    }
+
+    fn publish(&self, message: StreamMessage) {
+        if let Some(hub) = &self.hub {
+            hub.publish(&message);
+        }
+    }
+
+    /// Stops the run once the recording on disk is larger than allowed.
+    fn check_recording_size(&self) -> Result<(), ObserverError> {
+        let size = std::fs::metadata(&self.partial).map_or(0, |m| m.len());
+        if size > self.max_recording_bytes {
+            return Err(format!(
+                "the recording exceeds the server's limit of {} bytes",
+                self.max_recording_bytes
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+impl Observer for JobObserver {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        self.job.progress(d.step, d.t);
+        self.publish(StreamMessage::Diagnostics(*d));
+        if d.step >= self.next_size_check {
+            self.next_size_check = d.step + SIZE_CHECK_STEPS;
+            self.check_recording_size()?;
+        }
+        Ok(())
+    }
+
+    fn on_frame(&mut self, _frame: &Frame) -> Result<(), ObserverError> {
+        self.check_recording_size()
+    }
+
+    /// The info and `status.json` are updated before watchers hear of the change, so that a
+    /// watcher who sees the terminal status and asks for the job sees it finished.
+    fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
+        let info = self.job.apply(s);
+        if let Err(e) = self.store.write_status(&info) {
+            tracing::error!(error = format!("{e:#}"), "cannot write the job status");
+        }
+        self.publish(StreamMessage::Status(s.clone()));
+        Ok(())
+    }
+
+    fn cancelled(&self) -> bool {
+        self.job.cancel_requested()
+    }
+}

@@ -1,0 +1,132 @@
+//! `sph-server`: `sphd`, the HTTP/WebSocket server of the SPH simulation service.
+//!
+//! [`app`] builds the axum application (the routes of DESIGN.md §2) from an [`AppState`];
+//! [`serve`] runs it on a bound listener until SIGINT or SIGTERM, so that tests can bind
+//! 127.0.0.1:0. Jobs run one driver thread each on a shared rayon pool (never on tokio's
+//! threads), wait in a FIFO queue for one of `--max-jobs` slots, stream their messages to any
+//! number of WebSocket watchers and are recorded to MCAP under `DATA/jobs/{id}/`.
+//!
+//! | route | answer |
+//! |---|---|
+//! | `POST /v1/jobs` | 202 + `Location` + `JobInfo`; 400 / 422 with `errors: [{pointer, detail}]`; 413; 503 + `Retry-After` |
+//! | `GET /v1/jobs?limit=&cursor=` | `JobList`, newest first (ids are ULIDs); `next_cursor` while more remain |
+//! | `GET /v1/jobs/{id}` | `JobInfo`; `step` and `t` are live while the job runs |
+//! | `POST /v1/jobs/{id}/cancel` | 202 + `JobInfo` (a queued job is cancelled at once, a running one at its next step); 409 when finished |
+//! | `DELETE /v1/jobs/{id}` | 204; 409 while queued or running (cancel first) |
+//! | `GET /v1/jobs/{id}/stream?every=N` | WebSocket: history from the first message, then live; a finished job's from its recording |
+//! | `GET /v1/jobs/{id}/diagnostics` | NDJSON, one `diagnostics` stream message (with `type`) per step |
+//! | `GET /v1/jobs/{id}/recording` | `application/x-mcap`, Range supported; 409 until finished, 404 without one |
+//! | `GET /v1/jobs/{id}/replay?speed=X&every=N` | WebSocket: the recording paced by sim time / X (0: no pauses); 409 until finished |
+//! | `GET /v1/health`, `GET /v1/schema/case` | `{status, running, queued}`; the case's JSON Schema |
+//!
+//! Every error is `application/problem+json` ([`ApiError`]). With `--token`, every request
+//! other than GET/HEAD/OPTIONS needs `Authorization: Bearer TOKEN` (401 otherwise).
+//!
+//! A live stream starts with the job's `queued` status, then `running`, every step's
+//! diagnostics and the terminal status, then a normal close; a recording (and so a replay)
+//! starts at `running`. At start-up a job that was queued or running takes the final status
+//! of its recovered partial recording (`failed`, "interrupted", at the last recorded step, or
+//! the terminal status the file already held when the crash came while closing it), or is
+//! failed "interrupted" when it has no recording.
+
+mod auth;
+pub mod config;
+pub mod error;
+pub mod ids;
+pub mod jobs;
+pub mod recorded;
+mod routes;
+pub mod state;
+pub mod stream;
+
+use std::future::Future;
+use std::sync::Arc;
+
+use anyhow::Context;
+use axum::Router;
+
+pub use config::Config;
+pub use error::ApiError;
+pub use state::AppState;
+
+use jobs::{Manager, Settings, Store};
+
+/// The application: every route over `state`.
+pub fn app(state: AppState) -> Router {
+    routes::router(state)
+}
+
+/// Opens the data directory (loading its jobs), builds the rayon pool and the shared state.
+pub fn state(config: &Config) -> anyhow::Result<AppState> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.threads)
+        .thread_name(|i| format!("sph-rayon-{i}"))
+        .build()
+        .context("building the rayon pool")?;
+    let store = Store::open(&config.data)?;
+    let settings = Settings {
+        limits: config.limits(),
+        max_jobs: config.max_jobs as usize,
+        max_queue: config.queue,
+        max_recording_bytes: config.max_recording_bytes,
+        stream_buffer: usize::try_from(config.stream_buffer).unwrap_or(usize::MAX),
+    };
+    let jobs = Manager::open(store, pool, settings)?;
+    Ok(AppState {
+        jobs: Arc::new(jobs),
+        token: config
+            .token
+            .clone()
+            .filter(|t| !t.is_empty())
+            .map(Arc::from),
+        max_body: config.max_body,
+    })
+}
+
+/// Serves `config`'s application on `listener` until ctrl-c (SIGINT) or SIGTERM.
+pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> anyhow::Result<()> {
+    serve_until(listener, config, shutdown_signal()).await
+}
+
+/// Resolves on SIGINT or (on Unix) SIGTERM, the signal `docker stop` sends.
+async fn shutdown_signal() {
+    let interrupt = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let terminate = async {
+        use tokio::signal::unix::{signal, SignalKind};
+        match signal(SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let terminate = std::future::pending::<()>();
+    tokio::select! {
+        () = interrupt => {}
+        () = terminate => {}
+    }
+    tracing::info!("shutting down");
+}
+
+/// Serves until `shutdown` resolves (then finishes the requests in flight). Running jobs are
+/// not waited for: a job still running when the process exits is failed as "interrupted" at
+/// the next start-up.
+pub async fn serve_until(
+    listener: tokio::net::TcpListener,
+    config: Config,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> anyhow::Result<()> {
+    let state = tokio::task::spawn_blocking(move || state(&config))
+        .await
+        .context("loading the jobs")??;
+    let address = listener.local_addr().context("reading the bound address")?;
+    tracing::info!(%address, "sphd serving");
+    axum::serve(listener, app(state))
+        .with_graceful_shutdown(shutdown)
+        .await
+        .context("serving")
+}

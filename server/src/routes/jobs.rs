@@ -1,0 +1,99 @@
+//! Submitting, listing, inspecting, cancelling and deleting jobs.
+
+use axum::body::Bytes;
+use axum::extract::rejection::{BytesRejection, QueryRejection};
+use axum::extract::{Path, Query, State};
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use serde::Deserialize;
+use sph_proto::{JobInfo, JobList};
+
+use super::{blocking, job_id};
+use crate::error::ApiError;
+use crate::ids;
+use crate::state::AppState;
+
+/// Jobs per page unless `?limit=` says otherwise, and the most a page may hold.
+const DEFAULT_PAGE: usize = 50;
+const MAX_PAGE: usize = 1000;
+
+/// `POST /v1/jobs`: 202 with `Location` and the queued job.
+pub async fn submit(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let body = body.map_err(|e| {
+        if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+            ApiError::PayloadTooLarge {
+                limit: state.max_body,
+            }
+        } else {
+            ApiError::BadRequest(e.body_text())
+        }
+    })?;
+    let text = String::from_utf8(body.to_vec())
+        .map_err(|_| ApiError::BadRequest("the body is not UTF-8".into()))?;
+    let jobs = state.jobs.clone();
+    let info = blocking(move || jobs.submit(text)).await?;
+    let location = format!("/v1/jobs/{}", info.id);
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, location)],
+        Json(info),
+    )
+        .into_response())
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ListParams {
+    limit: Option<usize>,
+    cursor: Option<String>,
+}
+
+/// `GET /v1/jobs?limit=&cursor=`: newest first; `next_cursor` fetches the next page.
+pub async fn list(
+    State(state): State<AppState>,
+    params: Result<Query<ListParams>, QueryRejection>,
+) -> Result<Json<JobList>, ApiError> {
+    let Query(params) = params.map_err(|e| ApiError::BadRequest(e.body_text()))?;
+    let limit = params.limit.unwrap_or(DEFAULT_PAGE);
+    if !(1..=MAX_PAGE).contains(&limit) {
+        return Err(ApiError::BadRequest(format!(
+            "limit must be in 1..={MAX_PAGE}, not {limit}"
+        )));
+    }
+    if let Some(cursor) = params.cursor.as_deref().filter(|c| !ids::is_valid(c)) {
+        return Err(ApiError::BadRequest(format!("{cursor:?} is not a cursor")));
+    }
+    Ok(Json(state.jobs.list(limit, params.cursor.as_deref())))
+}
+
+/// `GET /v1/jobs/{id}`.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<JobInfo>, ApiError> {
+    Ok(Json(state.jobs.get(&job_id(id)?)?.info()))
+}
+
+/// `POST /v1/jobs/{id}/cancel`: 202; 409 when the job has already finished.
+pub async fn cancel(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<JobInfo>), ApiError> {
+    let id = job_id(id)?;
+    let info = blocking(move || state.jobs.cancel(&id)).await?;
+    Ok((StatusCode::ACCEPTED, Json(info)))
+}
+
+/// `DELETE /v1/jobs/{id}`: 204; 409 while the job is queued or running (cancel it first).
+pub async fn delete(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    let id = job_id(id)?;
+    blocking(move || state.jobs.delete(&id)).await?;
+    Ok(StatusCode::NO_CONTENT)
+}

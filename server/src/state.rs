@@ -1,0 +1,14 @@
+//! `AppState`: what every handler shares.
+
+use std::sync::Arc;
+
+use crate::jobs::Manager;
+
+#[derive(Debug, Clone)]
+pub struct AppState {
+    pub jobs: Arc<Manager>,
+    /// The bearer token of mutating endpoints, if any.
+    pub token: Option<Arc<str>>,
+    /// Largest request body in bytes.
+    pub max_body: usize,
+}

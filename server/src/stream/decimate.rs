@@ -1,0 +1,83 @@
+//! `?every=N`: diagnostics whose step is a multiple of N, plus the last one before the
+//! terminal status; every status and `lagged` message passes, in order.
+
+use super::hub::{Item, Kind};
+
+/// Filters a watcher's messages; keeps the latest skipped diagnostics so that the stream's last
+/// diagnostics is always the job's last step.
+#[derive(Debug)]
+pub struct Decimator {
+    every: u64,
+    pending: Option<Item>,
+}
+
+impl Decimator {
+    /// `every` ≥ 1; 1 passes everything.
+    pub fn new(every: u64) -> Decimator {
+        Decimator {
+            every: every.max(1),
+            pending: None,
+        }
+    }
+
+    /// Pushes what `item` releases, in order, onto `out`.
+    pub fn push(&mut self, item: Item, out: &mut Vec<Item>) {
+        match item.kind {
+            Kind::Diagnostics { step } if step % self.every != 0 => self.pending = Some(item),
+            Kind::Diagnostics { .. } => {
+                self.pending = None;
+                out.push(item);
+            }
+            Kind::Status { .. } | Kind::Lagged => {
+                out.extend(self.pending.take());
+                out.push(item);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stream::hub::tests::{diag, status};
+    use sph_proto::JobStatus;
+
+    fn run(every: u64, last_step: u64) -> Vec<Kind> {
+        let mut d = Decimator::new(every);
+        let mut out = Vec::new();
+        d.push(Item::new(&status(JobStatus::Running)), &mut out);
+        for s in 0..=last_step {
+            d.push(Item::new(&diag(s)), &mut out);
+        }
+        d.push(Item::new(&status(JobStatus::Succeeded)), &mut out);
+        out.into_iter().map(|i| i.kind).collect()
+    }
+
+    fn steps(kinds: &[Kind]) -> Vec<u64> {
+        kinds
+            .iter()
+            .filter_map(|k| match k {
+                Kind::Diagnostics { step } => Some(*step),
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn keeps_multiples_and_the_last_step() {
+        let out = run(10, 25);
+        assert_eq!(steps(&out), [0, 10, 20, 25]);
+        assert_eq!(out[0], Kind::Status { terminal: false });
+        assert_eq!(out.last(), Some(&Kind::Status { terminal: true }));
+    }
+
+    #[test]
+    fn does_not_repeat_a_last_step_that_is_a_multiple() {
+        assert_eq!(steps(&run(5, 20)), [0, 5, 10, 15, 20]);
+    }
+
+    #[test]
+    fn every_one_passes_everything() {
+        assert_eq!(steps(&run(1, 7)), (0..=7).collect::<Vec<_>>());
+    }
+}
