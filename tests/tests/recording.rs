@@ -123,21 +123,23 @@ fn a_server_recording_has_the_layout_and_meets_the_sod_bar() {
 
 /// Runs `runner/tests/read_mcap.py` (PyPI's mcap readers). Required when `SPH_REQUIRE_PYTHON`
 /// is set (CI installs the packages); skipped with a note otherwise.
-fn python_reads(path: &Path, _particles: usize) {
+fn python_reads(path: &Path, particles: usize) {
     let script = common::repo().join("runner/tests/read_mcap.py");
     let required = std::env::var_os("SPH_REQUIRE_PYTHON").is_some();
-    match std::process::Command::new("python3")
+    let python = std::env::var("SPH_PYTHON").unwrap_or_else(|_| "python3".into());
+    let run = std::process::Command::new(&python)
         .arg(&script)
         .arg(path)
-        .output()
-    {
+        .args(["--particles", &particles.to_string()])
+        .output();
+    match run {
         Ok(o) if o.status.success() => println!("{}", String::from_utf8_lossy(&o.stdout)),
         Ok(o) if required => panic!(
             "python reader failed: {}{}",
             String::from_utf8_lossy(&o.stdout),
             String::from_utf8_lossy(&o.stderr)
         ),
-        Err(e) if required => panic!("python3: {e}"),
+        Err(e) if required => panic!("{python}: {e}"),
         _ => eprintln!("note: python mcap readers not available; interop check skipped"),
     }
 }
