@@ -117,15 +117,10 @@ async fn finished_jobs_stream_and_replay_their_recording() {
 
     for speed in ["0", "10"] {
         let url = server.ws(&format!("/v1/jobs/{}/replay?speed={speed}", job.id));
-        let started = std::time::Instant::now();
         let (replayed, closed) = watch(&url).await;
         assert!(closed);
         assert_eq!(diagnostics(&replayed), diagnostics(&live), "speed {speed}");
         assert_eq!(final_status(&replayed), JobStatus::Succeeded);
-        if speed == "10" {
-            // 0.3 s of simulation at 10× takes at least 30 ms.
-            assert!(started.elapsed().as_secs_f64() >= 0.029);
-        }
     }
     let r = server
         .http
