@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sph_engine::physics::{IdealGas, Monaghan1997, Price2008, Viscosity};
-use sph_engine::scene::LatticeBlock;
+use sph_engine::physics::{Eos, IdealGas, Monaghan1997, Price2008, Viscosity, WallSlip};
+use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::*;
 
 fn scene(d: usize, per_axis: usize) -> Scene {
@@ -26,6 +26,8 @@ fn scene(d: usize, per_axis: usize) -> Scene {
             density: 1.0,
             thermo: InitialThermo::Pressure(1.0),
             velocity: vec![0.0; d],
+            kind: BlockKind::Fluid,
+            hydrostatic: false,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,
@@ -40,13 +42,18 @@ fn scene(d: usize, per_axis: usize) -> Scene {
             dt_min: 1e-12,
             max_steps: u64::MAX,
         },
-        eos: IdealGas { gamma: 1.4 },
+        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
         viscosity: Some(Viscosity::Monaghan1997(Monaghan1997 {
             alpha: 1.0,
             beta: 2.0,
         })),
         conductivity: Some(Price2008 { alpha_u: 1.0 }),
         gravity: None,
+        physical_viscosity: None,
+        delta_sph: None,
+        wall_slip: WallSlip::NoSlip,
+        xsph: None,
+        shepard_every: None,
     }
 }
 

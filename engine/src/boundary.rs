@@ -16,7 +16,13 @@ use crate::particles::{Particles, Vector};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Boundary {
     Periodic,
+    /// Mirror ghosts (free-slip, reflecting): for gases.
     Wall,
+    /// Layers of wall particles just outside both faces (Adami 2012): for liquids.
+    Solid,
+    /// Nothing at the faces; walls come from wall blocks. A fluid particle outside the domain
+    /// ends the run.
+    None,
 }
 
 /// The simulation box.
@@ -52,6 +58,7 @@ impl<const D: usize> Domain<D> {
                         x[k] = y;
                     }
                 }
+                Boundary::Solid | Boundary::None => {}
                 Boundary::Wall => {
                     if x[k] < lo {
                         x[k] = (2.0 * lo - x[k]).min(hi);
@@ -65,12 +72,13 @@ impl<const D: usize> Domain<D> {
         }
     }
 
-    /// The box the neighbour grid must cover: the domain, widened by the ghost band on wall axes.
+    /// The box the neighbour grid must cover: the domain, widened by `band` on non-periodic
+    /// axes (ghosts and wall layers lie outside).
     pub fn grid_box(&self, band: f64) -> (Vector<D>, Vector<D>) {
         let mut lo = self.min;
         let mut hi = self.max;
         for k in 0..D {
-            if self.boundaries[k] == Boundary::Wall {
+            if self.boundaries[k] != Boundary::Periodic {
                 lo[k] -= band;
                 hi[k] += band;
             }
@@ -87,11 +95,12 @@ impl<const D: usize> Domain<D> {
                 continue;
             }
             let n = p.len();
+            let persistent = p.n_persistent();
             for i in 0..n {
-                let of = if i < p.n_real {
+                let of = if i < persistent {
                     i
                 } else {
-                    p.ghost_of[i - p.n_real] as usize
+                    p.ghost_of[i - persistent] as usize
                 };
                 for face in [self.min[k], self.max[k]] {
                     if (p.x[i][k] - face).abs() < band {
@@ -110,7 +119,7 @@ impl<const D: usize> Domain<D> {
     /// relation: the component normal to each face a ghost was mirrored across is reversed.
     pub fn mirror_velocities(&self, p: &Particles<D>, vel: &mut [Vector<D>]) {
         for (k, &of) in p.ghost_of.iter().enumerate() {
-            let g = p.n_real + k;
+            let g = p.n_persistent() + k;
             let mut v = vel[of as usize];
             for ax in 0..D {
                 // The ghost's position tells which faces it was mirrored across.

@@ -58,4 +58,7 @@ pub struct Config<const D: usize> {
     pub terms: Terms<D>,
     pub integrator: Integrator,
     pub time: TimeControl,
+    /// With the continuity density: re-initialise it by a Shepard-normalised summation every
+    /// k steps.
+    pub shepard_every: Option<u32>,
 }

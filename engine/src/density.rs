@@ -159,3 +159,24 @@ pub fn shepard<const D: usize>(p: &mut Particles<D>, grid: &CellGrid<D>, kernel:
         p.rho[a] /= s;
     }
 }
+
+/// Re-initialises a continuity density by the Shepard-normalised summation
+/// `ρ_a = Σ_b m_b W_ab / Σ_b (m_b/ρ_b) W_ab` (Colagrossi & Landrini 2003), which removes the
+/// drift of an integrated density while keeping the total mass.
+pub fn shepard_reinit<const D: usize>(p: &mut Particles<D>, grid: &CellGrid<D>, kernel: Kernel) {
+    let pr: &Particles<D> = p;
+    let rho: Vec<f64> = (0..pr.n_real)
+        .into_par_iter()
+        .map(|a| {
+            let h = pr.h[a];
+            let (mut num, mut den) = (0.0, 0.0);
+            grid.for_each_within(&pr.x, &pr.x[a], kernel.support() * h, |j, _, r2| {
+                let w = kernel.w(r2.sqrt(), h, D);
+                num += pr.m[j] * w;
+                den += pr.m[j] / pr.rho[j] * w;
+            });
+            num / den
+        })
+        .collect();
+    p.rho[..rho.len()].copy_from_slice(&rho);
+}

@@ -1,8 +1,10 @@
 //! Per-step integrals of the fluid particles: energies, linear and angular momentum, mass and
-//! neighbour statistics. Sums run sequentially in particle order, so they are bit-identical for
+//! neighbour statistics. The internal energy of a Tait liquid is its elastic energy
+//! `Σ m e(ρ)` (`physics/tait.rs`). Sums run sequentially in particle order, so they are bit-identical for
 //! any thread count.
 
 use crate::particles::{Particles, Vector};
+use crate::physics::Eos;
 
 /// The diagnostics of one step. Vectors are padded to 3 components (absent axes are 0);
 /// angular momentum is about the origin (`L_z` only in 2D, 0 in 1D).
@@ -26,6 +28,7 @@ pub struct Diagnostics {
 /// Computes the diagnostics of the fluid particles of `p`.
 pub fn measure<const D: usize>(
     p: &Particles<D>,
+    eos: &Eos,
     gravity: Option<&Vector<D>>,
     step: u64,
     t: f64,
@@ -44,7 +47,10 @@ pub fn measure<const D: usize>(
         let (x, v) = (pad(&p.x[i]), pad(&p.v[i]));
         mass += m;
         ke += 0.5 * m * p.v[i].norm_squared();
-        ie += m * p.u[i];
+        ie += m * match eos {
+            Eos::IdealGas(_) => p.u[i],
+            Eos::Tait(t) => t.elastic_energy(p.rho[i]),
+        };
         if let Some(g) = gravity {
             pe -= m * g.dot(&p.x[i]);
         }

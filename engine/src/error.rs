@@ -52,6 +52,16 @@ pub enum EngineError {
         support: f64,
         width: f64,
     },
+    #[error(
+        "step {step}: particle {particle} left the domain along axis {axis} (at {position}): \
+         it crossed a wall"
+    )]
+    Leak {
+        step: u64,
+        particle: usize,
+        axis: usize,
+        position: f64,
+    },
     #[error("the step limit {max_steps} was reached at t = {t} before the end time {end}")]
     StepLimit { max_steps: u64, t: f64, end: f64 },
     #[error("invalid scene: {0}")]

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::kernel::Kernel;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
-use crate::physics::{PairState, Terms};
+use crate::physics::{PairState, Terms, WallSlip};
 
 /// Rates of one fluid particle.
 #[derive(Debug, Clone, Copy)]
@@ -25,6 +25,7 @@ struct Rates<const D: usize> {
     drho: f64,
     v_sig: f64,
     neighbours: u32,
+    xsph: Vector<D>,
 }
 
 /// Computes `a`, `du`, `drho` (when allocated), `v_sig` and the neighbour counts of the fluid
@@ -39,6 +40,9 @@ pub fn compute<const D: usize>(
     let zeta = kernel.support();
     let pr: &Particles<D> = p;
     let has_omega = !pr.omega.is_empty();
+    let has_u = !pr.u.is_empty();
+    let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
+    let no_slip = terms.wall_slip == WallSlip::NoSlip;
     let rates: Vec<Rates<D>> = (0..pr.n_real)
         .into_par_iter()
         .map(|a| {
@@ -50,6 +54,7 @@ pub fn compute<const D: usize>(
             let mut drho = 0.0;
             let mut v_sig = pr.c[a];
             let mut neighbours = 0u32;
+            let mut xsph = Vector::<D>::zeros();
             grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
                 let hb = pr.h[b];
                 let hmax = ha.max(hb);
@@ -89,8 +94,8 @@ pub fn compute<const D: usize>(
                         c_mean: 0.5 * (pr.c[a] + pr.c[b]),
                         p_a: pa,
                         p_b: pb,
-                        u_a: pr.u[a],
-                        u_b: pr.u[b],
+                        u_a: if has_u { pr.u[a] } else { 0.0 },
+                        u_b: if has_u { pr.u[b] } else { 0.0 },
                     };
                     if let Some(visc) = &terms.viscosity {
                         pi = visc.pi(&s);
@@ -102,8 +107,28 @@ pub fn compute<const D: usize>(
                 let scalar = fa * dwa + fb * dwb + pi * f_mean;
                 acc -= (m_b * scalar / r) * r_ab;
                 let vr_over_r = vr / r;
-                du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+                if has_u {
+                    du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+                }
                 drho += m_b * f_mean * vr_over_r;
+                let is_wall = b >= n_fluid && b < n_persistent;
+                let h_mean = 0.5 * (ha + hb);
+                if let Some(visc) = &terms.physical_viscosity {
+                    // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
+                    let v_b = if is_wall { no_slip.then(|| pr.v_wall[b - n_fluid]) } else { Some(vel[b]) };
+                    if let Some(v_b) = v_b {
+                        acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
+                    }
+                }
+                if !is_wall {
+                    if let Some(delta) = &terms.delta_sph {
+                        drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
+                    }
+                    if terms.xsph.is_some() {
+                        let w = kernel.w(r, h_mean, D);
+                        xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
+                    }
+                }
                 let w = vr_over_r.min(0.0);
                 v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
             });
@@ -116,13 +141,19 @@ pub fn compute<const D: usize>(
                 drho,
                 v_sig,
                 neighbours,
+                xsph,
             }
         })
         .collect();
-    let has_drho = !p.drho.is_empty();
+    let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
     for (i, r) in rates.into_iter().enumerate() {
         p.a[i] = r.a;
-        p.du[i] = r.du;
+        if has_du {
+            p.du[i] = r.du;
+        }
+        if has_xsph {
+            p.xsph[i] = r.xsph;
+        }
         if has_drho {
             p.drho[i] = r.drho;
         }

@@ -23,9 +23,15 @@ pub(crate) fn advance<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Resul
 }
 
 fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
+    let eps = sim.cfg.terms.xsph.unwrap_or(0.0);
     let p = &mut sim.p;
+    let has_xsph = !p.xsph.is_empty();
     for i in 0..p.n_real {
-        let mut x = p.x[i] + dt * p.v[i];
+        let mut v_drift = p.v[i];
+        if has_xsph {
+            v_drift += eps * p.xsph[i];
+        }
+        let mut x = p.x[i] + dt * v_drift;
         let mut v = p.v[i];
         sim.cfg.domain.confine(&mut x, &mut v);
         p.x[i] = x;
@@ -38,9 +44,10 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     let half = 0.5 * dt;
     drift(sim, half);
     let p = &mut sim.p;
-    let u0: Vec<f64> = p.u[..n].to_vec();
-    let rho0: Vec<f64> = p.drho.iter().enumerate().map(|(i, _)| p.rho[i]).collect();
-    for i in 0..n {
+    let nu = p.du.len(); // 0 without an energy equation
+    let u0: Vec<f64> = p.u[..nu].to_vec();
+    let rho0: Vec<f64> = p.rho[..p.drho.len()].to_vec();
+    for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
     for (i, dr) in p.drho.iter().enumerate() {
@@ -53,6 +60,8 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += dt * p.a[i];
+    }
+    for i in 0..nu {
         p.u[i] = u0[i] + dt * p.du[i];
     }
     for (i, r0) in rho0.iter().enumerate() {
@@ -66,8 +75,11 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     let n = sim.p.n_real;
     let half = 0.5 * dt;
     let p = &mut sim.p;
+    let nu = p.du.len();
     for i in 0..n {
         p.v[i] += half * p.a[i];
+    }
+    for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
     for (i, dr) in p.drho.iter().enumerate() {
@@ -75,13 +87,13 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     }
     drift(sim, dt);
     let p = &mut sim.p;
-    let u_half: Vec<f64> = p.u[..n].to_vec();
-    let rho_half: Vec<f64> = p.drho.iter().enumerate().map(|(i, _)| p.rho[i]).collect();
+    let u_half: Vec<f64> = p.u[..nu].to_vec();
+    let rho_half: Vec<f64> = p.rho[..p.drho.len()].to_vec();
     for (i, dr) in p.drho.iter().enumerate() {
         p.rho[i] += half * dr;
     }
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
-    for i in 0..n {
+    for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
     sim.update_density()?;
@@ -90,6 +102,8 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += half * p.a[i];
+    }
+    for i in 0..nu {
         p.u[i] = u_half[i] + half * p.du[i];
     }
     for (i, r) in rho_half.iter().enumerate() {

@@ -19,6 +19,7 @@ pub mod reference;
 pub mod scene;
 pub mod simulation;
 pub mod timestep;
+pub mod walls;
 
 pub use boundary::{Boundary, Domain};
 pub use config::{Config, DensityMethod, Integrator, SmoothingLength, TimeControl};

@@ -1,9 +1,10 @@
 //! The particle store: a structure of arrays.
 //!
-//! The first `n_real` entries are the fluid particles; after them come the ghost particles of
-//! the mirror walls (see `boundary.rs`), rebuilt before every density evaluation. Fields that the
-//! case's physics does not use stay empty (never allocated): `omega` only with adaptive h,
-//! `drho` only with the continuity equation.
+//! The first `n_real` entries are the fluid particles, then `n_wall` wall (boundary) particles,
+//! then the ghost particles of the mirror walls (see `boundary.rs`), rebuilt before every
+//! density evaluation. Fields that the case's physics does not use stay empty (never
+//! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
+//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH.
 
 use nalgebra::SVector;
 
@@ -13,8 +14,10 @@ pub type Vector<const D: usize> = SVector<f64, D>;
 /// Structure-of-arrays particle state.
 #[derive(Debug, Clone, Default)]
 pub struct Particles<const D: usize> {
-    /// Number of fluid particles; indices `n_real..` are ghosts.
+    /// Number of fluid particles.
     pub n_real: usize,
+    /// Number of wall particles, at `n_real..n_real + n_wall`; ghosts follow.
+    pub n_wall: usize,
     pub x: Vec<Vector<D>>,
     pub v: Vec<Vector<D>>,
     /// Acceleration (fluid particles only).
@@ -37,8 +40,12 @@ pub struct Particles<const D: usize> {
     pub neighbours: Vec<u32>,
     /// Fastest signal velocity seen by the particle in the last force pass (for the CFL limit).
     pub v_sig: Vec<f64>,
-    /// For a ghost, the fluid particle it mirrors (`ghost_of[i - n_real]`).
+    /// For a ghost, the particle it mirrors (`ghost_of[i - n_persistent()]`).
     pub ghost_of: Vec<u32>,
+    /// The no-slip velocity ṽ of each wall particle (Adami 2012), `v_wall[w - n_real]`.
+    pub v_wall: Vec<Vector<D>>,
+    /// The XSPH velocity correction of each fluid particle.
+    pub xsph: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -51,16 +58,23 @@ impl<const D: usize> Particles<D> {
         self.x.is_empty()
     }
 
-    /// Drops the ghosts, keeping the fluid particles.
+    /// Fluid plus wall particles: everything but the ghosts.
+    pub fn n_persistent(&self) -> usize {
+        self.n_real + self.n_wall
+    }
+
+    /// Drops the ghosts, keeping the fluid and wall particles.
     pub fn remove_ghosts(&mut self) {
-        let n = self.n_real;
+        let n = self.n_persistent();
         self.x.truncate(n);
         self.v.truncate(n);
         self.m.truncate(n);
         self.rho.truncate(n);
         self.p.truncate(n);
         self.c.truncate(n);
-        self.u.truncate(n);
+        if !self.u.is_empty() {
+            self.u.truncate(n);
+        }
         self.h.truncate(n);
         if !self.omega.is_empty() {
             self.omega.truncate(n);
@@ -76,7 +90,9 @@ impl<const D: usize> Particles<D> {
         self.rho.push(self.rho[of]);
         self.p.push(self.p[of]);
         self.c.push(self.c[of]);
-        self.u.push(self.u[of]);
+        if !self.u.is_empty() {
+            self.u.push(self.u[of]);
+        }
         self.h.push(self.h[of]);
         if !self.omega.is_empty() {
             self.omega.push(self.omega[of]);
@@ -87,11 +103,13 @@ impl<const D: usize> Particles<D> {
     /// Copies the thermodynamic state of every ghost's parent onto the ghost.
     pub fn refresh_ghosts(&mut self) {
         for (k, &of) in self.ghost_of.iter().enumerate() {
-            let (g, of) = (self.n_real + k, of as usize);
+            let (g, of) = (self.n_persistent() + k, of as usize);
             self.rho[g] = self.rho[of];
             self.p[g] = self.p[of];
             self.c[g] = self.c[of];
-            self.u[g] = self.u[of];
+            if !self.u.is_empty() {
+                self.u[g] = self.u[of];
+            }
             self.h[g] = self.h[of];
             if !self.omega.is_empty() {
                 self.omega[g] = self.omega[of];
@@ -115,6 +133,7 @@ impl<const D: usize> Particles<D> {
                 + self.drho.capacity()
                 + self.v_sig.capacity())
                 * f
+            + (self.v_wall.capacity() + self.xsph.capacity()) * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4
     }
 }

@@ -7,8 +7,16 @@ use crate::diagnostics::{pad, Diagnostics};
 use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::particles::Vector;
-use crate::physics::{IdealGas, Price2008, Terms, Viscosity};
+use crate::physics::{DeltaSph, Eos, Morris1997, Price2008, Terms, Viscosity, WallSlip};
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
+
+/// What a block's particles are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlockKind {
+    Fluid,
+    /// Fixed boundary particles; `velocity` is the wall's (it slides along itself).
+    Wall,
+}
 
 /// A box filled with a lattice: particles at `min + (i + ½) spacing` for `i < counts` on every
 /// axis, each of mass `density · spacing^d`.
@@ -20,6 +28,10 @@ pub struct LatticeBlock {
     pub density: f64,
     pub thermo: InitialThermo,
     pub velocity: Vec<f64>,
+    pub kind: BlockKind,
+    /// A liquid at rest under gravity: the density follows `p = ρ0 |g| (H − z)` through the
+    /// Tait EOS, H the block's top against gravity, and each particle's mass is `ρ(z) Δx^d`.
+    pub hydrostatic: bool,
 }
 
 /// Everything needed to start a simulation, with vectors of `dimension` entries.
@@ -36,10 +48,16 @@ pub struct Scene {
     pub density: DensityMethod,
     pub integrator: Integrator,
     pub time: TimeControl,
-    pub eos: IdealGas,
+    pub eos: Eos,
     pub viscosity: Option<Viscosity>,
     pub conductivity: Option<Price2008>,
     pub gravity: Option<Vec<f64>>,
+    pub physical_viscosity: Option<Morris1997>,
+    /// δ of the δ-SPH density diffusion.
+    pub delta_sph: Option<f64>,
+    pub wall_slip: WallSlip,
+    pub xsph: Option<f64>,
+    pub shepard_every: Option<u32>,
 }
 
 fn vector<const D: usize>(v: &[f64], what: &str) -> Result<Vector<D>, EngineError> {
@@ -53,16 +71,44 @@ fn vector<const D: usize>(v: &[f64], what: &str) -> Result<Vector<D>, EngineErro
 }
 
 impl Scene {
-    /// The lattice particles of every block.
+    /// The lattice particles of every block, and the wall layers of `solid` faces.
     pub fn particles<const D: usize>(&self) -> Result<InitialParticles<D>, EngineError> {
         let mut init = InitialParticles::<D>::default();
+        let gravity = match &self.gravity {
+            Some(g) => vector::<D>(g, "gravity")?,
+            None => Vector::zeros(),
+        };
         for (b, block) in self.blocks.iter().enumerate() {
             let min = vector::<D>(&block.min, &format!("block {b} min"))?;
             let vel = vector::<D>(&block.velocity, &format!("block {b} velocity"))?;
             if block.counts.len() != D {
                 return Err(EngineError::InvalidScene(format!("block {b} counts")));
             }
-            let mass = block.density * block.spacing.powi(D as i32);
+            let volume = block.spacing.powi(D as i32);
+            // Hydrostatic column: height measured against gravity, H the block's top.
+            let hydro = match (block.hydrostatic, self.eos) {
+                (true, Eos::Tait(t)) if gravity.norm() > 0.0 => {
+                    let up = -gravity / gravity.norm();
+                    let corner_top: f64 = (0..(1usize << D))
+                        .map(|mask| {
+                            let mut c = min;
+                            for k in 0..D {
+                                if mask & (1 << k) != 0 {
+                                    c[k] += block.counts[k] as f64 * block.spacing;
+                                }
+                            }
+                            up.dot(&c)
+                        })
+                        .fold(f64::MIN, f64::max);
+                    Some((t, up, corner_top, gravity.norm()))
+                }
+                (true, _) => {
+                    return Err(EngineError::InvalidScene(format!(
+                        "block {b} is hydrostatic without gravity and the tait EOS"
+                    )))
+                }
+                _ => None,
+            };
             let total: usize = block.counts.iter().product();
             let mut idx = [0usize; D];
             for _ in 0..total {
@@ -70,11 +116,25 @@ impl Scene {
                 for k in 0..D {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
                 }
-                init.x.push(x);
-                init.v.push(vel);
-                init.m.push(mass);
-                init.rho.push(block.density);
-                init.thermo.push(block.thermo);
+                let rho = match hydro {
+                    Some((t, up, top, g)) => t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure),
+                    None => block.density,
+                };
+                match block.kind {
+                    BlockKind::Fluid => {
+                        init.x.push(x);
+                        init.v.push(vel);
+                        init.m.push(rho * volume);
+                        init.rho.push(rho);
+                        init.thermo.push(block.thermo);
+                    }
+                    BlockKind::Wall => {
+                        init.wall_x.push(x);
+                        init.wall_v.push(vel);
+                        init.wall_m.push(rho * volume);
+                        init.wall_rho.push(rho);
+                    }
+                }
                 for k in 0..D {
                     idx[k] += 1;
                     if idx[k] < block.counts[k] {
@@ -84,7 +144,64 @@ impl Scene {
                 }
             }
         }
+        self.solid_layers(&mut init)?;
         Ok(init)
+    }
+
+    /// Wall particles just outside the faces of every `solid` axis: `⌈ζ η⌉` layers at the first
+    /// fluid block's spacing, covering the face; a corner belongs to the slab of the higher axis.
+    fn solid_layers<const D: usize>(&self, init: &mut InitialParticles<D>) -> Result<(), EngineError> {
+        if !self.boundaries.contains(&Boundary::Solid) {
+            return Ok(());
+        }
+        let Some(fluid) = self.blocks.iter().find(|b| b.kind == BlockKind::Fluid) else {
+            return Err(EngineError::InvalidScene("solid faces need a fluid block".into()));
+        };
+        let dx = fluid.spacing;
+        let layers = (self.kernel.support() * self.eta).ceil() as i64;
+        let rho = match self.eos {
+            Eos::Tait(t) => t.rho0,
+            Eos::IdealGas(_) => fluid.density,
+        };
+        let (lo, hi) = (vector::<D>(&self.domain_min, "domain min")?, vector::<D>(&self.domain_max, "domain max")?);
+        for k in 0..D {
+            if self.boundaries[k] != Boundary::Solid {
+                continue;
+            }
+            // Per axis, the lattice coordinates the slab covers.
+            let mut ranges: Vec<Vec<f64>> = Vec::with_capacity(D);
+            for j in 0..D {
+                let n = ((hi[j] - lo[j]) / dx).round() as i64;
+                let cells: Vec<i64> = if j == k {
+                    (-layers..0).chain(n..n + layers).collect()
+                } else if self.boundaries[j] == Boundary::Solid && j < k {
+                    (-layers..n + layers).collect()
+                } else {
+                    (0..n).collect()
+                };
+                ranges.push(cells.iter().map(|&i| lo[j] + (i as f64 + 0.5) * dx).collect());
+            }
+            let mut idx = [0usize; D];
+            'slab: loop {
+                let mut x = Vector::<D>::zeros();
+                for j in 0..D {
+                    x[j] = ranges[j][idx[j]];
+                }
+                init.wall_x.push(x);
+                init.wall_v.push(Vector::zeros());
+                init.wall_m.push(rho * dx.powi(D as i32));
+                init.wall_rho.push(rho);
+                for j in 0..D {
+                    idx[j] += 1;
+                    if idx[j] < ranges[j].len() {
+                        continue 'slab;
+                    }
+                    idx[j] = 0;
+                }
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// The engine configuration in `D` dimensions.
@@ -113,9 +230,20 @@ impl Scene {
                 viscosity: self.viscosity,
                 conductivity: self.conductivity,
                 gravity,
+                physical_viscosity: self.physical_viscosity,
+                delta_sph: match (self.delta_sph, self.eos) {
+                    (Some(delta), Eos::Tait(t)) => Some(DeltaSph { delta, c0: t.c0 }),
+                    (Some(_), _) => {
+                        return Err(EngineError::InvalidScene("delta-SPH needs the tait EOS".into()))
+                    }
+                    (None, _) => None,
+                },
+                wall_slip: self.wall_slip,
+                xsph: self.xsph,
             },
             integrator: self.integrator,
             time: self.time,
+            shepard_every: self.shepard_every,
         })
     }
 }
@@ -194,6 +322,30 @@ impl AnySimulation {
         each!(self, s => s.refresh_state())
     }
 
+    /// Number of wall particles.
+    pub fn wall_count(&self) -> usize {
+        each!(self, s => s.particles().n_wall)
+    }
+
+    /// A snapshot of the wall particles (their extrapolated pressure and density included).
+    pub fn boundary_frame(&self) -> Frame {
+        each!(self, s => {
+            let p = s.particles();
+            let r = p.n_real..p.n_persistent();
+            Frame {
+                step: s.step_count(),
+                t: s.time(),
+                x: p.x[r.clone()].iter().map(pad).collect(),
+                v: p.v[r.clone()].iter().map(pad).collect(),
+                rho: p.rho[r.clone()].to_vec(),
+                p: p.p[r.clone()].to_vec(),
+                u: if p.u.is_empty() { vec![0.0; p.n_wall] } else { p.u[r.clone()].to_vec() },
+                h: p.h[r.clone()].to_vec(),
+                m: p.m[r].to_vec(),
+            }
+        })
+    }
+
     /// A snapshot of the fluid particles.
     pub fn frame(&self) -> Frame {
         each!(self, s => {
@@ -206,7 +358,7 @@ impl AnySimulation {
                 v: p.v[..n].iter().map(pad).collect(),
                 rho: p.rho[..n].to_vec(),
                 p: p.p[..n].to_vec(),
-                u: p.u[..n].to_vec(),
+                u: if p.u.is_empty() { vec![0.0; n] } else { p.u[..n].to_vec() },
                 h: p.h[..n].to_vec(),
                 m: p.m[..n].to_vec(),
             }

@@ -10,6 +10,8 @@ use crate::forces;
 use crate::integrator;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
+use crate::physics::Eos;
+use crate::walls;
 use crate::timestep::{self, StepLimit};
 
 /// The initial thermodynamic state of one particle.
@@ -18,9 +20,11 @@ pub enum InitialThermo {
     /// The pressure is honoured exactly at t = 0: u is set from it and the summed density.
     Pressure(f64),
     InternalEnergy(f64),
+    /// A liquid: the pressure follows from the density (Tait).
+    Density,
 }
 
-/// Initial fluid particles.
+/// Initial fluid and wall particles.
 #[derive(Debug, Clone, Default)]
 pub struct InitialParticles<const D: usize> {
     pub x: Vec<Vector<D>>,
@@ -29,6 +33,12 @@ pub struct InitialParticles<const D: usize> {
     /// The nominal density, which sets the initial h (and ρ with the continuity equation).
     pub rho: Vec<f64>,
     pub thermo: Vec<InitialThermo>,
+    /// Wall particles: fixed positions, prescribed velocities (a moving wall slides along
+    /// itself), mass and nominal density.
+    pub wall_x: Vec<Vector<D>>,
+    pub wall_v: Vec<Vector<D>>,
+    pub wall_m: Vec<f64>,
+    pub wall_rho: Vec<f64>,
 }
 
 /// Margin of the neighbour grid over the current largest support, so h can grow during the
@@ -69,40 +79,51 @@ impl<const D: usize> Simulation<D> {
                 "particle arrays differ in length".into(),
             ));
         }
+        let nw = init.wall_x.len();
+        if [init.wall_v.len(), init.wall_m.len(), init.wall_rho.len()].iter().any(|&l| l != nw) {
+            return Err(EngineError::InvalidScene("wall arrays differ in length".into()));
+        }
         let d = D as f64;
-        let h: Vec<f64> = (0..n)
-            .map(|i| cfg.eta * (init.m[i] / init.rho[i]).powf(1.0 / d))
-            .collect();
+        let mut x = init.x;
+        x.extend_from_slice(&init.wall_x);
+        let mut v = init.v;
+        v.extend_from_slice(&init.wall_v);
+        let mut m = init.m;
+        m.extend_from_slice(&init.wall_m);
+        let mut rho = init.rho;
+        rho.extend_from_slice(&init.wall_rho);
+        let total = n + nw;
+        let h: Vec<f64> = (0..total).map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d)).collect();
         let adaptive = matches!(cfg.smoothing, SmoothingLength::Adaptive { .. });
         let continuity = cfg.density == DensityMethod::Continuity;
+        let energy = cfg.terms.eos.has_energy_equation();
         let mut p = Particles {
             n_real: n,
-            x: init.x,
-            v: init.v,
+            n_wall: nw,
+            x,
+            v,
             a: vec![Vector::zeros(); n],
-            m: init.m,
-            rho: init.rho.clone(),
-            p: vec![0.0; n],
-            c: vec![0.0; n],
-            u: vec![0.0; n],
-            du: vec![0.0; n],
+            m,
+            rho,
+            p: vec![0.0; total],
+            c: vec![0.0; total],
+            u: if energy { vec![0.0; total] } else { Vec::new() },
+            du: if energy { vec![0.0; n] } else { Vec::new() },
             h,
-            omega: if adaptive && !continuity {
-                vec![1.0; n]
-            } else {
-                Vec::new()
-            },
+            omega: if adaptive && !continuity { vec![1.0; total] } else { Vec::new() },
             drho: if continuity { vec![0.0; n] } else { Vec::new() },
             neighbours: vec![0; n],
             v_sig: vec![0.0; n],
             ghost_of: Vec::new(),
+            v_wall: if nw > 0 { init.wall_v.clone() } else { Vec::new() },
+            xsph: if cfg.terms.xsph.is_some() { vec![Vector::zeros(); n] } else { Vec::new() },
         };
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);
             cfg.domain.confine(&mut x, &mut v);
             p.x[i] = x;
             p.v[i] = v;
-            if let InitialThermo::InternalEnergy(u) = init.thermo[i] {
+            if let (InitialThermo::InternalEnergy(u), true) = (init.thermo[i], energy) {
                 p.u[i] = u;
             }
         }
@@ -121,16 +142,18 @@ impl<const D: usize> Simulation<D> {
             band: 0.0,
         };
         sim.update_density()?;
-        let eos = sim.cfg.terms.eos;
-        for (i, th) in init.thermo.iter().enumerate() {
-            if let InitialThermo::Pressure(p0) = *th {
-                sim.p.u[i] = eos.internal_energy(sim.p.rho[i], p0);
+        if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
+            for (i, th) in init.thermo.iter().enumerate() {
+                if let InitialThermo::Pressure(p0) = *th {
+                    sim.p.u[i] = gas.internal_energy(sim.p.rho[i], p0);
+                }
             }
         }
-        let vel = sim.velocities_with_ghosts(&sim.p.v.clone());
+        let fluid_v = sim.p.v[..n].to_vec();
+        let vel = sim.velocities_with_ghosts(&fluid_v);
         sim.update_forces(&vel);
         sim.check()?;
-        sim.next = timestep::next(&sim.p, &sim.cfg.time);
+        sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
         Ok(sim)
     }
 
@@ -160,6 +183,7 @@ impl<const D: usize> Simulation<D> {
     pub fn diagnostics(&self) -> Diagnostics {
         diagnostics::measure(
             &self.p,
+            &self.cfg.terms.eos,
             self.cfg.terms.gravity.as_ref(),
             self.step,
             self.t,
@@ -204,8 +228,23 @@ impl<const D: usize> Simulation<D> {
             self.t + dt
         };
         self.last_dt = dt;
+        if let (DensityMethod::Continuity, Some(k)) = (self.cfg.density, self.cfg.shepard_every) {
+            if self.step.is_multiple_of(u64::from(k.max(1))) {
+                self.update_density()?;
+                self.apply_eos();
+                if self.p.n_wall > 0 {
+                    // Wall densities enter the Shepard sums: bring them up to date first.
+                    let vel = self.velocities_with_ghosts(&self.p.v[..self.p.n_real].to_vec());
+                    let grid = self.grid.as_ref().expect("grid built by update_density");
+                    walls::update(&mut self.p, &vel, grid, self.cfg.kernel, &self.cfg.terms);
+                }
+                self.p.refresh_ghosts();
+                let grid = self.grid.as_ref().expect("grid built by update_density");
+                density::shepard_reinit(&mut self.p, grid, self.cfg.kernel);
+            }
+        }
         self.check()?;
-        self.next = timestep::next(&self.p, &self.cfg.time);
+        self.next = timestep::next(&self.p, &self.cfg.time, &self.cfg.terms);
         Ok(self.diagnostics())
     }
 
@@ -332,24 +371,32 @@ impl<const D: usize> Simulation<D> {
     /// Pressure and sound speed of the fluid particles from their density and energy.
     pub(crate) fn apply_eos(&mut self) {
         let eos = self.cfg.terms.eos;
+        let has_u = !self.p.u.is_empty();
         for i in 0..self.p.n_real {
-            let (p, c) = eos.pressure_and_sound_speed(self.p.rho[i], self.p.u[i]);
+            let u = if has_u { self.p.u[i] } else { 0.0 };
+            let (p, c) = eos.pressure_and_sound_speed(self.p.rho[i], u);
             self.p.p[i] = p;
             self.p.c[i] = c;
         }
     }
 
-    /// Fluid velocities `v` extended with the mirrored velocities of the current ghosts.
+    /// Fluid velocities `v` extended with the walls' prescribed velocities and the mirrored
+    /// velocities of the current ghosts.
     pub(crate) fn velocities_with_ghosts(&self, v: &[Vector<D>]) -> Vec<Vector<D>> {
         let mut vel = v[..self.p.n_real].to_vec();
+        vel.extend_from_slice(&self.p.v[self.p.n_real..self.p.n_persistent()]);
         vel.resize(self.p.len(), Vector::zeros());
         self.cfg.domain.mirror_velocities(&self.p, &mut vel);
         vel
     }
 
-    /// EOS, ghost refresh and the pair forces with velocities `vel`.
+    /// EOS, wall states, ghost refresh and the pair forces with velocities `vel`.
     pub(crate) fn update_forces(&mut self, vel: &[Vector<D>]) {
         self.apply_eos();
+        if self.p.n_wall > 0 {
+            let grid = self.grid.as_ref().expect("grid built by update_density");
+            walls::update(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+        }
         self.p.refresh_ghosts();
         let grid = self.grid.as_mut().expect("grid built by update_density");
         grid.refresh_h(&self.p.h);
@@ -379,9 +426,10 @@ impl<const D: usize> Simulation<D> {
                     return Err(bad(i, "acceleration", p.a[i][k]));
                 }
             }
+            let u = p.u.get(i).copied().unwrap_or(0.0);
             for (q, v) in [
                 ("density", p.rho[i]),
-                ("internal energy", p.u[i]),
+                ("internal energy", u),
                 ("smoothing length", p.h[i]),
                 ("pressure", p.p[i]),
             ] {
@@ -397,13 +445,20 @@ impl<const D: usize> Simulation<D> {
                     value: p.rho[i],
                 });
             }
-            if p.u[i] < 0.0 {
+            if u < 0.0 {
                 return Err(EngineError::Unphysical {
                     step,
                     particle: i,
                     quantity: "internal energy",
-                    value: p.u[i],
+                    value: u,
                 });
+            }
+            let dom = &self.cfg.domain;
+            for k in 0..D {
+                let open = matches!(dom.boundaries[k], Boundary::Solid | Boundary::None);
+                if open && (p.x[i][k] < dom.min[k] || p.x[i][k] > dom.max[k]) {
+                    return Err(EngineError::Leak { step, particle: i, axis: k, position: p.x[i][k] });
+                }
             }
         }
         Ok(())

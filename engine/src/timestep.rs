@@ -3,10 +3,11 @@
 //!
 //! `Δt_CFL = C h_a / v_sig,a`, `v_sig,a = max_b ½(c_a + c_b) − min(0, v_ab·r̂_ab)` (the notes'
 //! signal velocity), and `Δt_acc = C_a sqrt(h_a / |a_a|)`. A fixed step overrides both.
-//! The physical-viscosity limit `C_ν h²/ν` joins when a case has a physical viscosity.
+//! With a physical viscosity ν the viscous limit `Δt ≤ 0.125 h²/ν` joins (Morris 1997).
 
 use crate::config::TimeControl;
 use crate::particles::Particles;
+use crate::physics::Terms;
 
 /// A proposed step and which particle and limit set it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,7 +18,7 @@ pub struct StepLimit {
 }
 
 /// The next time step from the last force evaluation.
-pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl) -> StepLimit {
+pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms<D>) -> StepLimit {
     if let Some(dt) = time.fixed_dt {
         return StepLimit {
             dt,
@@ -39,6 +40,12 @@ pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl) -> StepLimit {
                 particle: i,
                 limiter: "cfl",
             };
+        }
+        if let Some(visc) = &terms.physical_viscosity {
+            let dt = visc.dt_limit(h);
+            if dt < best.dt {
+                best = StepLimit { dt, particle: i, limiter: "viscous" };
+            }
         }
         let a = p.a[i].norm();
         if a > 0.0 {

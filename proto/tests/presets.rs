@@ -53,8 +53,9 @@ fn sod_1d_is_the_lecture_exercise() {
         Conductivity::Price2008 { alpha_u: 1.0 }
     );
     assert_eq!(case.physics.gravity, None);
-    assert_eq!(case.sph.kernel, Kernel::CubicSpline);
-    assert_eq!(case.sph.eta, 1.2);
+    // The presets use the quintic M6 spline at its default η = 1.0 (ARCHITECTURE.md).
+    assert_eq!(case.sph.kernel, Kernel::QuinticSpline);
+    assert_eq!(case.sph.eta, 1.0);
     assert!(case.sph.adaptive_h);
     assert_eq!(case.sph.h_tolerance, 1e-6);
     assert_eq!(case.time.end, 0.2);
@@ -93,9 +94,9 @@ fn sod_2d_has_a_mass_ratio_of_two() {
         case.domain.boundaries,
         vec![Boundary::Wall, Boundary::Periodic]
     );
-    assert_eq!(case.blocks[0].counts, vec![100, 12]);
-    assert_eq!(case.blocks[1].counts, vec![50, 6]);
-    assert_eq!(case.particle_count(), 1500);
+    assert_eq!(case.blocks[0].counts, vec![100, 20]);
+    assert_eq!(case.blocks[1].counts, vec![50, 10]);
+    assert_eq!(case.particle_count(), 2500);
     let ratio = case.blocks[0].particle_mass() / case.blocks[1].particle_mass();
     assert!(close(ratio, 2.0), "mass ratio {ratio}");
 }
@@ -104,9 +105,9 @@ fn sod_2d_has_a_mass_ratio_of_two() {
 fn sod_3d_has_equal_masses() {
     let case = case("sod_3d");
     assert_eq!(case.dimension, 3);
-    assert_eq!(case.blocks[0].counts, vec![50, 12, 12]);
-    assert_eq!(case.blocks[1].counts, vec![25, 6, 6]);
-    assert_eq!(case.particle_count(), 7200 + 900);
+    assert_eq!(case.blocks[0].counts, vec![50, 20, 20]);
+    assert_eq!(case.blocks[1].counts, vec![25, 10, 10]);
+    assert_eq!(case.particle_count(), 20_000 + 2_500);
     assert!(close(
         case.blocks[0].particle_mass(),
         case.blocks[1].particle_mass()

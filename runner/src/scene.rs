@@ -1,9 +1,11 @@
 //! Maps a validated case (`sph-proto`) onto the engine's scene and reference solution. This is
 //! the only place that knows both vocabularies.
 
-use sph_engine::physics::{Cleary1998, IdealGas, Monaghan1992, Monaghan1997, Price2008, Viscosity};
+use sph_engine::physics::{
+    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Price2008, Viscosity, WallSlip,
+};
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
-use sph_engine::scene::LatticeBlock;
+use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::{
     Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
 };
@@ -24,6 +26,8 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                 proto::Thermo::InternalEnergy(u) => InitialThermo::InternalEnergy(u),
             },
             velocity: b.velocity.clone(),
+            kind: BlockKind::Fluid,
+            hydrostatic: false,
         })
         .collect();
     let proto::Eos::IdealGas { gamma } = case.physics.eos;
@@ -74,7 +78,7 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             dt_min: case.time.dt_min,
             max_steps: case.time.max_steps,
         },
-        eos: IdealGas { gamma },
+        eos: Eos::IdealGas(IdealGas { gamma }),
         viscosity: match case.physics.viscosity {
             proto::Viscosity::None => None,
             proto::Viscosity::Monaghan1992 {
@@ -98,6 +102,11 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
         },
         gravity: case.physics.gravity.clone(),
+        physical_viscosity: None,
+        delta_sph: None,
+        wall_slip: WallSlip::NoSlip,
+        xsph: None,
+        shepard_every: None,
     }
 }
 

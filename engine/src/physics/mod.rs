@@ -3,17 +3,48 @@
 //! The pair loop in `forces.rs` composes the terms listed in [`Terms`]; a term the case does not
 //! enable is `None` and costs one predictable branch per pair, nothing per particle.
 
+pub mod adami2012_wall;
 pub mod cleary1998_viscosity;
 pub mod ideal_gas;
+pub mod molteni2009_delta;
 pub mod monaghan1992_viscosity;
 pub mod monaghan1997_viscosity;
+pub mod morris1997_viscosity;
 pub mod price2008_conductivity;
+pub mod tait;
 
+pub use adami2012_wall::WallSlip;
 pub use cleary1998_viscosity::Cleary1998;
 pub use ideal_gas::IdealGas;
+pub use molteni2009_delta::DeltaSph;
 pub use monaghan1992_viscosity::Monaghan1992;
 pub use monaghan1997_viscosity::Monaghan1997;
+pub use morris1997_viscosity::Morris1997;
 pub use price2008_conductivity::Price2008;
+pub use tait::Tait;
+
+/// The equation of state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Eos {
+    IdealGas(IdealGas),
+    Tait(Tait),
+}
+
+impl Eos {
+    /// An ideal gas evolves its internal energy; a Tait liquid has none to evolve.
+    pub fn has_energy_equation(&self) -> bool {
+        matches!(self, Eos::IdealGas(_))
+    }
+
+    /// (P, c) from density and (for a gas) specific internal energy.
+    #[inline]
+    pub fn pressure_and_sound_speed(&self, rho: f64, u: f64) -> (f64, f64) {
+        match self {
+            Eos::IdealGas(g) => g.pressure_and_sound_speed(rho, u),
+            Eos::Tait(t) => t.pressure_and_sound_speed(rho),
+        }
+    }
+}
 
 /// What the viscosity and conductivity terms need to know about a pair `a`, `b`.
 #[derive(Debug, Clone, Copy)]
@@ -59,9 +90,18 @@ impl Viscosity {
 /// The terms a scene enables, built once from its configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Terms<const D: usize> {
-    pub eos: IdealGas,
+    pub eos: Eos,
     pub viscosity: Option<Viscosity>,
     pub conductivity: Option<Price2008>,
     /// Uniform body acceleration; potential energy `−Σ m g·x`.
     pub gravity: Option<crate::particles::Vector<D>>,
+    /// Laminar viscosity.
+    pub physical_viscosity: Option<Morris1997>,
+    /// δ-SPH density diffusion (continuity density only).
+    pub delta_sph: Option<DeltaSph>,
+    /// How wall particles act on the fluid's viscous terms.
+    pub wall_slip: WallSlip,
+    /// XSPH velocity smoothing ε (Monaghan 1989): particles drift with
+    /// `v_a + ε Σ_b m_b/ρ̄_ab (v_b − v_a) W_ab`.
+    pub xsph: Option<f64>,
 }

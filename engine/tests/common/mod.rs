@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use sph_engine::physics::*;
-use sph_engine::scene::LatticeBlock;
+use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::*;
 
 /// A uniform ideal gas (ρ = 1, P = 1) filling the unit box of dimension `d` with `n` particles
@@ -21,6 +21,8 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             density: 1.0,
             thermo: InitialThermo::Pressure(1.0),
             velocity: vec![0.0; d],
+            kind: BlockKind::Fluid,
+            hydrostatic: false,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,
@@ -35,13 +37,18 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             dt_min: 1e-12,
             max_steps: 100_000,
         },
-        eos: IdealGas { gamma: 1.4 },
+        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
         viscosity: Some(Viscosity::Monaghan1997(Monaghan1997 {
             alpha: 1.0,
             beta: 2.0,
         })),
         conductivity: Some(Price2008 { alpha_u: 1.0 }),
         gravity: None,
+        physical_viscosity: None,
+        delta_sph: None,
+        wall_slip: WallSlip::NoSlip,
+        xsph: None,
+        shepard_every: None,
     }
 }
 

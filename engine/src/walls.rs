@@ -1,0 +1,74 @@
+//! The state of the wall particles before each force evaluation: pressure, density and sound
+//! speed extrapolated from the fluid, and the no-slip velocity (`physics/adami2012_wall.rs`).
+
+use rayon::prelude::*;
+
+use crate::kernel::Kernel;
+use crate::neighbours::CellGrid;
+use crate::particles::{Particles, Vector};
+use crate::physics::adami2012_wall::WallSums;
+use crate::physics::{Eos, Terms};
+
+/// Sets `p`, `rho`, `c` (and `u` for a gas) of every wall particle and its no-slip velocity,
+/// from the fluid particles within its support; `vel` are the velocities the forces will use.
+pub fn update<const D: usize>(
+    p: &mut Particles<D>,
+    vel: &[Vector<D>],
+    grid: &CellGrid<D>,
+    kernel: Kernel,
+    terms: &Terms<D>,
+) {
+    let (n, nw) = (p.n_real, p.n_wall);
+    let g = terms.gravity.unwrap_or_else(Vector::zeros);
+    let pr: &Particles<D> = p;
+    let has_u = !pr.u.is_empty();
+    let states: Vec<(f64, f64, f64, f64, Vector<D>)> = (n..n + nw)
+        .into_par_iter()
+        .map(|w| {
+            let h = pr.h[w];
+            let mut sums = WallSums::<D>::new();
+            let mut u_sum = 0.0;
+            grid.for_each_within(&pr.x, &pr.x[w], kernel.support() * h, |f, r_wf, r2| {
+                if f >= n {
+                    return;
+                }
+                let wf = kernel.w(r2.sqrt(), h, D);
+                sums.add(wf, pr.p[f], pr.rho[f], &r_wf, &vel[f]);
+                if has_u {
+                    u_sum += pr.u[f] * wf;
+                }
+            });
+            let v_wall = sums.no_slip_velocity(&pr.v[w]);
+            match terms.eos {
+                Eos::Tait(t) => {
+                    let pw = sums.pressure(&g).unwrap_or(t.background_pressure);
+                    let rho = t.density(pw);
+                    let (_, c) = t.pressure_and_sound_speed(rho);
+                    (pw, rho, c, 0.0, v_wall)
+                }
+                Eos::IdealGas(gas) => {
+                    // A gas next to wall particles: the wall takes the local gas state.
+                    if sums.w > 0.0 {
+                        let pw = sums.pressure(&g).unwrap_or(0.0).max(0.0);
+                        let u = u_sum / sums.w;
+                        let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE))).max(f64::MIN_POSITIVE);
+                        let (_, c) = gas.pressure_and_sound_speed(rho, u);
+                        (pw, rho, c, u, v_wall)
+                    } else {
+                        (0.0, pr.rho[w], 0.0, 0.0, v_wall)
+                    }
+                }
+            }
+        })
+        .collect();
+    for (k, (pw, rho, c, u, v_wall)) in states.into_iter().enumerate() {
+        let w = n + k;
+        p.p[w] = pw;
+        p.rho[w] = rho;
+        p.c[w] = c;
+        if has_u {
+            p.u[w] = u;
+        }
+        p.v_wall[k] = v_wall;
+    }
+}
