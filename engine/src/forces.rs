@@ -115,9 +115,14 @@ pub fn compute<const D: usize>(
                 let h_mean = 0.5 * (ha + hb);
                 if let Some(visc) = &terms.physical_viscosity {
                     // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
-                    let v_b = if is_wall { no_slip.then(|| pr.v_wall[b - n_fluid]) } else { Some(vel[b]) };
+                    let v_b = if is_wall {
+                        no_slip.then(|| pr.v_wall[b - n_fluid])
+                    } else {
+                        Some(vel[b])
+                    };
                     if let Some(v_b) = v_b {
-                        acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
+                        acc +=
+                            (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
                     }
                 }
                 if !is_wall {

@@ -117,7 +117,9 @@ impl Scene {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
                 }
                 let rho = match hydro {
-                    Some((t, up, top, g)) => t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure),
+                    Some((t, up, top, g)) => {
+                        t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure)
+                    }
                     None => block.density,
                 };
                 match block.kind {
@@ -150,12 +152,17 @@ impl Scene {
 
     /// Wall particles just outside the faces of every `solid` axis: `⌈ζ η⌉` layers at the first
     /// fluid block's spacing, covering the face; a corner belongs to the slab of the higher axis.
-    fn solid_layers<const D: usize>(&self, init: &mut InitialParticles<D>) -> Result<(), EngineError> {
+    fn solid_layers<const D: usize>(
+        &self,
+        init: &mut InitialParticles<D>,
+    ) -> Result<(), EngineError> {
         if !self.boundaries.contains(&Boundary::Solid) {
             return Ok(());
         }
         let Some(fluid) = self.blocks.iter().find(|b| b.kind == BlockKind::Fluid) else {
-            return Err(EngineError::InvalidScene("solid faces need a fluid block".into()));
+            return Err(EngineError::InvalidScene(
+                "solid faces need a fluid block".into(),
+            ));
         };
         let dx = fluid.spacing;
         let layers = (self.kernel.support() * self.eta).ceil() as i64;
@@ -163,7 +170,10 @@ impl Scene {
             Eos::Tait(t) => t.rho0,
             Eos::IdealGas(_) => fluid.density,
         };
-        let (lo, hi) = (vector::<D>(&self.domain_min, "domain min")?, vector::<D>(&self.domain_max, "domain max")?);
+        let (lo, hi) = (
+            vector::<D>(&self.domain_min, "domain min")?,
+            vector::<D>(&self.domain_max, "domain max")?,
+        );
         for k in 0..D {
             if self.boundaries[k] != Boundary::Solid {
                 continue;
@@ -179,7 +189,12 @@ impl Scene {
                 } else {
                     (0..n).collect()
                 };
-                ranges.push(cells.iter().map(|&i| lo[j] + (i as f64 + 0.5) * dx).collect());
+                ranges.push(
+                    cells
+                        .iter()
+                        .map(|&i| lo[j] + (i as f64 + 0.5) * dx)
+                        .collect(),
+                );
             }
             let mut idx = [0usize; D];
             'slab: loop {
@@ -234,7 +249,9 @@ impl Scene {
                 delta_sph: match (self.delta_sph, self.eos) {
                     (Some(delta), Eos::Tait(t)) => Some(DeltaSph { delta, c0: t.c0 }),
                     (Some(_), _) => {
-                        return Err(EngineError::InvalidScene("delta-SPH needs the tait EOS".into()))
+                        return Err(EngineError::InvalidScene(
+                            "delta-SPH needs the tait EOS".into(),
+                        ))
                     }
                     (None, _) => None,
                 },

@@ -11,8 +11,8 @@ use crate::integrator;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
 use crate::physics::Eos;
-use crate::walls;
 use crate::timestep::{self, StepLimit};
+use crate::walls;
 
 /// The initial thermodynamic state of one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,8 +80,13 @@ impl<const D: usize> Simulation<D> {
             ));
         }
         let nw = init.wall_x.len();
-        if [init.wall_v.len(), init.wall_m.len(), init.wall_rho.len()].iter().any(|&l| l != nw) {
-            return Err(EngineError::InvalidScene("wall arrays differ in length".into()));
+        if [init.wall_v.len(), init.wall_m.len(), init.wall_rho.len()]
+            .iter()
+            .any(|&l| l != nw)
+        {
+            return Err(EngineError::InvalidScene(
+                "wall arrays differ in length".into(),
+            ));
         }
         let d = D as f64;
         let mut x = init.x;
@@ -93,7 +98,9 @@ impl<const D: usize> Simulation<D> {
         let mut rho = init.rho;
         rho.extend_from_slice(&init.wall_rho);
         let total = n + nw;
-        let h: Vec<f64> = (0..total).map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d)).collect();
+        let h: Vec<f64> = (0..total)
+            .map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d))
+            .collect();
         let adaptive = matches!(cfg.smoothing, SmoothingLength::Adaptive { .. });
         let continuity = cfg.density == DensityMethod::Continuity;
         let energy = cfg.terms.eos.has_energy_equation();
@@ -110,13 +117,25 @@ impl<const D: usize> Simulation<D> {
             u: if energy { vec![0.0; total] } else { Vec::new() },
             du: if energy { vec![0.0; n] } else { Vec::new() },
             h,
-            omega: if adaptive && !continuity { vec![1.0; total] } else { Vec::new() },
+            omega: if adaptive && !continuity {
+                vec![1.0; total]
+            } else {
+                Vec::new()
+            },
             drho: if continuity { vec![0.0; n] } else { Vec::new() },
             neighbours: vec![0; n],
             v_sig: vec![0.0; n],
             ghost_of: Vec::new(),
-            v_wall: if nw > 0 { init.wall_v.clone() } else { Vec::new() },
-            xsph: if cfg.terms.xsph.is_some() { vec![Vector::zeros(); n] } else { Vec::new() },
+            v_wall: if nw > 0 {
+                init.wall_v.clone()
+            } else {
+                Vec::new()
+            },
+            xsph: if cfg.terms.xsph.is_some() {
+                vec![Vector::zeros(); n]
+            } else {
+                Vec::new()
+            },
         };
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);
@@ -234,7 +253,7 @@ impl<const D: usize> Simulation<D> {
                 self.apply_eos();
                 if self.p.n_wall > 0 {
                     // Wall densities enter the Shepard sums: bring them up to date first.
-                    let vel = self.velocities_with_ghosts(&self.p.v[..self.p.n_real].to_vec());
+                    let vel = self.velocities_with_ghosts(&self.p.v[..self.p.n_real]);
                     let grid = self.grid.as_ref().expect("grid built by update_density");
                     walls::update(&mut self.p, &vel, grid, self.cfg.kernel, &self.cfg.terms);
                 }
@@ -457,7 +476,12 @@ impl<const D: usize> Simulation<D> {
             for k in 0..D {
                 let open = matches!(dom.boundaries[k], Boundary::Solid | Boundary::None);
                 if open && (p.x[i][k] < dom.min[k] || p.x[i][k] > dom.max[k]) {
-                    return Err(EngineError::Leak { step, particle: i, axis: k, position: p.x[i][k] });
+                    return Err(EngineError::Leak {
+                        step,
+                        particle: i,
+                        axis: k,
+                        position: p.x[i][k],
+                    });
                 }
             }
         }

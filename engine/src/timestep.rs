@@ -44,7 +44,11 @@ pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms<
         if let Some(visc) = &terms.physical_viscosity {
             let dt = visc.dt_limit(h);
             if dt < best.dt {
-                best = StepLimit { dt, particle: i, limiter: "viscous" };
+                best = StepLimit {
+                    dt,
+                    particle: i,
+                    limiter: "viscous",
+                };
             }
         }
         let a = p.a[i].norm();

@@ -51,7 +51,8 @@ pub fn update<const D: usize>(
                     if sums.w > 0.0 {
                         let pw = sums.pressure(&g).unwrap_or(0.0).max(0.0);
                         let u = u_sum / sums.w;
-                        let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE))).max(f64::MIN_POSITIVE);
+                        let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE)))
+                            .max(f64::MIN_POSITIVE);
                         let (_, c) = gas.pressure_and_sound_speed(rho, u);
                         (pw, rho, c, u, v_wall)
                     } else {

@@ -9,7 +9,13 @@
 //! - every block's extent is a whole number of spacings (`counts`), and the total particle
 //!   count is within [`Limits::max_particles`];
 //! - every default is resolved (`eta` per kernel, `dt_min`, `frame_interval`, the reference
-//!   region).
+//!   region, the conductivity per equation of state) except the tait sound speed, which
+//!   [`Case::sound_speed`] derives;
+//! - a tait case's blocks carry no pressure ([`Thermo::FromDensity`]), a hydrostatic block has
+//!   gravity and the tait equation of state, and there is at least one fluid block.
+
+use crate::error::FieldError;
+use crate::validate::short;
 
 /// Server- or caller-imposed limits on what a case may ask for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,9 +60,164 @@ pub struct Case {
 }
 
 impl Case {
-    /// Total number of fluid particles over all blocks.
+    /// Total number of particles over all blocks, fluid and wall (not counting the layers the
+    /// engine generates for `"solid"` axes).
     pub fn particle_count(&self) -> usize {
         self.blocks.iter().map(Block::particle_count).sum()
+    }
+
+    /// Number of particles in fluid blocks.
+    pub fn fluid_particle_count(&self) -> usize {
+        self.blocks_of(BlockKind::Fluid)
+            .map(Block::particle_count)
+            .sum()
+    }
+
+    /// Number of particles in wall blocks.
+    pub fn wall_particle_count(&self) -> usize {
+        self.blocks_of(BlockKind::Wall)
+            .map(Block::particle_count)
+            .sum()
+    }
+
+    fn blocks_of(&self, kind: BlockKind) -> impl Iterator<Item = &Block> {
+        self.blocks.iter().filter(move |b| b.kind == kind)
+    }
+
+    /// The speed the flow is expected to reach at most (m/s, ≥ 0): the largest of
+    /// - `sqrt(2·|g|·H)`, the speed of a free fall from the highest fluid to the lowest point,
+    ///   H the largest height of a fluid block's top above the lowest point along −g of any
+    ///   block (fluid or wall) and, when gravity has a component along an axis whose boundary
+    ///   is not `"none"`, of the domain (whose faces hold the fluid there); 0 without gravity;
+    /// - the largest |velocity| of any block, fluid or wall (a moving lid);
+    /// - `physics.expected_max_speed`, if given.
+    pub fn expected_max_speed(&self) -> f64 {
+        let fall = match self.physics.gravity.as_deref() {
+            Some(g) if norm(g) > 0.0 => (2.0 * norm(g) * self.fall_height(g)).sqrt(),
+            _ => 0.0,
+        };
+        let moving = self
+            .blocks
+            .iter()
+            .map(|b| norm(&b.velocity))
+            .fold(0.0, f64::max);
+        let hint = self.physics.expected_max_speed.unwrap_or(0.0);
+        fall.max(moving).max(hint)
+    }
+
+    /// H of [`Case::expected_max_speed`] for a non-zero gravity `g`.
+    fn fall_height(&self, g: &[f64]) -> f64 {
+        let up = up(g);
+        let mut lowest = self
+            .blocks
+            .iter()
+            .map(|b| height_range(&b.min, &b.max, &up).0)
+            .fold(f64::INFINITY, f64::min);
+        let held_by_domain = g
+            .iter()
+            .zip(&self.domain.boundaries)
+            .any(|(&gk, &b)| gk != 0.0 && b != Boundary::None);
+        if held_by_domain {
+            lowest = lowest.min(height_range(&self.domain.min, &self.domain.max, &up).0);
+        }
+        self.blocks_of(BlockKind::Fluid)
+            .map(|b| height_range(&b.min, &b.max, &up).1 - lowest)
+            .fold(0.0, f64::max)
+    }
+
+    /// The tait sound speed c0 (m/s): the given one, or 10 × [`Case::expected_max_speed`]
+    /// (always > 0: validation refuses a tait case where it would be 0). `None` for the ideal
+    /// gas.
+    pub fn sound_speed(&self) -> Option<f64> {
+        match self.physics.eos {
+            Eos::IdealGas { .. } => None,
+            Eos::Tait { c0: Some(c0), .. } => Some(c0),
+            Eos::Tait { c0: None, .. } => Some(SOUND_SPEED_FACTOR * self.expected_max_speed()),
+        }
+    }
+
+    /// The initial density of a particle of `block` at `position` (a lattice point of the
+    /// block): `block.density`, except for a hydrostatic block, where it is the tait density
+    /// of the pressure `ρ0·|g|·(H − z')` above the background, H the block's top against
+    /// gravity: `ρ0·(1 + ρ0·|g|·(H − z')/B)^(1/γ)`, `B = ρ0·c0²/γ`.
+    pub fn initial_density(&self, block: &Block, position: &[f64]) -> f64 {
+        let (Eos::Tait { rho0, gamma, .. }, Some(g), Some(c0)) = (
+            self.physics.eos,
+            self.physics.gravity.as_deref(),
+            self.sound_speed(),
+        ) else {
+            return block.density;
+        };
+        if !block.hydrostatic {
+            return block.density;
+        }
+        let up = up(g);
+        let top = height_range(&block.min, &block.max, &up).1;
+        let z: f64 = position.iter().zip(&up).map(|(x, u)| x * u).sum();
+        let b = rho0 * c0 * c0 / gamma;
+        let p = rho0 * norm(g) * (top - z).max(0.0);
+        rho0 * (1.0 + p / b).powf(1.0 / gamma)
+    }
+
+    /// Advice that does not make the case invalid, each at the pointer of the value concerned:
+    /// a given tait `c0` below 10 × [`Case::expected_max_speed`] (density errors above 1 %).
+    pub fn warnings(&self) -> Vec<FieldError> {
+        let mut warnings = Vec::new();
+        if let Eos::Tait { c0: Some(c0), .. } = self.physics.eos {
+            let speed = self.expected_max_speed();
+            if c0 < SOUND_SPEED_FACTOR * speed {
+                warnings.push(FieldError::new(
+                    "/physics/eos/tait/c0",
+                    format!(
+                        "c0 = {} is less than 10 × the expected maximum speed {} (= {}): \
+                         density errors above 1 %",
+                        short(c0),
+                        significant(speed),
+                        significant(SOUND_SPEED_FACTOR * speed)
+                    ),
+                ));
+            }
+        }
+        warnings
+    }
+}
+
+/// c0 is this many times the expected maximum speed: the Mach number stays ≤ 0.1, so the
+/// density varies by about 1 % (`δρ/ρ ~ M²`).
+const SOUND_SPEED_FACTOR: f64 = 10.0;
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The unit vector against a non-zero gravity `g`.
+fn up(g: &[f64]) -> Vec<f64> {
+    let n = norm(g);
+    g.iter().map(|x| -x / n).collect()
+}
+
+/// The lowest and highest height `x·up` over the box `[min, max]`.
+fn height_range(min: &[f64], max: &[f64], up: &[f64]) -> (f64, f64) {
+    min.iter()
+        .zip(max)
+        .zip(up)
+        .fold((0.0, 0.0), |(lo, hi), ((a, b), u)| {
+            let (x, y) = (a * u, b * u);
+            (lo + x.min(y), hi + x.max(y))
+        })
+}
+
+/// `x` to three significant digits, trailing zeros dropped: `1.98090` → `1.98`.
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -77,14 +238,21 @@ pub struct Domain {
 pub enum Boundary {
     /// Wrap around to the opposite face.
     Periodic,
-    /// Reflecting solid wall at both faces.
+    /// Reflecting free-slip wall at both faces, by mirror ghosts (for gases).
     Wall,
+    /// Nothing at the faces; walls come from wall blocks.
+    None,
+    /// Layers of wall particles generated just outside both faces, at the spacing of the
+    /// nearest fluid block, with the condition of [`Physics::wall_slip`].
+    Solid,
 }
 
 /// A block of particles on a regular lattice.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct Block {
+    /// Fluid or wall.
+    pub kind: BlockKind,
     /// Lower corner of the box.
     pub min: Vec<f64>,
     /// Upper corner of the box.
@@ -93,12 +261,27 @@ pub struct Block {
     pub spacing: f64,
     /// Lattice points per axis, each ≥ 1: `(max − min)/spacing`, a whole number.
     pub counts: Vec<usize>,
-    /// Initial density, > 0.
+    /// Initial density, > 0; for a hydrostatic block, the density at its free surface (= ρ0),
+    /// see [`Case::initial_density`].
     pub density: f64,
-    /// Initial thermodynamic state.
+    /// Initial thermodynamic state: [`Thermo::FromDensity`] for wall blocks and with the tait
+    /// equation of state, a pressure or internal energy for fluid blocks of an ideal gas.
     pub initial: Thermo,
-    /// Initial velocity.
+    /// Initial velocity; a wall block's prescribed velocity for the whole run.
     pub velocity: Vec<f64>,
+    /// Start at hydrostatic equilibrium (fluid blocks only, with gravity and the tait
+    /// equation of state): see [`Case::initial_density`].
+    pub hydrostatic: bool,
+}
+
+/// What the particles of a block are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlockKind {
+    /// Fluid particles.
+    Fluid,
+    /// Fixed boundary particles moving with the block's velocity (Adami et al. 2012): their
+    /// positions never change, so a moving wall slides along itself.
+    Wall,
 }
 
 impl Block {
@@ -107,7 +290,8 @@ impl Block {
         self.counts.iter().product()
     }
 
-    /// Mass of each particle of the block: `density·spacing^d`.
+    /// Mass of each particle of the block: `density·spacing^d` (for a hydrostatic block,
+    /// of a particle at the free surface).
     pub fn particle_mass(&self) -> f64 {
         self.density * self.spacing.powi(self.counts.len() as i32)
     }
@@ -125,10 +309,14 @@ impl Block {
 /// The initial thermodynamic state of a block, besides its density.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Thermo {
-    /// Initial pressure, > 0.
+    /// Initial pressure, > 0 (ideal gas).
     Pressure(f64),
-    /// Initial specific internal energy, > 0.
+    /// Initial specific internal energy, > 0 (ideal gas).
     InternalEnergy(f64),
+    /// Nothing besides the density: with the tait equation of state the pressure follows from
+    /// the density; for wall blocks the engine extrapolates it from the fluid (Adami et al.
+    /// 2012).
+    FromDensity,
 }
 
 /// The physical model.
@@ -139,10 +327,17 @@ pub struct Physics {
     pub eos: Eos,
     /// Artificial viscosity.
     pub viscosity: Viscosity,
-    /// Artificial conductivity.
+    /// Artificial conductivity; always `None` with the tait equation of state.
     pub conductivity: Conductivity,
-    /// Uniform gravity, `dimension` entries, if any.
+    /// Physical (laminar) viscosity.
+    pub physical_viscosity: PhysicalViscosity,
+    /// Uniform gravity (m/s²), `dimension` entries, if any.
     pub gravity: Option<Vec<f64>>,
+    /// The tangential condition at solid walls (wall blocks and `"solid"` axes).
+    pub wall_slip: WallSlip,
+    /// The user's hint for the largest flow speed (m/s, > 0), if given; see
+    /// [`Case::expected_max_speed`].
+    pub expected_max_speed: Option<f64>,
 }
 
 /// Equation of state.
@@ -153,6 +348,38 @@ pub enum Eos {
         /// Adiabatic index, > 1.
         gamma: f64,
     },
+    /// Tait/Cole liquid `p = B((ρ/ρ0)^γ − 1) + background_pressure`, `B = ρ0·c0²/γ`.
+    Tait {
+        /// Rest density (kg/m³), > 0.
+        rho0: f64,
+        /// Sound speed (m/s), > 0, if given; [`Case::sound_speed`] resolves it.
+        c0: Option<f64>,
+        /// Exponent, > 1 (default 7).
+        gamma: f64,
+        /// Background pressure (Pa), ≥ 0 (default 0); > 0 with the transport velocity.
+        background_pressure: f64,
+    },
+}
+
+/// Physical (laminar) viscosity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PhysicalViscosity {
+    /// Inviscid.
+    None,
+    /// Morris, Fox & Zhu (1997) laminar viscosity.
+    Morris1997 {
+        /// Kinematic viscosity (m²/s), > 0.
+        nu: f64,
+    },
+}
+
+/// The tangential condition at solid walls (Adami et al. 2012).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallSlip {
+    /// The fluid takes the wall's velocity at the wall.
+    NoSlip,
+    /// No tangential stress at the wall.
+    FreeSlip,
 }
 
 /// Artificial viscosity; every coefficient ≥ 0, every ε > 0.
@@ -215,6 +442,26 @@ pub struct Sph {
     pub shepard: bool,
     /// Time integrator.
     pub integrator: Integrator,
+    /// δ-SPH density diffusion coefficient δ in [0, 1], if any (continuity density only).
+    pub delta_sph: Option<f64>,
+    /// Shepard re-initialisation of the continuity density every k ≥ 1 steps, if any
+    /// (continuity density only).
+    pub shepard_every: Option<u32>,
+    /// XSPH coefficient ε in [0, 1], if any.
+    pub xsph: Option<f64>,
+    /// Particle shifting.
+    pub shifting: Shifting,
+}
+
+/// Particle shifting against the tensile instability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shifting {
+    /// None.
+    None,
+    /// Lind et al. (2012) Fickian shifting.
+    Lind2012,
+    /// Adami et al. (2013) transport velocity, with the tait background pressure (> 0).
+    TransportVelocity,
 }
 
 /// Smoothing kernel.
@@ -301,6 +548,52 @@ pub enum Reference {
         right: RiemannState,
         /// `[from, to]` inside the domain along `axis`, from < to.
         region: [f64; 2],
+    },
+    /// A liquid at rest: `p = ρ0·|g|·(surface − z)`.
+    Hydrostatic {
+        /// Free-surface height along `axis` (m), inside the domain.
+        surface: f64,
+        /// Vertical axis, < dimension.
+        axis: usize,
+    },
+    /// Collapse of a liquid column, against Martin & Moyce (1952); dimension ≥ 2.
+    DamBreak {
+        /// Column width a (m), > 0.
+        column_width: f64,
+        /// Column height (m), > 0.
+        column_height: f64,
+    },
+    /// Plane Poiseuille flow (Morris et al. 1997); dimension ≥ 2.
+    Poiseuille {
+        /// Body force per unit mass (m/s²), finite and not 0.
+        body_force: f64,
+        /// Plate distance (m), > 0.
+        width: f64,
+        /// Axis across the channel, < dimension.
+        axis: usize,
+    },
+    /// Plane Couette flow; dimension ≥ 2.
+    Couette {
+        /// Velocity of the moving plate (m/s), finite and not 0.
+        wall_velocity: f64,
+        /// Plate distance (m), > 0.
+        width: f64,
+        /// Axis across the channel, < dimension.
+        axis: usize,
+    },
+    /// Decaying Taylor–Green vortex; dimension 2.
+    TaylorGreen {
+        /// Initial amplitude (m/s), > 0.
+        u0: f64,
+        /// Reynolds number, > 0.
+        reynolds: f64,
+    },
+    /// Lid-driven cavity against Ghia et al. (1982); dimension 2.
+    LidDrivenCavity {
+        /// Reynolds number, > 0.
+        reynolds: f64,
+        /// Lid velocity (m/s), finite and not 0.
+        lid_velocity: f64,
     },
 }
 

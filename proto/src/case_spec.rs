@@ -10,8 +10,11 @@
 mod physics;
 mod sph;
 
-pub use physics::{ConductivitySpec, EosSpec, PhysicsSpec, ViscositySpec};
-pub use sph::{DensitySpec, IntegratorSpec, KernelSpec, SmoothingSpec, SphSpec};
+pub use physics::{
+    ConductivitySpec, EosSpec, PhysicalViscositySpec, PhysicsSpec, ViscositySpec, WallSlipSpec,
+    WallSpec,
+};
+pub use sph::{DensitySpec, IntegratorSpec, KernelSpec, ShiftingSpec, SmoothingSpec, SphSpec};
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -69,33 +72,67 @@ pub struct DomainSpec {
 pub enum BoundarySpec {
     /// Particles leaving through one face re-enter through the opposite one.
     Periodic,
-    /// A reflecting solid wall at both faces.
+    /// A reflecting, free-slip wall at both faces made of mirror ghosts (for gases).
     Wall,
+    /// Nothing at the faces: walls, if any, come from wall blocks (`"kind": "wall"`). A
+    /// particle leaving the domain stops the run.
+    None,
+    /// Solid walls at both faces: the engine generates layers of wall particles just outside
+    /// them, at the spacing of the nearest fluid block, with the condition of `physics.wall`
+    /// (Adami et al. 2012; for liquids).
+    Solid,
 }
 
 /// A block of particles on a regular lattice filling a box.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BlockSpec {
-    /// The box the lattice fills; it must lie inside the domain.
+    /// The box the lattice fills; it must lie inside the domain (wall blocks too).
     #[serde(rename = "box")]
     pub region: BoxSpec,
     /// Lattice spacing (> 0). Particles sit at `min + (i + 1/2)·spacing` on every axis, so the
     /// box extent along each axis must be a whole number of spacings. Particle mass is
     /// `density·spacing^dimension`.
     pub spacing: f64,
-    /// Initial mass density (> 0).
+    /// Initial mass density (> 0). For a hydrostatic block, the density at its free surface,
+    /// which must be the tait `rho0`.
     pub density: f64,
-    /// Initial pressure (> 0). Give exactly one of `pressure` and `internal_energy`.
+    /// Initial pressure (> 0). Fluid blocks with the ideal gas give exactly one of `pressure`
+    /// and `internal_energy`; with the tait equation of state, and for wall blocks, neither.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure: Option<f64>,
-    /// Initial specific internal energy (> 0). Give exactly one of `pressure` and
-    /// `internal_energy`.
+    /// Initial specific internal energy (> 0). Fluid blocks with the ideal gas give exactly one
+    /// of `pressure` and `internal_energy`; with the tait equation of state, and for wall
+    /// blocks, neither.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub internal_energy: Option<f64>,
-    /// Initial velocity, `dimension` entries. Default: zero.
+    /// Initial velocity, `dimension` entries; for a wall block, its prescribed velocity for the
+    /// whole run. Default: zero.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity: Option<Vec<f64>>,
+    /// What the particles are. Default: `"fluid"`.
+    #[serde(default)]
+    pub kind: BlockKindSpec,
+    /// Start a fluid block at hydrostatic equilibrium: the initial density follows from the
+    /// tait equation of state with `p − background_pressure = ρ0·|g|·(H − z')`, z' the height
+    /// against gravity and H the block's top (its free surface is the block's upper face
+    /// against gravity). Needs `physics.gravity` and the tait equation of state. Default:
+    /// false.
+    #[serde(default)]
+    pub hydrostatic: bool,
+}
+
+/// What the particles of a block are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BlockKindSpec {
+    /// Fluid particles, moved by the equations of motion.
+    #[default]
+    Fluid,
+    /// A layer of fixed boundary particles (Adami et al. 2012): their velocity is the block's
+    /// `velocity` at all times but their positions never change, so a moving wall slides along
+    /// itself (a lid, a Couette plate). Give the layer at least a kernel support of thickness.
+    Wall,
 }
 
 /// An axis-aligned box.
@@ -163,6 +200,65 @@ pub enum ReferenceSpec {
         /// domain. Default: the domain along `axis`.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         region: Option<[f64; 2]>,
+    },
+    /// A liquid at rest under gravity (Adami et al. 2012's tank): `p = ρ0·|g|·(surface − z)`
+    /// below the free surface, and no velocity.
+    Hydrostatic {
+        /// Height of the free surface along `axis` (m), inside the domain.
+        surface: f64,
+        /// The vertical axis (gravity along −axis), less than `dimension`.
+        axis: usize,
+    },
+    /// The collapse of a liquid column against a wall: the surge front `Z/a` against
+    /// `T = t·sqrt(2|g|/a)`, measured by Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, 312.
+    /// Needs `dimension` ≥ 2.
+    DamBreak {
+        /// Initial width a of the column (m, > 0), from the wall it stands against.
+        column_width: f64,
+        /// Initial height of the column (m, > 0); Martin & Moyce's columns are 2a high.
+        column_height: f64,
+    },
+    /// Plane Poiseuille flow between plates at rest, started from rest by a body force: the
+    /// series solution of Morris et al. (1997). The profile is the velocity along the flow as
+    /// a function of the distance from the plate at the domain's lower face along `axis`.
+    /// Needs `dimension` ≥ 2.
+    Poiseuille {
+        /// The body force per unit mass F driving the flow (m/s², not 0), as given in
+        /// `physics.gravity` along the flow.
+        body_force: f64,
+        /// Distance L between the plates (m, > 0).
+        width: f64,
+        /// The axis across the channel (normal to the plates), less than `dimension`.
+        axis: usize,
+    },
+    /// Plane Couette flow started from rest by the upper plate: the series solution
+    /// `v(y, t) = V0·y/L + Σ 2V0(−1)ⁿ/(nπ)·sin(nπy/L)·exp(−n²π²νt/L²)`, y from the plate at
+    /// rest at the domain's lower face along `axis`. Needs `dimension` ≥ 2.
+    Couette {
+        /// Velocity V0 of the moving plate along the flow (m/s, not 0).
+        wall_velocity: f64,
+        /// Distance L between the plates (m, > 0).
+        width: f64,
+        /// The axis across the channel (normal to the plates), less than `dimension`.
+        axis: usize,
+    },
+    /// The decaying Taylor–Green vortex in the periodic unit box:
+    /// `u = −U·e^{bt}·cos 2πx·sin 2πy`, `v = U·e^{bt}·sin 2πx·cos 2πy`, `b = −8π²/Re`. Needs
+    /// `dimension` 2.
+    TaylorGreen {
+        /// Initial velocity amplitude U (m/s, > 0).
+        u0: f64,
+        /// Reynolds number Re (> 0).
+        reynolds: f64,
+    },
+    /// The lid-driven square cavity: u on the vertical centre line against the table of Ghia,
+    /// Ghia & Shin (1982), J. Comput. Phys. 48, 387, in units of the lid velocity. Needs
+    /// `dimension` 2.
+    LidDrivenCavity {
+        /// Reynolds number Re (> 0); Ghia et al. tabulate Re = 100 to 10000.
+        reynolds: f64,
+        /// Velocity of the lid along the x axis (m/s, not 0).
+        lid_velocity: f64,
     },
 }
 

@@ -20,6 +20,28 @@
 //! assert_eq!(case.sph.eta, 1.2); // the cubic spline's default
 //! ```
 //!
+//! Liquids use the tait equation of state: blocks then give `density` only, walls are blocks
+//! of `"kind": "wall"` (or `"solid"` axes), and the sound speed `c0`, when not given, is
+//! derived from the flow's expected maximum speed ([`Case::sound_speed`]). Advice that does
+//! not make a case invalid, such as a given `c0` too small for the flow, is in
+//! [`Case::warnings`]:
+//!
+//! ```
+//! use sph_proto::{parse_case, Limits};
+//! let json = r#"{
+//!   "name": "column", "dimension": 1,
+//!   "domain": { "min": [0.0], "max": [1.0], "boundaries": ["solid"] },
+//!   "particles": [{ "box": { "min": [0.0], "max": [0.5] }, "spacing": 0.01,
+//!                   "density": 1000.0, "hydrostatic": true }],
+//!   "physics": { "eos": { "tait": { "rho0": 1000.0, "c0": 20.0 } }, "gravity": [-9.81] },
+//!   "time": { "end": 1.0 }
+//! }"#;
+//! let case = parse_case(json, &Limits::default()).unwrap();
+//! // A free fall of 0.5 m reaches sqrt(2·9.81·0.5) = 3.13 m/s: c0 should be ≥ 31.3.
+//! assert!((case.expected_max_speed() - 3.132).abs() < 1e-3);
+//! assert_eq!(case.warnings()[0].pointer, "/physics/eos/tait/c0");
+//! ```
+//!
 //! Errors carry RFC 6901 pointers: [`CaseError::Json`] for text that does not have the
 //! case's shape (a server's 400), [`CaseError::Invalid`] with every problem for values that
 //! are not acceptable (422); [`CaseError::errors`] lists them as `{pointer, detail}`.
@@ -34,13 +56,15 @@ mod stream;
 mod validate;
 
 pub use case::{
-    Block, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel, Limits,
-    Output, Physics, Reference, RiemannState, Sph, Thermo, Time, Viscosity,
+    Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel,
+    Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState, Shifting, Sph, Thermo,
+    Time, Viscosity, WallSlip,
 };
 pub use case_spec::{
-    BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec, DomainSpec, EosSpec,
-    IntegratorSpec, KernelSpec, OutputSpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec,
-    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec,
+    BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec,
+    DomainSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec,
+    PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
+    ViscositySpec, WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

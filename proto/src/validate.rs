@@ -8,15 +8,17 @@ mod check;
 mod particles;
 mod reference;
 
+pub(crate) use check::short;
 use check::Checker;
 
 use crate::case::{
     Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel, Limits, Output,
-    Physics, Sph, Time, Viscosity,
+    PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity, WallSlip,
 };
 use crate::case_spec::{
     BoundarySpec, CaseSpec, ConductivitySpec, DensitySpec, EosSpec, IntegratorSpec, KernelSpec,
-    OutputSpec, PhysicsSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec,
+    OutputSpec, PhysicalViscositySpec, PhysicsSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
+    ViscositySpec, WallSlipSpec,
 };
 use crate::error::ValidationErrors;
 
@@ -35,9 +37,16 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
         }
     };
     let domain = domain(&mut c, spec, dimension);
-    let blocks = particles::blocks(&mut c, &spec.particles, dimension, domain.as_ref(), limits);
+    let blocks = particles::blocks(
+        &mut c,
+        &spec.particles,
+        &spec.physics,
+        dimension,
+        domain.as_ref(),
+        limits,
+    );
     let physics = physics(&mut c, &spec.physics, dimension);
-    let sph = sph(&mut c, &spec.sph);
+    let sph = sph(&mut c, &spec.sph, &spec.physics.eos);
     let time = time(&mut c, &spec.time, limits);
     let output = output(&mut c, &spec.output, time.as_ref());
     let reference = match &spec.reference {
@@ -57,18 +66,39 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
             Some(time),
             Some(output),
             Some(reference),
-        ) if c.errors.is_empty() => Ok(Case {
-            name,
-            dimension,
-            domain,
-            blocks,
-            physics,
-            sph,
-            time,
-            output,
-            reference,
-        }),
+        ) if c.errors.is_empty() => {
+            let case = Case {
+                name,
+                dimension,
+                domain,
+                blocks,
+                physics,
+                sph,
+                time,
+                output,
+                reference,
+            };
+            derived_sound_speed(&mut c, &case);
+            if c.errors.is_empty() {
+                Ok(case)
+            } else {
+                Err(ValidationErrors(c.errors))
+            }
+        }
         _ => Err(ValidationErrors(c.errors)),
+    }
+}
+
+/// A tait case without `c0` needs something to derive it from.
+fn derived_sound_speed(c: &mut Checker, case: &Case) {
+    if let Eos::Tait { c0: None, .. } = case.physics.eos {
+        if case.expected_max_speed() <= 0.0 {
+            c.push(
+                "/physics/eos/tait",
+                "give c0 (or physics.expected_max_speed): without gravity or a block velocity \
+                 the expected maximum speed is 0, so c0 cannot be derived from it",
+            );
+        }
     }
 }
 
@@ -117,6 +147,8 @@ fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<
                 .map(|b| match b {
                     BoundarySpec::Periodic => Boundary::Periodic,
                     BoundarySpec::Wall => Boundary::Wall,
+                    BoundarySpec::None => Boundary::None,
+                    BoundarySpec::Solid => Boundary::Solid,
                 })
                 .collect()
         });
@@ -130,14 +162,39 @@ fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<
     })
 }
 
-fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
-    let eos = match spec.eos {
+fn eos(c: &mut Checker, spec: &EosSpec) -> Option<Eos> {
+    match *spec {
         EosSpec::IdealGas { gamma } => c
             .greater("/physics/eos/ideal_gas/gamma", gamma, 1.0)
             .map(|gamma| Eos::IdealGas { gamma }),
-    };
+        EosSpec::Tait {
+            rho0,
+            c0,
+            gamma,
+            background_pressure,
+        } => {
+            let t = "/physics/eos/tait";
+            let rho0 = c.positive(&format!("{t}/rho0"), rho0);
+            let c0 = match c0 {
+                Some(c0) => c.positive(&format!("{t}/c0"), c0).map(Some),
+                None => Some(None),
+            };
+            let gamma = c.greater(&format!("{t}/gamma"), gamma, 1.0);
+            let background_pressure =
+                c.non_negative(&format!("{t}/background_pressure"), background_pressure);
+            Some(Eos::Tait {
+                rho0: rho0?,
+                c0: c0?,
+                gamma: gamma?,
+                background_pressure: background_pressure?,
+            })
+        }
+    }
+}
+
+fn viscosity(c: &mut Checker, spec: &ViscositySpec) -> Option<Viscosity> {
     let v = "/physics/viscosity";
-    let viscosity = match spec.viscosity {
+    match *spec {
         ViscositySpec::None => Some(Viscosity::None),
         ViscositySpec::Monaghan1992 {
             alpha,
@@ -169,26 +226,59 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
                 beta: beta?,
             })
         }
-    };
-    let conductivity = match spec.conductivity {
-        ConductivitySpec::None => Some(Conductivity::None),
-        ConductivitySpec::Price2008 { alpha_u } => c
-            .non_negative("/physics/conductivity/price2008/alpha_u", alpha_u)
+    }
+}
+
+fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
+    // Each part in its own function, so that a `?` there never skips the checks after it.
+    let eos = eos(c, &spec.eos);
+    let viscosity = viscosity(c, &spec.viscosity);
+    let tait = matches!(spec.eos, EosSpec::Tait { .. });
+    let conductivity = match (&spec.conductivity, tait) {
+        (None, true) | (Some(ConductivitySpec::None), _) => Some(Conductivity::None),
+        (None, false) => Some(Conductivity::Price2008 { alpha_u: 1.0 }),
+        (Some(ConductivitySpec::Price2008 { .. }), true) => {
+            c.push(
+                "/physics/conductivity",
+                "not used with the tait equation of state: there is no energy equation; \
+                 give \"none\" or leave it out",
+            );
+            None
+        }
+        (Some(ConductivitySpec::Price2008 { alpha_u }), false) => c
+            .non_negative("/physics/conductivity/price2008/alpha_u", *alpha_u)
             .map(|alpha_u| Conductivity::Price2008 { alpha_u }),
+    };
+    let physical_viscosity = match spec.physical_viscosity {
+        PhysicalViscositySpec::None => Some(PhysicalViscosity::None),
+        PhysicalViscositySpec::Morris1997 { nu } => c
+            .positive("/physics/physical_viscosity/morris1997/nu", nu)
+            .map(|nu| PhysicalViscosity::Morris1997 { nu }),
     };
     let gravity = match &spec.gravity {
         Some(g) => c.vector("/physics/gravity", g, dimension).map(Some),
+        None => Some(None),
+    };
+    let wall_slip = match spec.wall.slip {
+        WallSlipSpec::NoSlip => WallSlip::NoSlip,
+        WallSlipSpec::FreeSlip => WallSlip::FreeSlip,
+    };
+    let expected_max_speed = match spec.expected_max_speed {
+        Some(v) => c.positive("/physics/expected_max_speed", v).map(Some),
         None => Some(None),
     };
     Some(Physics {
         eos: eos?,
         viscosity: viscosity?,
         conductivity: conductivity?,
+        physical_viscosity: physical_viscosity?,
         gravity: gravity?,
+        wall_slip,
+        expected_max_speed: expected_max_speed?,
     })
 }
 
-fn sph(c: &mut Checker, spec: &SphSpec) -> Option<Sph> {
+fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
     let kernel = match spec.kernel {
         KernelSpec::CubicSpline => Kernel::CubicSpline,
         KernelSpec::QuinticSpline => Kernel::QuinticSpline,
@@ -200,6 +290,62 @@ fn sph(c: &mut Checker, spec: &SphSpec) -> Option<Sph> {
         None => Some(kernel.default_eta()),
     };
     let h_tolerance = c.within("/sph/h_tolerance", spec.h_tolerance, (0.0, 0.1), false);
+    let continuity = spec.density == DensitySpec::Continuity;
+    let delta_sph = match spec.delta_sph {
+        None => Some(None),
+        Some(delta) => {
+            let delta = c.within("/sph/delta_sph", delta, (0.0, 1.0), true);
+            continuity_only(c, "/sph/delta_sph", "δ-SPH diffuses", continuity);
+            delta.filter(|_| continuity).map(Some)
+        }
+    };
+    let shepard_every = match spec.shepard_every {
+        None => Some(None),
+        Some(0) => {
+            c.push("/sph/shepard_every", "must be ≥ 1, got 0");
+            None
+        }
+        Some(k) => {
+            continuity_only(c, "/sph/shepard_every", "it re-initialises", continuity);
+            continuity.then_some(Some(k))
+        }
+    };
+    let xsph = match spec.xsph {
+        None => Some(None),
+        Some(eps) => c.within("/sph/xsph", eps, (0.0, 1.0), true).map(Some),
+    };
+    let shifting = match spec.shifting {
+        ShiftingSpec::None => Some(Shifting::None),
+        ShiftingSpec::Lind2012 => Some(Shifting::Lind2012),
+        ShiftingSpec::TransportVelocity => match *eos {
+            EosSpec::Tait {
+                background_pressure,
+                ..
+            } if background_pressure > 0.0 => Some(Shifting::TransportVelocity),
+            EosSpec::Tait {
+                background_pressure,
+                ..
+            } => {
+                c.push(
+                    "/sph/shifting",
+                    format!(
+                        "transport_velocity needs background_pressure > 0 in the tait \
+                         equation of state (/physics/eos/tait/background_pressure), got \
+                         {background_pressure}"
+                    ),
+                );
+                None
+            }
+            EosSpec::IdealGas { .. } => {
+                c.push(
+                    "/sph/shifting",
+                    "transport_velocity needs the tait equation of state with \
+                     background_pressure > 0",
+                );
+                None
+            }
+        },
+    };
     Some(Sph {
         kernel,
         eta: eta?,
@@ -214,7 +360,24 @@ fn sph(c: &mut Checker, spec: &SphSpec) -> Option<Sph> {
             IntegratorSpec::VerletDkd => Integrator::VerletDkd,
             IntegratorSpec::LeapfrogKdk => Integrator::LeapfrogKdk,
         },
+        delta_sph: delta_sph?,
+        shepard_every: shepard_every?,
+        xsph: xsph?,
+        shifting: shifting?,
     })
+}
+
+/// An option of the continuity density, given with the summation density.
+fn continuity_only(c: &mut Checker, pointer: &str, what: &str, continuity: bool) {
+    if !continuity {
+        c.push(
+            pointer,
+            format!(
+                "only used with density \"continuity\" ({what} the integrated density), \
+                 got \"summation\""
+            ),
+        );
+    }
 }
 
 fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {

@@ -2,7 +2,8 @@
 //! the only place that knows both vocabularies.
 
 use sph_engine::physics::{
-    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Price2008, Viscosity, WallSlip,
+    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, Price2008, Tait, Viscosity,
+    WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, LatticeBlock};
@@ -24,13 +25,31 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             thermo: match b.initial {
                 proto::Thermo::Pressure(p) => InitialThermo::Pressure(p),
                 proto::Thermo::InternalEnergy(u) => InitialThermo::InternalEnergy(u),
+                proto::Thermo::FromDensity => InitialThermo::Density,
             },
             velocity: b.velocity.clone(),
-            kind: BlockKind::Fluid,
-            hydrostatic: false,
+            kind: match b.kind {
+                proto::BlockKind::Fluid => BlockKind::Fluid,
+                proto::BlockKind::Wall => BlockKind::Wall,
+            },
+            hydrostatic: b.hydrostatic,
         })
         .collect();
-    let proto::Eos::IdealGas { gamma } = case.physics.eos;
+    let eos = match case.physics.eos {
+        proto::Eos::IdealGas { gamma } => Eos::IdealGas(IdealGas { gamma }),
+        proto::Eos::Tait {
+            rho0,
+            gamma,
+            background_pressure,
+            ..
+        } => Eos::Tait(Tait {
+            rho0,
+            // Validation resolved c0 (given, or 10 × the expected maximum speed).
+            c0: case.sound_speed().unwrap_or(f64::NAN),
+            gamma,
+            background_pressure,
+        }),
+    };
     let sph = &case.sph;
     Scene {
         dimension: case.dimension,
@@ -43,6 +62,8 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             .map(|b| match b {
                 proto::Boundary::Periodic => Boundary::Periodic,
                 proto::Boundary::Wall => Boundary::Wall,
+                proto::Boundary::Solid => Boundary::Solid,
+                proto::Boundary::None => Boundary::None,
             })
             .collect(),
         blocks,
@@ -78,7 +99,7 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             dt_min: case.time.dt_min,
             max_steps: case.time.max_steps,
         },
-        eos: Eos::IdealGas(IdealGas { gamma }),
+        eos,
         viscosity: match case.physics.viscosity {
             proto::Viscosity::None => None,
             proto::Viscosity::Monaghan1992 {
@@ -102,11 +123,17 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
         },
         gravity: case.physics.gravity.clone(),
-        physical_viscosity: None,
-        delta_sph: None,
-        wall_slip: WallSlip::NoSlip,
-        xsph: None,
-        shepard_every: None,
+        physical_viscosity: match case.physics.physical_viscosity {
+            proto::PhysicalViscosity::None => None,
+            proto::PhysicalViscosity::Morris1997 { nu } => Some(Morris1997 { nu }),
+        },
+        delta_sph: sph.delta_sph,
+        wall_slip: match case.physics.wall_slip {
+            proto::WallSlip::NoSlip => WallSlip::NoSlip,
+            proto::WallSlip::FreeSlip => WallSlip::FreeSlip,
+        },
+        xsph: sph.xsph,
+        shepard_every: sph.shepard_every,
     }
 }
 
@@ -122,7 +149,11 @@ pub fn reference_from_case(case: &proto::Case) -> Result<Option<ShockTube>, Stri
     else {
         return Ok(None);
     };
-    let proto::Eos::IdealGas { gamma } = case.physics.eos;
+    let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+        return Err(
+            "/reference/shock_tube: a shock tube needs the ideal_gas equation of state".into(),
+        );
+    };
     let state = |s: &proto::RiemannState| PrimitiveState {
         density: s.density,
         velocity: s.velocity,

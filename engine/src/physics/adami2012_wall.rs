@@ -28,7 +28,12 @@ pub struct WallSums<const D: usize> {
 
 impl<const D: usize> WallSums<D> {
     pub fn new() -> Self {
-        WallSums { w: 0.0, pw: 0.0, rho_r_w: Vector::zeros(), v_w: Vector::zeros() }
+        WallSums {
+            w: 0.0,
+            pw: 0.0,
+            rho_r_w: Vector::zeros(),
+            v_w: Vector::zeros(),
+        }
     }
 
     /// Adds fluid particle f at separation `r_wf = x_w − x_f` with kernel value `w`.

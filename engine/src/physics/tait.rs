@@ -42,6 +42,7 @@ impl Tait {
     pub fn elastic_energy(&self, rho: f64) -> f64 {
         let (g, r0) = (self.gamma, self.rho0);
         let b = self.b();
-        b / (r0.powf(g) * (g - 1.0)) * (rho.powf(g - 1.0) - r0.powf(g - 1.0)) + b * (1.0 / rho - 1.0 / r0)
+        b / (r0.powf(g) * (g - 1.0)) * (rho.powf(g - 1.0) - r0.powf(g - 1.0))
+            + b * (1.0 / rho - 1.0 / r0)
     }
 }

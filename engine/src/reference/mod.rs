@@ -1,7 +1,9 @@
 //! Exact and analytic reference solutions, and the error norms against them.
 
+pub mod hydrostatic;
 pub mod riemann;
 pub mod shock_tube;
 
+pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
 pub use shock_tube::{ShockTube, ShockTubeErrors};

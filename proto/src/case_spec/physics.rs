@@ -1,4 +1,5 @@
-//! Wire types of the physical model: equation of state, viscosity, conductivity, gravity.
+//! Wire types of the physical model: equation of state, viscosity, conductivity, gravity,
+//! walls.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -9,13 +10,28 @@ use serde::{Deserialize, Serialize};
 pub struct PhysicsSpec {
     /// Equation of state. Default: `{"ideal_gas": {"gamma": 1.4}}`.
     pub eos: EosSpec,
-    /// Artificial viscosity. Default: `{"monaghan1997": {"alpha": 1.0, "beta": 2.0}}`.
+    /// Artificial viscosity. Default: `{"monaghan1997": {"alpha": 1.0, "beta": 2.0}}` (for
+    /// liquids, `{"monaghan1992": {"alpha": 0.1, "beta": 0}}` is the usual free-surface choice).
     pub viscosity: ViscositySpec,
-    /// Artificial thermal conductivity. Default: `{"price2008": {"alpha_u": 1.0}}`.
-    pub conductivity: ConductivitySpec,
-    /// Uniform gravitational acceleration, `dimension` entries. Default: none.
+    /// Artificial thermal conductivity. Default: `{"price2008": {"alpha_u": 1.0}}` with the
+    /// ideal gas; `"none"` with the tait equation of state, which has no energy equation (any
+    /// other value is refused there).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub conductivity: Option<ConductivitySpec>,
+    /// Physical (laminar) viscosity of the fluid. Default: `"none"`.
+    pub physical_viscosity: PhysicalViscositySpec,
+    /// Uniform gravitational acceleration (m/s²), `dimension` entries. Default: none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gravity: Option<Vec<f64>>,
+    /// The boundary condition of solid walls (wall blocks and `"solid"` axes). Default:
+    /// `{"slip": "no_slip"}`.
+    pub wall: WallSpec,
+    /// A hint for the largest speed the flow reaches (m/s, > 0), used to derive the tait sound
+    /// speed `c0` and to check a given one: the expected maximum speed is the largest of this,
+    /// `sqrt(2·|g|·H)` (H: how far the highest fluid can fall) and the largest block velocity.
+    /// Default: none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expected_max_speed: Option<f64>,
 }
 
 /// Equation of state.
@@ -27,6 +43,26 @@ pub enum EosSpec {
         /// Adiabatic index γ (> 1). Default: 1.4.
         #[serde(default = "default_gamma")]
         gamma: f64,
+    },
+    /// Tait/Cole equation of state of a weakly compressible liquid (Monaghan 1994; Batchelor
+    /// 1967): `p = B·((ρ/ρ0)^γ − 1) + background_pressure`, `B = ρ0·c0²/γ`. Blocks then give
+    /// `density` only: the pressure follows from it. There is no energy equation.
+    Tait {
+        /// Reference (rest) density ρ0 (kg/m³, > 0).
+        rho0: f64,
+        /// Reference sound speed c0 (m/s, > 0). Default: derived, 10 × the expected maximum
+        /// speed (see `physics.expected_max_speed`), so that density varies by about 1 %. A
+        /// given c0 below that gives a warning.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        c0: Option<f64>,
+        /// Exponent γ (> 1). Default: 7.
+        #[serde(default = "default_tait_gamma")]
+        gamma: f64,
+        /// Background pressure p_b (Pa, ≥ 0) added to every pressure (Adami et al. 2012's χ);
+        /// with `sph.shifting: "transport_velocity"` it is also the background pressure of the
+        /// transport velocity (Adami et al. 2013) and must be > 0. Default: 0.
+        #[serde(default)]
+        background_pressure: f64,
     },
 }
 
@@ -110,8 +146,48 @@ impl Default for ConductivitySpec {
     }
 }
 
+/// Physical (laminar) viscosity.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum PhysicalViscositySpec {
+    /// An inviscid fluid.
+    #[default]
+    None,
+    /// Morris, Fox & Zhu (1997), J. Comput. Phys. 136, 214: the laminar viscous term
+    /// `ν∇²v` for a constant kinematic viscosity.
+    Morris1997 {
+        /// Kinematic viscosity ν (m²/s, > 0).
+        nu: f64,
+    },
+}
+
+/// Solid walls: wall blocks and the layers of `"solid"` axes, as boundary particles with the
+/// generalised wall condition of Adami, Hu & Adams (2012), J. Comput. Phys. 231, 7057: the
+/// pressure extrapolated from the fluid.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallSpec {
+    /// The tangential condition at walls. Default: `"no_slip"`.
+    pub slip: WallSlipSpec,
+}
+
+/// The tangential condition at solid walls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum WallSlipSpec {
+    /// The fluid's velocity at the wall is the wall's (its prescribed velocity, zero for a wall
+    /// at rest): the viscous terms see the wall particles with a velocity extrapolated so.
+    #[default]
+    NoSlip,
+    /// No tangential stress: the viscous terms do not act between fluid and wall.
+    FreeSlip,
+}
+
 fn default_gamma() -> f64 {
     1.4
+}
+fn default_tait_gamma() -> f64 {
+    7.0
 }
 fn default_alpha() -> f64 {
     1.0

@@ -24,6 +24,23 @@ pub struct SphSpec {
     pub shepard: bool,
     /// Time integrator. Default: `"verlet_dkd"`.
     pub integrator: IntegratorSpec,
+    /// δ-SPH density diffusion (Molteni & Colagrossi 2009; Antuono et al. 2010): the
+    /// coefficient δ (dimensionless, in [0, 1], typically 0.1) of the term `δ·h·c0·ψ_ab` added
+    /// to the continuity equation. Only with `density: "continuity"`. Default: none (no
+    /// diffusion).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delta_sph: Option<f64>,
+    /// Re-initialise the continuity density by a Shepard-normalised summation every k steps
+    /// (k ≥ 1). Only with `density: "continuity"`. Default: none (never).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shepard_every: Option<u32>,
+    /// XSPH (Monaghan 1989): particles move with `v_a + ε·Σ_b (m_b/ρ̄_ab)·v_ba·W_ab`; ε
+    /// (dimensionless) in [0, 1], typically 0.5. Default: none (particles move with their
+    /// velocity).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub xsph: Option<f64>,
+    /// Particle shifting against the tensile instability of internal flows. Default: `"none"`.
+    pub shifting: ShiftingSpec,
 }
 
 impl Default for SphSpec {
@@ -36,6 +53,10 @@ impl Default for SphSpec {
             density: DensitySpec::default(),
             shepard: false,
             integrator: IntegratorSpec::default(),
+            delta_sph: None,
+            shepard_every: None,
+            xsph: None,
+            shifting: ShiftingSpec::default(),
         }
     }
 }
@@ -86,6 +107,24 @@ pub enum IntegratorSpec {
     VerletDkd,
     /// Leapfrog in kick–drift–kick form.
     LeapfrogKdk,
+}
+
+/// Particle shifting: keeps the particle distribution regular where the flow stretches it
+/// (tensile instability). Needed in internal flows at low speed (Taylor–Green, lid-driven
+/// cavity, channel flows); a free-surface flow (dam break) does without.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ShiftingSpec {
+    /// No shifting.
+    #[default]
+    None,
+    /// Fickian particle shifting of Lind et al. (2012), J. Comput. Phys. 231, 1499: each step
+    /// moves particles down the gradient of the particle concentration.
+    Lind2012,
+    /// The transport-velocity formulation of Adami, Hu & Adams (2013), J. Comput. Phys. 241,
+    /// 292: particles are advected with a velocity corrected by a background pressure, taken
+    /// from the tait `background_pressure` (which must then be > 0).
+    TransportVelocity,
 }
 
 fn default_h_tolerance() -> f64 {

@@ -1,13 +1,13 @@
-//! Validation of the particle blocks: boxes, lattices, containment, overlap and the particle
-//! budget.
+//! Validation of the particle blocks: boxes, lattices, containment, overlap, the particle
+//! budget, and what each kind of block may give under each equation of state.
 //!
 //! The particle count is computed in `f64` from the per-axis lattice counts before anything
 //! is allocated, so an absurd spacing (`1e-12`) is a clear error, never an overflow or an
 //! out-of-memory abort.
 
 use super::check::{short, Checker};
-use crate::case::{Block, Domain, Limits, Thermo};
-use crate::case_spec::BlockSpec;
+use crate::case::{Block, BlockKind, Domain, Limits, Thermo};
+use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec, PhysicsSpec};
 
 /// Relative tolerance of the lattice fit: `|n·spacing − extent| ≤ 1e-6·extent + 1e-9`.
 const LATTICE_RTOL: f64 = 1e-6;
@@ -25,6 +25,7 @@ struct Lattice {
 pub(crate) fn blocks(
     c: &mut Checker,
     specs: &[BlockSpec],
+    physics: &PhysicsSpec,
     dimension: Option<usize>,
     domain: Option<&Domain>,
     limits: &Limits,
@@ -37,12 +38,19 @@ pub(crate) fn blocks(
     let mut blocks = Vec::with_capacity(specs.len());
     let mut total = 0.0_f64;
     let mut budget_ok = true;
+    if specs.iter().all(|s| s.kind == BlockKindSpec::Wall) {
+        c.push(
+            "/particles",
+            "must have at least 1 fluid block, got only wall blocks",
+        );
+    }
     for (i, spec) in specs.iter().enumerate() {
         let p = format!("/particles/{i}");
         let region = boxed(c, &p, spec, dimension);
         let spacing = c.positive(&format!("{p}/spacing"), spec.spacing);
         let density = c.positive(&format!("{p}/density"), spec.density);
-        let initial = thermo(c, &p, spec);
+        let initial = thermo(c, &p, spec, &physics.eos);
+        let hydrostatic = hydrostatic(c, &p, spec, physics, density);
         let velocity = match &spec.velocity {
             Some(v) => c.vector(&format!("{p}/velocity"), v, dimension),
             None => dimension.map(|d| vec![0.0; d]),
@@ -55,10 +63,28 @@ pub(crate) fn blocks(
             inside(c, &p, l, domain);
             overlaps(c, &p, l, &lattices, domain);
         }
-        if let (Some(l), Some(spacing), Some(counts), Some(density), Some(initial), Some(v)) =
-            (&region, spacing, counts, density, initial, velocity)
-        {
+        if let (
+            Some(l),
+            Some(spacing),
+            Some(counts),
+            Some(density),
+            Some(initial),
+            Some(v),
+            Some(hydrostatic),
+        ) = (
+            &region,
+            spacing,
+            counts,
+            density,
+            initial,
+            velocity,
+            hydrostatic,
+        ) {
             blocks.push(Block {
+                kind: match spec.kind {
+                    BlockKindSpec::Fluid => BlockKind::Fluid,
+                    BlockKindSpec::Wall => BlockKind::Wall,
+                },
                 min: l.min.clone(),
                 max: l.max.clone(),
                 spacing,
@@ -66,6 +92,7 @@ pub(crate) fn blocks(
                 density,
                 initial,
                 velocity: v,
+                hydrostatic,
             });
         }
         lattices.push(region);
@@ -92,8 +119,32 @@ fn boxed(c: &mut Checker, p: &str, spec: &BlockSpec, dimension: Option<usize>) -
         .then_some(Lattice { min, max })
 }
 
-/// Exactly one of pressure and internal energy, and it is > 0.
-fn thermo(c: &mut Checker, p: &str, spec: &BlockSpec) -> Option<Thermo> {
+/// Fluid blocks of an ideal gas: exactly one of pressure and internal energy, and it is > 0.
+/// Wall blocks, and every block with the tait equation of state: neither.
+fn thermo(c: &mut Checker, p: &str, spec: &BlockSpec, eos: &EosSpec) -> Option<Thermo> {
+    let why = match (spec.kind, eos) {
+        (BlockKindSpec::Wall, _) => Some(
+            "not used with wall blocks: the engine extrapolates the wall pressure from the \
+             fluid (Adami et al. 2012)",
+        ),
+        (BlockKindSpec::Fluid, EosSpec::Tait { .. }) => {
+            Some("not used with the tait equation of state: the pressure follows from the density")
+        }
+        (BlockKindSpec::Fluid, EosSpec::IdealGas { .. }) => None,
+    };
+    if let Some(why) = why {
+        let mut ok = true;
+        for (key, value) in [
+            ("pressure", spec.pressure),
+            ("internal_energy", spec.internal_energy),
+        ] {
+            if value.is_some() {
+                c.push(format!("{p}/{key}"), why);
+                ok = false;
+            }
+        }
+        return ok.then_some(Thermo::FromDensity);
+    }
     match (spec.pressure, spec.internal_energy) {
         (Some(pressure), None) => c
             .positive(&format!("{p}/pressure"), pressure)
@@ -116,6 +167,73 @@ fn thermo(c: &mut Checker, p: &str, spec: &BlockSpec) -> Option<Thermo> {
             None
         }
     }
+}
+
+/// `hydrostatic` only on a fluid block, with a non-zero gravity and the tait equation of state,
+/// whose `rho0` is the block's density (the density at its free surface).
+fn hydrostatic(
+    c: &mut Checker,
+    p: &str,
+    spec: &BlockSpec,
+    physics: &PhysicsSpec,
+    density: Option<f64>,
+) -> Option<bool> {
+    if !spec.hydrostatic {
+        return Some(false);
+    }
+    let pointer = format!("{p}/hydrostatic");
+    if spec.kind == BlockKindSpec::Wall {
+        c.push(
+            pointer,
+            "only fluid blocks can be hydrostatic, this is a wall block",
+        );
+        return None;
+    }
+    let mut ok = true;
+    match &physics.gravity {
+        None => {
+            c.push(
+                &pointer,
+                "needs physics.gravity: the hydrostatic pressure ρ0·|g|·(H − z) has no g",
+            );
+            ok = false;
+        }
+        Some(g) if g.iter().all(|&x| x == 0.0) => {
+            c.push(
+                &pointer,
+                "needs a non-zero physics.gravity: the hydrostatic pressure ρ0·|g|·(H − z) \
+                 is 0",
+            );
+            ok = false;
+        }
+        Some(_) => {}
+    }
+    match physics.eos {
+        EosSpec::IdealGas { .. } => {
+            c.push(
+                &pointer,
+                "needs the tait equation of state: the hydrostatic density follows from it",
+            );
+            ok = false;
+        }
+        EosSpec::Tait { rho0, .. } => {
+            // An invalid rho0 is reported at its own pointer.
+            if let Some(density) = density.filter(|_| rho0.is_finite() && rho0 > 0.0) {
+                if (density - rho0).abs() > 1e-9 * rho0 {
+                    c.push(
+                        format!("{p}/density"),
+                        format!(
+                            "must be rho0 ({rho0}) for a hydrostatic block, got {density}: \
+                             it is the density at the free surface, and below it the density \
+                             follows from the depth"
+                        ),
+                    );
+                    ok = false;
+                }
+            }
+        }
+    }
+    ok.then_some(true)
 }
 
 /// Lattice points per axis, after checking the particle budget (in `f64`, before any

@@ -20,17 +20,7 @@ pub(crate) fn reference(
             region,
         } => {
             let p = "/reference/shock_tube";
-            let axis = match dimension {
-                Some(d) if *axis >= d => {
-                    c.push(
-                        format!("{p}/axis"),
-                        format!("must be < dimension ({d}), got {axis}"),
-                    );
-                    None
-                }
-                Some(_) => Some(*axis),
-                None => None,
-            };
+            let axis = axis_of(c, p, *axis, dimension);
             let diaphragm = c.finite(&format!("{p}/diaphragm"), *diaphragm);
             let left = state(c, &format!("{p}/left"), left);
             let right = state(c, &format!("{p}/right"), right);
@@ -95,7 +85,148 @@ pub(crate) fn reference(
                 region: region?,
             })
         }
+        ReferenceSpec::Hydrostatic { surface, axis } => {
+            let p = "/reference/hydrostatic";
+            let axis = axis_of(c, p, *axis, dimension);
+            let surface = c.finite(&format!("{p}/surface"), *surface);
+            let (axis, domain, surface) = (axis?, domain?, surface?);
+            let (lo, hi) = (domain.min[axis], domain.max[axis]);
+            let tol = 1e-9 * (hi - lo);
+            if surface < lo - tol || surface > hi + tol {
+                c.push(
+                    format!("{p}/surface"),
+                    format!(
+                        "must lie inside the domain along axis {axis} [{lo}, {hi}], got {surface}"
+                    ),
+                );
+                return None;
+            }
+            Some(Reference::Hydrostatic { surface, axis })
+        }
+        ReferenceSpec::DamBreak {
+            column_width,
+            column_height,
+        } => {
+            let p = "/reference/dam_break";
+            let dim = needs_dimension(c, p, "the dam break", dimension, 2..=3);
+            let column_width = c.positive(&format!("{p}/column_width"), *column_width);
+            let column_height = c.positive(&format!("{p}/column_height"), *column_height);
+            dim?;
+            Some(Reference::DamBreak {
+                column_width: column_width?,
+                column_height: column_height?,
+            })
+        }
+        ReferenceSpec::Poiseuille {
+            body_force,
+            width,
+            axis,
+        } => {
+            let p = "/reference/poiseuille";
+            let dim = needs_dimension(c, p, "plane Poiseuille flow", dimension, 2..=3);
+            let body_force = non_zero(c, &format!("{p}/body_force"), *body_force);
+            let width = c.positive(&format!("{p}/width"), *width);
+            let axis = axis_of(c, p, *axis, dimension);
+            dim?;
+            Some(Reference::Poiseuille {
+                body_force: body_force?,
+                width: width?,
+                axis: axis?,
+            })
+        }
+        ReferenceSpec::Couette {
+            wall_velocity,
+            width,
+            axis,
+        } => {
+            let p = "/reference/couette";
+            let dim = needs_dimension(c, p, "plane Couette flow", dimension, 2..=3);
+            let wall_velocity = non_zero(c, &format!("{p}/wall_velocity"), *wall_velocity);
+            let width = c.positive(&format!("{p}/width"), *width);
+            let axis = axis_of(c, p, *axis, dimension);
+            dim?;
+            Some(Reference::Couette {
+                wall_velocity: wall_velocity?,
+                width: width?,
+                axis: axis?,
+            })
+        }
+        ReferenceSpec::TaylorGreen { u0, reynolds } => {
+            let p = "/reference/taylor_green";
+            let dim = needs_dimension(c, p, "the Taylor–Green vortex", dimension, 2..=2);
+            let u0 = c.positive(&format!("{p}/u0"), *u0);
+            let reynolds = c.positive(&format!("{p}/reynolds"), *reynolds);
+            dim?;
+            Some(Reference::TaylorGreen {
+                u0: u0?,
+                reynolds: reynolds?,
+            })
+        }
+        ReferenceSpec::LidDrivenCavity {
+            reynolds,
+            lid_velocity,
+        } => {
+            let p = "/reference/lid_driven_cavity";
+            let dim = needs_dimension(c, p, "the lid-driven cavity", dimension, 2..=2);
+            let reynolds = c.positive(&format!("{p}/reynolds"), *reynolds);
+            let lid_velocity = non_zero(c, &format!("{p}/lid_velocity"), *lid_velocity);
+            dim?;
+            Some(Reference::LidDrivenCavity {
+                reynolds: reynolds?,
+                lid_velocity: lid_velocity?,
+            })
+        }
     }
+}
+
+/// `axis` (at `{p}/axis`) is less than the dimension.
+fn axis_of(c: &mut Checker, p: &str, axis: usize, dimension: Option<usize>) -> Option<usize> {
+    match dimension {
+        Some(d) if axis >= d => {
+            c.push(
+                format!("{p}/axis"),
+                format!("must be < dimension ({d}), got {axis}"),
+            );
+            None
+        }
+        Some(_) => Some(axis),
+        None => None,
+    }
+}
+
+/// The reference at `p` exists in the dimensions `allowed` only.
+fn needs_dimension(
+    c: &mut Checker,
+    p: &str,
+    what: &str,
+    dimension: Option<usize>,
+    allowed: std::ops::RangeInclusive<usize>,
+) -> Option<()> {
+    let d = dimension?;
+    if allowed.contains(&d) {
+        return Some(());
+    }
+    let (lo, hi) = (allowed.start(), allowed.end());
+    let needed = if lo == hi {
+        format!("dimension {lo}")
+    } else {
+        format!("dimension {lo} to {hi}")
+    };
+    c.push(
+        p,
+        format!("{what} reference needs {needed}, the case has dimension {d}"),
+    );
+    None
+}
+
+/// `value` is finite and not 0 (it scales the reference profile).
+fn non_zero(c: &mut Checker, pointer: &str, value: f64) -> Option<f64> {
+    let value = c.finite(pointer, value)?;
+    if value == 0.0 {
+        c.push(pointer, "must not be 0: it sets the scale of the reference");
+        return None;
+    }
+    Some(value)
 }
 
 /// Density and pressure > 0, velocity finite.

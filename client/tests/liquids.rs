@@ -1,0 +1,49 @@
+//! Weakly compressible liquids against their references (issue #4).
+
+use sph_engine::reference::Hydrostatic;
+use sph_runner::{self as runner, Quiet};
+
+fn preset(name: &str) -> sph_proto::Case {
+    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default()).unwrap()
+}
+
+#[test]
+fn hydrostatic_tank_stays_at_rest_with_the_hydrostatic_pressure() {
+    let case = preset("hydrostatic_tank_2d");
+    let s = runner::run(&case, &mut Quiet).unwrap();
+    assert!((s.last.t - 2.0).abs() < 1e-12);
+    let f = &s.final_frame;
+    // No fluid particle crossed a wall: all inside the tank's interior.
+    for x in &f.x {
+        assert!(
+            (0.0..=1.0).contains(&x[0]) && (0.0..=1.2).contains(&x[1]),
+            "leaked to {x:?}"
+        );
+    }
+    let tank = Hydrostatic {
+        rho0: 1000.0,
+        g: 9.81,
+        surface: 1.0,
+        bottom: 0.0,
+        axis: 1,
+    };
+    let e = tank.errors(f, 10);
+    println!(
+        "hydrostatic tank at t = 2: profile error {:.4} of ρ0 g H, max speed {:.4} of sqrt(gH)",
+        e.profile, e.max_speed
+    );
+    // The issue's bars: the bulk pressure profile within 2 % of ρ0 g (H − z) and the speed below
+    // 1 % of sqrt(gH) after t = 2.
+    assert!(
+        e.profile <= 0.02,
+        "pressure profile off by {:.4} of ρ0 g H",
+        e.profile
+    );
+    assert!(
+        e.max_speed < 0.01,
+        "spurious currents: max speed {:.4} of sqrt(gH)",
+        e.max_speed
+    );
+    assert_eq!(f.x.len(), 1600);
+}
