@@ -25,8 +25,16 @@ impl Observer for Progress {
     }
 }
 
+/// Prints the case's warnings (never fatal) to stderr.
+fn warn(case: &sph_proto::Case) {
+    for w in case.warnings() {
+        eprintln!("warning: {w}");
+    }
+}
+
 pub fn validate(path: &Path, json: bool) -> Result<(), Failure> {
     let c = crate::load_case(path)?;
+    warn(&c);
     if json {
         println!(
             "{}",
