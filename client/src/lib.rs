@@ -5,6 +5,7 @@ pub mod commands;
 pub mod follow;
 pub mod output;
 pub mod plot;
+pub mod study;
 
 /// Reads and validates a case file.
 pub fn load_case(path: &std::path::Path) -> Result<sph_proto::Case, LoadError> {

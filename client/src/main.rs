@@ -92,6 +92,24 @@ enum Command {
     },
     /// Draw energies and momentum against time (and, for shock tubes, the final profile
     /// against the exact solution) from a recording.
+    /// Run the cartesian product of variants of a case and measure the speed/accuracy trade:
+    /// errors against the reference, wall time, steps, particles, peak memory, drifts.
+    Study {
+        case: PathBuf,
+        /// `KEY=v1,v2,…` with KEY a JSON pointer (`/sph/kernel`) or `resolution` (refines every
+        /// spacing by the factor); repeat for a product.
+        #[arg(long, required = true)]
+        vary: Vec<String>,
+        /// Output directory for study.json, study.csv, study.md and the charts.
+        #[arg(short, long, default_value = "study")]
+        output: PathBuf,
+        /// Run the variants as jobs on the server instead of locally.
+        #[arg(long)]
+        remote: bool,
+        /// Local variants run at once (default: one per core, each on one thread).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     Plot {
         recording: PathBuf,
         /// Output file, .svg or .png.
@@ -153,6 +171,25 @@ fn main() -> ExitCode {
             }
         }
         Command::Plot { recording, output } => commands::plot(&recording, &output),
+        Command::Study {
+            case,
+            vary,
+            output,
+            remote,
+            jobs,
+        } => {
+            let place = if remote {
+                api().map(commands::Where::Server).map_err(Into::into)
+            } else {
+                let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+                let jobs = jobs.unwrap_or(cores).max(1);
+                Ok(commands::Where::Local {
+                    jobs,
+                    threads: (cores / jobs).max(1),
+                })
+            };
+            place.and_then(|p| commands::study(&case, &vary, p, &output, json))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,4 +1,4 @@
-//! Writing results to files: the final state as CSV (until the MCAP recorder lands).
+//! Writing results to files: the final state as CSV; the process's peak memory.
 
 use std::io::Write;
 use std::path::Path;
@@ -28,4 +28,12 @@ pub fn write_csv(path: &Path, frame: &Frame) -> std::io::Result<()> {
         )?;
     }
     w.flush()
+}
+
+/// The peak resident set size of this process (Linux `VmHWM`), if the platform reports it.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }

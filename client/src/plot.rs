@@ -103,7 +103,7 @@ impl Format {
 }
 
 /// Registers the embedded font as plotters' `sans-serif` (bold and italic fall back to it).
-fn register_font() -> anyhow::Result<()> {
+pub(crate) fn register_font() -> anyhow::Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED
         .get_or_init(|| plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok());

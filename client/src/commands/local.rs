@@ -136,7 +136,15 @@ fn summary_json(name: &str, s: &RunSummary, threads: usize) -> serde_json::Value
         "momentum_change": s.momentum_change(),
         "mean_neighbours": s.last.mean_neighbours,
     });
+    v["peak_rss_bytes"] = crate::output::peak_rss_bytes().into();
     if let Some(e) = &s.shock_tube {
+        // The error norms a study compares, the primary one first.
+        v["primary_error"] = "l1_density".into();
+        v["errors"] = serde_json::json!({
+            "l1_density": e.l1_density, "l1_velocity": e.l1_velocity,
+            "l1_pressure": e.l1_pressure, "l1_internal_energy": e.l1_internal_energy,
+            "linf_density": e.linf_density,
+        });
         v["shock_tube"] = serde_json::json!({
             "l1_density": e.l1_density, "l1_velocity": e.l1_velocity,
             "l1_pressure": e.l1_pressure, "l1_internal_energy": e.l1_internal_energy,

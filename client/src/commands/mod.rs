@@ -4,11 +4,13 @@ mod local;
 mod plot;
 mod remote;
 mod replay;
+mod study;
 
 pub use local::{run, validate};
 pub use plot::plot;
 pub use remote::{cancel, delete, download, list, status, submit, watch};
 pub use replay::{replay_file, replay_job};
+pub use study::{study, Where};
 
 use crate::api::ApiError;
 
