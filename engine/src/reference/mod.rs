@@ -1,5 +1,7 @@
 //! Exact and analytic reference solutions, and the error norms against them.
 
+pub mod channel_flow;
+pub mod dam_break;
 pub mod hydrostatic;
 pub mod riemann;
 pub mod shock_tube;
