@@ -1,0 +1,140 @@
+//! "A case pays only for what it enables", measured: the same 1D gas with gravity absent and
+//! with g = 0 (the term then runs but adds nothing), and the bytes per particle of the particle
+//! arrays for a 1D gas against a 3D liquid.
+//!
+//! `cargo bench -p sph-engine --bench model_cost`
+
+use std::time::Instant;
+
+use sph_engine::physics::{
+    Eos, IdealGas, Monaghan1992, Monaghan1997, Price2008, Tait, Viscosity, WallSlip,
+};
+use sph_engine::scene::{BlockKind, LatticeBlock};
+use sph_engine::*;
+
+fn gas_1d(n: usize, gravity: Option<Vec<f64>>) -> Scene {
+    Scene {
+        dimension: 1,
+        domain_min: vec![0.0],
+        domain_max: vec![1.0],
+        boundaries: vec![Boundary::Periodic],
+        blocks: vec![LatticeBlock {
+            min: vec![0.0],
+            counts: vec![n],
+            spacing: 1.0 / n as f64,
+            density: 1.0,
+            thermo: InitialThermo::Pressure(1.0),
+            velocity: vec![0.1],
+            kind: BlockKind::Fluid,
+            hydrostatic: false,
+        }],
+        kernel: Kernel::QuinticSpline,
+        eta: 1.0,
+        smoothing: SmoothingLength::Adaptive { tolerance: 1e-6 },
+        density: DensityMethod::Summation { shepard: false },
+        integrator: Integrator::VerletDkd,
+        time: TimeControl {
+            end: 1.0,
+            cfl: 0.3,
+            acceleration_factor: 0.25,
+            fixed_dt: None,
+            dt_min: 1e-12,
+            max_steps: u64::MAX,
+        },
+        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
+        viscosity: Some(Viscosity::Monaghan1997(Monaghan1997 {
+            alpha: 1.0,
+            beta: 2.0,
+        })),
+        conductivity: Some(Price2008 { alpha_u: 1.0 }),
+        gravity,
+        physical_viscosity: None,
+        delta_sph: None,
+        wall_slip: WallSlip::NoSlip,
+        xsph: None,
+        shepard_every: None,
+    }
+}
+
+fn liquid_3d(n: usize) -> Scene {
+    let s = 1.0 / n as f64;
+    Scene {
+        dimension: 3,
+        domain_min: vec![0.0; 3],
+        domain_max: vec![1.0, 1.0, 1.5],
+        boundaries: vec![Boundary::Solid; 3],
+        blocks: vec![LatticeBlock {
+            min: vec![0.0; 3],
+            counts: vec![n; 3],
+            spacing: s,
+            density: 1000.0,
+            thermo: InitialThermo::Density,
+            velocity: vec![0.0; 3],
+            kind: BlockKind::Fluid,
+            hydrostatic: true,
+        }],
+        kernel: Kernel::CubicSpline,
+        eta: 1.3,
+        smoothing: SmoothingLength::Fixed,
+        density: DensityMethod::Continuity,
+        integrator: Integrator::VerletDkd,
+        time: TimeControl {
+            end: 1.0,
+            cfl: 0.3,
+            acceleration_factor: 0.25,
+            fixed_dt: None,
+            dt_min: 1e-12,
+            max_steps: u64::MAX,
+        },
+        eos: Eos::Tait(Tait {
+            rho0: 1000.0,
+            c0: 44.3,
+            gamma: 7.0,
+            background_pressure: 0.0,
+        }),
+        viscosity: Some(Viscosity::Monaghan1992(Monaghan1992 {
+            alpha: 0.1,
+            beta: 0.0,
+            epsilon: 0.01,
+        })),
+        conductivity: None,
+        gravity: Some(vec![0.0, 0.0, -9.81]),
+        physical_viscosity: None,
+        delta_sph: None,
+        wall_slip: WallSlip::NoSlip,
+        xsph: None,
+        shepard_every: None,
+    }
+}
+
+fn time_steps(scene: &Scene, steps: usize) -> f64 {
+    let mut sim = AnySimulation::new(scene).unwrap();
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        sim.step().unwrap();
+    }
+    t0.elapsed().as_secs_f64() / steps as f64
+}
+
+fn main() {
+    println!("threads: {}", rayon::current_num_threads());
+    let n = 100_000;
+    // Alternate the two, three rounds each, and take the best of each to damp machine noise.
+    let (mut absent, mut zero) = (f64::MAX, f64::MAX);
+    for _ in 0..3 {
+        absent = absent.min(time_steps(&gas_1d(n, None), 20));
+        zero = zero.min(time_steps(&gas_1d(n, Some(vec![0.0])), 20));
+    }
+    println!(
+        "1D gas, N = {n}: gravity absent {:.3} ms/step, gravity g = 0 {:.3} ms/step ({:+.1} %)",
+        absent * 1e3,
+        zero * 1e3,
+        (zero / absent - 1.0) * 100.0
+    );
+    let per_particle = |s: &Scene| match AnySimulation::new(s).unwrap() {
+        AnySimulation::D1(sim) => sim.particles().bytes() as f64 / sim.particles().len() as f64,
+        AnySimulation::D2(sim) => sim.particles().bytes() as f64 / sim.particles().len() as f64,
+        AnySimulation::D3(sim) => sim.particles().bytes() as f64 / sim.particles().len() as f64,
+    };
+    println!("particle arrays: 1D gas {:.0} B/particle; 3D liquid with walls {:.0} B/particle (fluid + wall + ghosts)", per_particle(&gas_1d(n, None)), per_particle(&liquid_3d(20)));
+}
