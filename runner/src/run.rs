@@ -57,10 +57,16 @@ impl RunSummary {
         self.particles as f64 * self.steps as f64 / self.wall.as_secs_f64().max(1e-9)
     }
 
-    /// `(E_end − E_0) / |E_0|`.
+    /// `(E_end − E_0) / max(|E_0|, |E_end|)`.
     pub fn energy_drift(&self) -> f64 {
-        (self.last.total_energy - self.first.total_energy)
-            / self.first.total_energy.abs().max(f64::MIN_POSITIVE)
+        // A scene that starts with zero energy (a fluid at rest) is measured against the larger
+        // of the two ends instead, so the figure stays a relative one.
+        let scale = self.first.total_energy.abs().max(self.last.total_energy.abs());
+        if scale == 0.0 {
+            0.0
+        } else {
+            (self.last.total_energy - self.first.total_energy) / scale
+        }
     }
 
     /// `|P_end − P_0|`, the change of total linear momentum (walls exchange momentum with the
