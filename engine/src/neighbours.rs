@@ -284,6 +284,37 @@ impl<const D: usize> CellGrid<D> {
         self.for_each_cell(&ranges, |cell, _| self.scan(x, xa, cell, r2max, &mut f));
     }
 
+    /// As [`CellGrid::for_each_within`], for the particles with index below `limit` only (the
+    /// fluid particles, which come first). Particles are sorted by index within a cell, so a
+    /// cell's scan stops at the first index ≥ `limit`: a cell of wall particles costs one
+    /// comparison, not a distance per particle.
+    #[inline]
+    pub fn for_each_within_below(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        radius: f64,
+        limit: usize,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let ranges = self.ranges(xa, radius);
+        let r2max = radius * radius;
+        self.for_each_cell(&ranges, |cell, _| {
+            let (s, e) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+            for &j in &self.order[s..e] {
+                let j = j as usize;
+                if j >= limit {
+                    break;
+                }
+                let r = self.separation(xa, &x[j]);
+                let r2 = r.norm_squared();
+                if r2 < r2max {
+                    f(j, r, r2);
+                }
+            }
+        });
+    }
+
     /// Calls `f(j, r_aj, |r_aj|²)` for every `j` with `|r_aj| < ζ max(h_a, h_j)`, and possibly
     /// some farther ones (the caller filters by the exact pair radius). Needs a grid built with
     /// h; cells whose particles are all too small and too far are skipped.

@@ -28,10 +28,9 @@ pub fn update<const D: usize>(
             let h = pr.h[w];
             let mut sums = WallSums::<D>::new();
             let mut u_sum = 0.0;
-            grid.for_each_within(&pr.x, &pr.x[w], kernel.support() * h, |f, r_wf, r2| {
-                if f >= n {
-                    return;
-                }
+            // Fluid only (indices below n): cells of wall particles are skipped at once.
+            let support = kernel.support() * h;
+            grid.for_each_within_below(&pr.x, &pr.x[w], support, n, |f, r_wf, r2| {
                 let wf = kernel.w(r2.sqrt(), h, D);
                 sums.add(wf, pr.p[f], pr.rho[f], &r_wf, &vel[f]);
                 if has_u {
@@ -41,7 +40,11 @@ pub fn update<const D: usize>(
             let v_wall = sums.no_slip_velocity(&pr.v[w]);
             match terms.eos {
                 Eos::Tait(t) => {
-                    let pw = sums.pressure(&g).unwrap_or(t.background_pressure);
+                    // A wall holds no tension (absolute pressure ≥ 0, as for the gas below).
+                    // Above a free surface the hydrostatic term extrapolates −ρ0 |g| Δz into
+                    // the air; such wall particles would suck the surface onto the wall and
+                    // through a corner (dam_break_3d leaked so at t ≈ 0.4).
+                    let pw = sums.pressure(&g).unwrap_or(t.background_pressure).max(0.0);
                     let rho = t.density(pw);
                     let (_, c) = t.pressure_and_sound_speed(rho);
                     (pw, rho, c, 0.0, v_wall)

@@ -61,7 +61,11 @@ impl RunSummary {
     pub fn energy_drift(&self) -> f64 {
         // A scene that starts with zero energy (a fluid at rest) is measured against the larger
         // of the two ends instead, so the figure stays a relative one.
-        let scale = self.first.total_energy.abs().max(self.last.total_energy.abs());
+        let scale = self
+            .first
+            .total_energy
+            .abs()
+            .max(self.last.total_energy.abs());
         if scale == 0.0 {
             0.0
         } else {
