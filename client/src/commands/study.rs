@@ -82,8 +82,8 @@ pub fn study(
                     break;
                 };
                 let row = match place {
-                    Where::Local { threads, .. } => run_local(&v, &dir, *threads),
-                    Where::Server(api) => run_remote(&v, &dir, api),
+                    Where::Local { threads, .. } => run_local(&v, dir, *threads),
+                    Where::Server(api) => run_remote(&v, dir, api),
                 };
                 bar.set_message(format!("last: v{:03} {}", v.index, row.status));
                 bar.inc(1);
