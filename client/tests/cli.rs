@@ -107,3 +107,16 @@ fn run_prints_the_summary_and_writes_the_final_state() {
     assert_eq!(csv.lines().count(), 451);
     assert!(csv.starts_with("x,y,z,vx,vy,vz,rho,p,u,h,m"));
 }
+
+#[test]
+fn run_reports_the_errors_against_a_liquid_reference() {
+    // Couette flow: the case declares its series solution, and `sph run` measures against it
+    // (the profile bar of issue #4 is 2 % of the peak).
+    let o = sph(&["--json", "run", &preset("couette_2d")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["reference"], "couette");
+    assert_eq!(s["primary_error"], "profile_max_over_peak");
+    let e = s["errors"]["profile_max_over_peak"].as_f64().unwrap();
+    assert!(e < 0.02, "profile error {e}");
+}

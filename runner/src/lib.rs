@@ -5,6 +5,7 @@ mod job;
 pub mod recorder;
 pub mod recording;
 pub mod records;
+pub mod reference;
 mod run;
 pub mod scene;
 

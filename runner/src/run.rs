@@ -50,6 +50,9 @@ pub struct RunSummary {
     pub last: Diagnostics,
     pub final_frame: Frame,
     pub shock_tube: Option<ShockTubeErrors>,
+    /// The errors against the case's reference, whatever it is (shock tube, hydrostatic,
+    /// channel flow, dam break), primary first.
+    pub reference: Option<crate::reference::ReferenceReport>,
 }
 
 impl RunSummary {
@@ -143,6 +146,7 @@ pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunEr
         first,
         last,
         shock_tube: reference.map(|r| r.errors(&final_frame)),
+        reference: crate::reference::reference_errors(case, &final_frame),
         final_frame,
     })
 }

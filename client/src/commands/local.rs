@@ -137,14 +137,18 @@ fn summary_json(name: &str, s: &RunSummary, threads: usize) -> serde_json::Value
         "mean_neighbours": s.last.mean_neighbours,
     });
     v["peak_rss_bytes"] = crate::output::peak_rss_bytes().into();
-    if let Some(e) = &s.shock_tube {
+    if let Some(r) = &s.reference {
         // The error norms a study compares, the primary one first.
-        v["primary_error"] = "l1_density".into();
-        v["errors"] = serde_json::json!({
-            "l1_density": e.l1_density, "l1_velocity": e.l1_velocity,
-            "l1_pressure": e.l1_pressure, "l1_internal_energy": e.l1_internal_energy,
-            "linf_density": e.linf_density,
-        });
+        v["reference"] = r.reference.into();
+        v["primary_error"] = r.errors[0].0.into();
+        v["errors"] = r
+            .errors
+            .iter()
+            .map(|(k, e)| (k.to_string(), serde_json::json!(e)))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+    }
+    if let Some(e) = &s.shock_tube {
         v["shock_tube"] = serde_json::json!({
             "l1_density": e.l1_density, "l1_velocity": e.l1_velocity,
             "l1_pressure": e.l1_pressure, "l1_internal_energy": e.l1_internal_energy,
@@ -174,6 +178,12 @@ fn print_summary(name: &str, s: &RunSummary, threads: usize) {
         "  neighbours     {:.1} mean, {} max",
         s.last.mean_neighbours, s.last.max_neighbours
     );
+    if let (Some(r), None) = (&s.reference, &s.shock_tube) {
+        println!("  errors vs the {} reference", r.reference);
+        for (k, e) in &r.errors {
+            println!("    {k:<24} {e:.5}");
+        }
+    }
     if let Some(e) = &s.shock_tube {
         println!(
             "  L1 vs exact    (particle mean over the reference region, {} particles)",
