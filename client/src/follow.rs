@@ -96,12 +96,8 @@ impl Display {
                 let first = *self.first.get_or_insert(d);
                 if let Some(bar) = &self.bar {
                     bar.set_position((d.t / self.t_end.max(f64::MIN_POSITIVE) * 1000.0) as u64);
-                    let drift = (d.total_energy - first.total_energy)
-                        / first.total_energy.abs().max(f64::MIN_POSITIVE);
-                    let dp = ((d.momentum.x - first.momentum.x).powi(2)
-                        + (d.momentum.y - first.momentum.y).powi(2)
-                        + (d.momentum.z - first.momentum.z).powi(2))
-                    .sqrt();
+                    let drift = d.energy_drift_since(&first);
+                    let dp = d.momentum_change_since(&first);
                     bar.set_message(format!(
                         "step {} t {:.4} ΔE/E {drift:+.2e} |ΔP| {dp:.2e}",
                         d.step, d.t

@@ -209,10 +209,9 @@ fn drift_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     d: &[DiagnosticsRecord],
 ) -> anyhow::Result<()> {
-    let e0 = d[0].total_energy;
-    let scale = e0.abs().max(f64::MIN_POSITIVE);
+    let first = d[0];
     let lines = [Line::series("total energy", TOTAL, d, |r| {
-        (r.total_energy - e0) / scale
+        r.energy_drift_since(&first)
     })];
     line_chart(
         area,

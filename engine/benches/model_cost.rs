@@ -6,54 +6,24 @@
 
 use std::time::Instant;
 
-use sph_engine::physics::{
-    Eos, IdealGas, Monaghan1992, Monaghan1997, Price2008, Tait, Viscosity, WallSlip,
-};
+use sph_engine::physics::{Eos, Monaghan1992, Tait, Viscosity, WallSlip};
 use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::*;
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+/// The tests' uniform gas, on the quintic spline with a drift so the flow is not static.
 fn gas_1d(n: usize, gravity: Option<Vec<f64>>) -> Scene {
-    Scene {
-        dimension: 1,
-        domain_min: vec![0.0],
-        domain_max: vec![1.0],
-        boundaries: vec![Boundary::Periodic],
-        blocks: vec![LatticeBlock {
-            min: vec![0.0],
-            counts: vec![n],
-            spacing: 1.0 / n as f64,
-            density: 1.0,
-            thermo: InitialThermo::Pressure(1.0),
-            velocity: vec![0.1],
-            kind: BlockKind::Fluid,
-            hydrostatic: false,
-        }],
-        kernel: Kernel::QuinticSpline,
-        eta: 1.0,
-        smoothing: SmoothingLength::Adaptive { tolerance: 1e-6 },
-        density: DensityMethod::Summation { shepard: false },
-        integrator: Integrator::VerletDkd,
-        time: TimeControl {
-            end: 1.0,
-            cfl: 0.3,
-            acceleration_factor: 0.25,
-            fixed_dt: None,
-            dt_min: 1e-12,
-            max_steps: u64::MAX,
-        },
-        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
-        viscosity: Some(Viscosity::Monaghan1997(Monaghan1997 {
-            alpha: 1.0,
-            beta: 2.0,
-        })),
-        conductivity: Some(Price2008 { alpha_u: 1.0 }),
-        gravity,
-        physical_viscosity: None,
-        delta_sph: None,
-        wall_slip: WallSlip::NoSlip,
-        xsph: None,
-        shepard_every: None,
-    }
+    let mut s = common::uniform_gas(1, n, Boundary::Periodic);
+    s.blocks[0].velocity = vec![0.1];
+    s.kernel = Kernel::QuinticSpline;
+    s.eta = 1.0;
+    s.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
+    s.time.end = 1.0;
+    s.time.max_steps = u64::MAX;
+    s.gravity = gravity;
+    s
 }
 
 fn liquid_3d(n: usize) -> Scene {

@@ -8,53 +8,18 @@ use std::time::Instant;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sph_engine::physics::{Eos, IdealGas, Monaghan1997, Price2008, Viscosity, WallSlip};
-use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::*;
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+/// The tests' uniform gas in a periodic box, with the production h tolerance and no end.
 fn scene(d: usize, per_axis: usize) -> Scene {
-    let s = 1.0 / per_axis as f64;
-    Scene {
-        dimension: d,
-        domain_min: vec![0.0; d],
-        domain_max: vec![1.0; d],
-        boundaries: vec![Boundary::Periodic; d],
-        blocks: vec![LatticeBlock {
-            min: vec![0.0; d],
-            counts: vec![per_axis; d],
-            spacing: s,
-            density: 1.0,
-            thermo: InitialThermo::Pressure(1.0),
-            velocity: vec![0.0; d],
-            kind: BlockKind::Fluid,
-            hydrostatic: false,
-        }],
-        kernel: Kernel::CubicSpline,
-        eta: 1.2,
-        smoothing: SmoothingLength::Adaptive { tolerance: 1e-6 },
-        density: DensityMethod::Summation { shepard: false },
-        integrator: Integrator::VerletDkd,
-        time: TimeControl {
-            end: 1.0,
-            cfl: 0.3,
-            acceleration_factor: 0.25,
-            fixed_dt: None,
-            dt_min: 1e-12,
-            max_steps: u64::MAX,
-        },
-        eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),
-        viscosity: Some(Viscosity::Monaghan1997(Monaghan1997 {
-            alpha: 1.0,
-            beta: 2.0,
-        })),
-        conductivity: Some(Price2008 { alpha_u: 1.0 }),
-        gravity: None,
-        physical_viscosity: None,
-        delta_sph: None,
-        wall_slip: WallSlip::NoSlip,
-        xsph: None,
-        shepard_every: None,
-    }
+    let mut s = common::uniform_gas(d, per_axis, Boundary::Periodic);
+    s.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
+    s.time.end = 1.0;
+    s.time.max_steps = u64::MAX;
+    s
 }
 
 fn bench<const D: usize>(per_axis: usize, steps: u64) {

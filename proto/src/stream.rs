@@ -48,6 +48,26 @@ pub struct DiagnosticsRecord {
     pub max_neighbours: u32,
 }
 
+impl DiagnosticsRecord {
+    /// `(E − E_first) / max(|E_first|, |E|)`: the relative change of the total energy since
+    /// `first`, measured against the larger end so a scene that starts with zero energy (a
+    /// liquid at rest) still gives a relative figure; 0 when both are 0.
+    pub fn energy_drift_since(&self, first: &DiagnosticsRecord) -> f64 {
+        let scale = first.total_energy.abs().max(self.total_energy.abs());
+        if scale == 0.0 {
+            0.0
+        } else {
+            (self.total_energy - first.total_energy) / scale
+        }
+    }
+
+    /// `|P − P_first|`, the change of the total linear momentum since `first`.
+    pub fn momentum_change_since(&self, first: &DiagnosticsRecord) -> f64 {
+        let (a, b) = (self.momentum, first.momentum);
+        ((a.x - b.x).powi(2) + (a.y - b.y).powi(2) + (a.z - b.z).powi(2)).sqrt()
+    }
+}
+
 /// A status change of a job.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct StatusRecord {

@@ -60,29 +60,15 @@ impl RunSummary {
         self.particles as f64 * self.steps as f64 / self.wall.as_secs_f64().max(1e-9)
     }
 
-    /// `(E_end − E_0) / max(|E_0|, |E_end|)`.
+    /// `(E_end − E_0) / max(|E_0|, |E_end|)` ([`DiagnosticsRecord::energy_drift_since`]).
     pub fn energy_drift(&self) -> f64 {
-        // A scene that starts with zero energy (a fluid at rest) is measured against the larger
-        // of the two ends instead, so the figure stays a relative one.
-        let scale = self
-            .first
-            .total_energy
-            .abs()
-            .max(self.last.total_energy.abs());
-        if scale == 0.0 {
-            0.0
-        } else {
-            (self.last.total_energy - self.first.total_energy) / scale
-        }
+        diagnostics_record(&self.last).energy_drift_since(&diagnostics_record(&self.first))
     }
 
     /// `|P_end − P_0|`, the change of total linear momentum (walls exchange momentum with the
     /// fluid, so this is zero only for periodic scenes).
     pub fn momentum_change(&self) -> f64 {
-        (0..3)
-            .map(|k| (self.last.momentum[k] - self.first.momentum[k]).powi(2))
-            .sum::<f64>()
-            .sqrt()
+        diagnostics_record(&self.last).momentum_change_since(&diagnostics_record(&self.first))
     }
 }
 

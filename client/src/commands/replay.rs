@@ -10,14 +10,14 @@ use crate::api::Api;
 use crate::follow::read_stream;
 
 /// Prints one diagnostics row (or its JSON line).
-fn row(d: &DiagnosticsRecord, e0: f64, json: bool) {
+fn row(d: &DiagnosticsRecord, first: &DiagnosticsRecord, json: bool) {
     if json {
         println!(
             "{}",
             serde_json::to_string(&StreamMessage::Diagnostics(*d)).unwrap_or_default()
         );
     } else {
-        let drift = (d.total_energy - e0) / e0.abs().max(f64::MIN_POSITIVE);
+        let drift = d.energy_drift_since(first);
         println!(
             "{:>8} {:>12.6} {:>11.3e} {:>13.6e} {:>13.6e} {:>13.6e} {:>+10.2e} {:>11.3e} {:>11.3e} {:>11.3e}",
             d.step, d.t, d.dt, d.kinetic_energy, d.internal_energy, d.total_energy, drift,
@@ -59,7 +59,7 @@ pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
     let rec = sph_runner::recording::read(path)
         .map_err(|e| Failure::failed(format!("{}: {e}", path.display())))?;
     header(json);
-    let e0 = rec.diagnostics.first().map_or(1.0, |d| d.total_energy);
+    let first = rec.diagnostics.first().copied();
     let mut pacer = Pacer {
         speed,
         start: Instant::now(),
@@ -67,7 +67,7 @@ pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
     };
     for d in &rec.diagnostics {
         pacer.wait(d.t);
-        row(d, e0, json);
+        row(d, first.as_ref().unwrap_or(d), json);
     }
     if let Some(s) = rec.statuses.last() {
         if json {
@@ -90,10 +90,10 @@ pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
 pub fn replay_job(api: &Api, id: &str, speed: f64, json: bool) -> Result<(), Failure> {
     let url = api.ws_url(&format!("/v1/jobs/{id}/replay"), &format!("speed={speed}"));
     header(json);
-    let mut e0 = None;
+    let mut first = None;
     let mut last_status = None;
     read_stream(&url, api.token(), |m| match m {
-        StreamMessage::Diagnostics(d) => row(&d, *e0.get_or_insert(d.total_energy), json),
+        StreamMessage::Diagnostics(d) => row(&d, first.get_or_insert(d), json),
         StreamMessage::Status(s) => {
             if json {
                 println!(

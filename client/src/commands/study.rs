@@ -242,34 +242,18 @@ fn run_remote(v: &Variant, dir: &Path, api: &Api) -> StudyRow {
         .zip(info.finished.as_deref())
         .and_then(|(a, b)| seconds_between(a, b));
     if let (Some(first), Some(last)) = (rec.diagnostics.first(), rec.diagnostics.last()) {
-        row.energy_drift = Some(
-            (last.total_energy - first.total_energy)
-                / first.total_energy.abs().max(f64::MIN_POSITIVE),
-        );
-        row.momentum_change = Some(
-            ((last.momentum.x - first.momentum.x).powi(2)
-                + (last.momentum.y - first.momentum.y).powi(2)
-                + (last.momentum.z - first.momentum.z).powi(2))
-            .sqrt(),
-        );
+        row.energy_drift = Some(last.energy_drift_since(first));
+        row.momentum_change = Some(last.momentum_change_since(first));
     }
+    // The same norms `sph run` reports, from the recording's final frame.
     let case = sph_proto::parse_case(&v.case.to_string(), &Default::default()).ok();
-    let tube = case
+    let report = case
         .as_ref()
-        .and_then(|c| sph_runner::scene::reference_from_case(c).ok().flatten());
-    if let (Some(tube), Some(frame)) = (tube, rec.frames.last()) {
-        let e = tube.errors(frame);
-        row.primary_error = Some("l1_density".into());
-        row.errors = [
-            ("l1_density", e.l1_density),
-            ("l1_velocity", e.l1_velocity),
-            ("l1_pressure", e.l1_pressure),
-            ("l1_internal_energy", e.l1_internal_energy),
-            ("linf_density", e.linf_density),
-        ]
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v))
-        .collect();
+        .zip(rec.frames.last())
+        .and_then(|(c, f)| sph_runner::reference::reference_errors(c, f));
+    if let Some(r) = report {
+        row.primary_error = Some(r.errors[0].0.to_string());
+        row.errors = r.errors.iter().map(|(k, e)| (k.to_string(), *e)).collect();
     }
     row
 }
