@@ -90,8 +90,6 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         speed: f64,
     },
-    /// Draw energies and momentum against time (and, for shock tubes, the final profile
-    /// against the exact solution) from a recording.
     /// Run the cartesian product of variants of a case and measure the speed/accuracy trade:
     /// errors against the reference, wall time, steps, particles, peak memory, drifts.
     Study {
@@ -110,7 +108,11 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Draw energies and momentum against time and, when the case declares a reference, the
+    /// run against it (shock-tube profiles, hydrostatic pressure, channel-flow profiles,
+    /// dam-break front, Taylor–Green decay, cavity centre line).
     Plot {
+        /// An MCAP recording, or a case (.json) to run first (in memory, not recorded).
         recording: PathBuf,
         /// Output file, .svg or .png.
         #[arg(short, long, default_value = "plot.svg")]

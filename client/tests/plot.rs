@@ -1,11 +1,14 @@
-//! `sph plot`'s drawing: a short Sod run drawn to SVG and PNG.
+//! `sph plot`'s drawing: a short Sod run drawn to SVG and PNG, and, through the `sph` binary, a
+//! short run of each liquid preset drawn against its reference. Each liquid test checks the
+//! comparison's panels and series by their labels (present with the reference, absent
+//! without it), and the figures it shows against the engine's reference modules.
 
 use std::path::Path;
 
 use sph_client::plot::{self, PlotInput};
-use sph_engine::reference::ShockTube;
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
+use sph_runner::reference::CaseReference;
 use sph_runner::{Observer, ObserverError};
 
 /// Collects every step's diagnostics.
@@ -20,18 +23,22 @@ impl Observer for Diagnostics {
 }
 
 /// The Sod 1D preset run to t = 0.05.
-fn short_sod() -> (String, Vec<DiagnosticsRecord>, Frame, ShockTube) {
+fn short_sod() -> (String, Vec<DiagnosticsRecord>, Vec<Frame>, CaseReference) {
     let path = format!("{}/../cases/sod_1d.json", env!("CARGO_MANIFEST_DIR"));
     let mut case: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     case["time"]["end"] = 0.05.into();
     let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
-    let tube = sph_runner::scene::reference_from_case(&case)
-        .unwrap()
-        .expect("sod_1d declares a shock tube");
+    let tube = sph_runner::reference::case_reference(&case).expect("sod_1d declares a shock tube");
+    assert!(matches!(tube, CaseReference::ShockTube(_)));
     let mut diagnostics = Diagnostics::default();
     let summary = sph_runner::run(&case, &mut diagnostics).unwrap();
-    (case.name.clone(), diagnostics.0, summary.final_frame, tube)
+    (
+        case.name.clone(),
+        diagnostics.0,
+        vec![summary.final_frame],
+        tube,
+    )
 }
 
 /// `SPH_PLOT_KEEP=DIR` keeps the figures in DIR for a look; else `temp`.
@@ -55,13 +62,13 @@ fn png_size(path: &Path) -> (u32, u32) {
 
 #[test]
 fn a_sod_run_draws_to_svg_and_png_with_the_profiles() {
-    let (name, diagnostics, frame, tube) = short_sod();
+    let (name, diagnostics, frames, tube) = short_sod();
     assert!(diagnostics.len() > 10, "{} steps", diagnostics.len());
     let input = PlotInput {
         title: &name,
         diagnostics: &diagnostics,
-        final_frame: Some(&frame),
-        shock_tube: Some(&tube),
+        frames: &frames,
+        reference: Some(&tube),
     };
     let dir = tempfile::tempdir().unwrap();
     let out = kept_or(dir.path());
@@ -108,12 +115,12 @@ fn a_sod_run_draws_to_svg_and_png_with_the_profiles() {
 
 #[test]
 fn without_a_reference_only_the_diagnostics_are_drawn() {
-    let (name, diagnostics, frame, _) = short_sod();
+    let (name, diagnostics, frames, _) = short_sod();
     let input = PlotInput {
         title: &name,
         diagnostics: &diagnostics,
-        final_frame: Some(&frame),
-        shock_tube: None,
+        frames: &frames,
+        reference: None,
     };
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("no_reference.PNG");
@@ -121,7 +128,7 @@ fn without_a_reference_only_the_diagnostics_are_drawn() {
     let size = png_size(&path);
     assert_eq!(size, plot::canvas_size(&input));
     let with = PlotInput {
-        shock_tube: None,
+        reference: None,
         ..input
     };
     assert_eq!(plot::canvas_size(&with), size);
@@ -134,12 +141,12 @@ fn without_a_reference_only_the_diagnostics_are_drawn() {
 
 #[test]
 fn an_unknown_extension_is_an_error_that_names_it() {
-    let (name, diagnostics, frame, tube) = short_sod();
+    let (name, diagnostics, frames, tube) = short_sod();
     let input = PlotInput {
         title: &name,
         diagnostics: &diagnostics,
-        final_frame: Some(&frame),
-        shock_tube: Some(&tube),
+        frames: &frames,
+        reference: Some(&tube),
     };
     let dir = tempfile::tempdir().unwrap();
     for file in ["plot.jpg", "plot.pdf", "plot.svg.gz"] {
@@ -162,8 +169,8 @@ fn no_diagnostics_is_an_error() {
     let input = PlotInput {
         title: "empty",
         diagnostics: &[],
-        final_frame: None,
-        shock_tube: None,
+        frames: &[],
+        reference: None,
     };
     assert!(plot::plot(&input, &dir.path().join("empty.svg")).is_err());
 }
@@ -213,8 +220,8 @@ fn a_long_run_plots_quickly() {
     let input = PlotInput {
         title: "synthetic",
         diagnostics: &diagnostics,
-        final_frame: None,
-        shock_tube: None,
+        frames: &[],
+        reference: None,
     };
     let dir = tempfile::tempdir().unwrap();
     let out = kept_or(dir.path());
@@ -229,4 +236,177 @@ fn a_long_run_plots_quickly() {
     }
     // Decimated: a few lines of at most 2000 points each, not 300k.
     assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The liquid presets, through the `sph` binary.
+
+fn sph(args: &[&str]) -> std::process::Output {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("sph runs");
+    assert!(
+        o.status.success(),
+        "sph {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn preset(name: &str) -> serde_json::Value {
+    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Writes `case` into `dir` as `NAME.json`.
+fn write_case(dir: &Path, name: &str, case: &serde_json::Value) -> std::path::PathBuf {
+    let path = dir.join(format!("{name}.json"));
+    std::fs::write(&path, case.to_string()).unwrap();
+    path
+}
+
+/// `sph plot SOURCE -o DIR/NAME.svg`: the SVG's text, checked to be a whole, non-empty SVG.
+fn plot_svg(source: &Path, dir: &Path, name: &str) -> String {
+    let out = dir.join(format!("{name}.svg"));
+    let o = sph(&[
+        "plot",
+        source.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("{name}.svg")));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let trimmed = svg.trim();
+    assert!(trimmed.starts_with("<svg") || trimmed.starts_with("<?xml"));
+    assert!(trimmed.ends_with("</svg>"));
+    assert_eq!(svg.matches("<text").count(), svg.matches("</text>").count());
+    assert!(svg.len() > 10_000, "{} bytes", svg.len());
+    svg
+}
+
+/// Plots `case` (run on the fly) with its reference and without it: the labels of the
+/// comparison are in the first figure and in none of them in the second. Returns the first.
+fn plot_with_and_without_reference(
+    name: &str,
+    case: &serde_json::Value,
+    labels: &[&str],
+) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let out = kept_or(dir.path());
+    let svg = plot_svg(&write_case(dir.path(), name, case), &out, name);
+    for label in labels.iter().chain(&[name, "kinetic", "total"]) {
+        assert!(svg.contains(label), "{name}: the SVG lacks {label:?}");
+    }
+    let mut bare = case.clone();
+    bare.as_object_mut().unwrap().remove("reference");
+    let bare_name = format!("{name}_no_reference");
+    let plain = plot_svg(
+        &write_case(dir.path(), &bare_name, &bare),
+        dir.path(),
+        &bare_name,
+    );
+    assert!(plain.contains("kinetic"));
+    for label in labels {
+        assert!(
+            !plain.contains(label),
+            "{name}: {label:?} without a reference"
+        );
+    }
+    svg
+}
+
+#[test]
+fn the_hydrostatic_tank_plots_its_pressure_against_depth() {
+    // 20 × 20 particles to t = 0.2: a few hundred steps.
+    let mut case = preset("hydrostatic_tank_2d");
+    case["particles"][0]["spacing"] = 0.05.into();
+    case["time"]["end"] = 0.2.into();
+    case["output"]["frame_interval"] = 0.05.into();
+    plot_with_and_without_reference(
+        "hydrostatic_tank_2d",
+        &case,
+        &[
+            "Pressure against depth at t = 0.2",
+            "ρ0 g (H − z)",
+            "slab means (10 slabs)",
+            "Slab-mean pressure error",
+            "pressure profile, % of ρ0 g H",
+            "max speed, % of √(gH)",
+        ],
+    );
+}
+
+/// A channel flow run to t = 0.1 (a tenth of the diffusion time L²/ν) and recorded; its plot,
+/// drawn from the recording, shows the profiles at the recorded times with each one's largest
+/// slab error as the reference module measures it on the recorded frame.
+fn channel_flow_plot(name: &str, flow: &str) {
+    let mut case = preset(name);
+    case["time"]["end"] = 0.1.into();
+    case["output"]["frame_interval"] = 0.025.into();
+    let dir = tempfile::tempdir().unwrap();
+    let recording = dir.path().join(format!("{name}.mcap"));
+    sph(&[
+        "run",
+        write_case(dir.path(), name, &case).to_str().unwrap(),
+        "-o",
+        recording.to_str().unwrap(),
+    ]);
+    let svg = plot_svg(&recording, &kept_or(dir.path()), name);
+    let rec = sph_runner::recording::read(&recording).unwrap();
+    let parsed = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
+    let Some(CaseReference::ChannelFlow { channel, slabs, .. }) =
+        sph_runner::reference::case_reference(&parsed)
+    else {
+        panic!("{name} declares a channel flow");
+    };
+    let last = rec.frames.last().unwrap();
+    assert!((last.t - 0.1).abs() < 1e-9, "{}", last.t);
+    let max = 100.0 * channel.errors(last, slabs).max;
+    for label in [
+        format!("{flow}: velocity across the channel"),
+        "SPH (slab means)".into(),
+        "series, t = 0.1".into(),
+        "series, t = 0.05".into(),
+        "series, t = 0.025".into(),
+        format!("{flow}: SPH − series in each slab"),
+        format!("t = 0.1 (max {max:.2} %)"),
+    ] {
+        assert!(svg.contains(&label), "{name}: the SVG lacks {label:?}");
+    }
+    // The three halvings of 0.1 that were recorded (0.1, 0.05, 0.025), and no other time.
+    assert_eq!(svg.matches("series, t = ").count(), 3);
+}
+
+#[test]
+fn poiseuille_plots_its_profiles_against_the_series() {
+    channel_flow_plot("poiseuille_2d", "Poiseuille");
+}
+
+#[test]
+fn couette_plots_its_profiles_against_the_series() {
+    channel_flow_plot("couette_2d", "Couette");
+}
+
+#[test]
+fn the_dam_break_plots_its_front_against_martin_and_moyce() {
+    // 10 × 20 particles to t = 0.25, T = 1.1: past the first measurement (T = 0.832).
+    let mut case = preset("dam_break_2d");
+    case["particles"][0]["spacing"] = 0.1.into();
+    case["time"]["end"] = 0.25.into();
+    case["output"]["frame_interval"] = 0.05.into();
+    let svg = plot_with_and_without_reference(
+        "dam_break_2d",
+        &case,
+        &[
+            "Surge front",
+            "Z / a",
+            "Martin &amp; Moyce 1952",
+            "Front ahead of Martin &amp; Moyce",
+        ],
+    );
+    // The measurements up to the run's T = 1.1 are drawn as 10 × 10 squares: only the first
+    // (T = 0.832), and the legend's swatch is the other square.
+    let squares = svg.matches(r#"width="10" height="10""#).count();
+    assert_eq!(squares, 2, "{squares} squares");
 }

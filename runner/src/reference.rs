@@ -1,19 +1,45 @@
-//! The error norms of a run against the reference its case declares, by name, the primary one
-//! first: what `sph run` prints and `sph study` compares.
+//! The reference a case declares, built from the case ([`case_reference`]), and the error norms
+//! of a run against it, by name, the primary one first ([`reference_errors`]): what `sph run`
+//! prints, `sph study` compares and `sph plot` draws.
 
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
-use sph_engine::reference::Hydrostatic;
+use sph_engine::reference::ghia::LidDrivenCavity;
+use sph_engine::reference::taylor_green::TaylorGreen;
+use sph_engine::reference::{Hydrostatic, ShockTube};
 use sph_engine::Frame;
 use sph_proto as proto;
 
 use crate::scene::reference_from_case;
+
+/// Slabs from the bottom to the surface in which the hydrostatic profile is averaged.
+pub const HYDROSTATIC_SLABS: usize = 10;
 
 /// Named error norms of a frame; `errors[0]` is the primary one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceReport {
     pub reference: &'static str,
     pub errors: Vec<(&'static str, f64)>,
+}
+
+/// A case's reference with the geometry it is measured in.
+#[derive(Debug, Clone)]
+pub enum CaseReference {
+    ShockTube(ShockTube),
+    /// The column, and the slabs the profile is averaged in.
+    Hydrostatic {
+        column: Hydrostatic,
+        slabs: usize,
+    },
+    /// Poiseuille or Couette (`name`), and the slabs across the channel (one per lattice row).
+    ChannelFlow {
+        name: &'static str,
+        channel: ChannelFlow,
+        slabs: usize,
+    },
+    DamBreak(DamBreak),
+    TaylorGreen(TaylorGreen),
+    LidDrivenCavity(LidDrivenCavity),
 }
 
 fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
@@ -27,137 +53,200 @@ fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
     (lo < hi).then_some((lo, hi))
 }
 
-/// The errors of `frame` (the final one) against `case`'s reference, if it declares one.
-pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceReport> {
+fn fluid_spacing(case: &proto::Case) -> Option<f64> {
+    case.blocks
+        .iter()
+        .find(|b| b.kind == proto::BlockKind::Fluid)
+        .map(|b| b.spacing)
+}
+
+/// The reference `case` declares, in the geometry of its fluid; `None` when it declares none
+/// or the case lacks what the reference needs (a Tait EOS for the hydrostatic tank, a Morris
+/// viscosity for the channel flows, gravity for the liquids under it, a fluid block).
+pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
+    let g = || {
+        case.physics
+            .gravity
+            .as_ref()
+            .map(|g| g.iter().map(|c| c * c).sum::<f64>().sqrt())
+    };
     match case.reference.as_ref()? {
-        proto::Reference::ShockTube { .. } => {
-            let e = reference_from_case(case).ok().flatten()?.errors(frame);
-            Some(ReferenceReport {
-                reference: "shock_tube",
-                errors: vec![
+        proto::Reference::ShockTube { .. } => reference_from_case(case)
+            .ok()
+            .flatten()
+            .map(CaseReference::ShockTube),
+        proto::Reference::Hydrostatic { surface, axis } => {
+            let proto::Eos::Tait { rho0, .. } = case.physics.eos else {
+                return None;
+            };
+            let (bottom, _) = fluid_extent(case, *axis)?;
+            Some(CaseReference::Hydrostatic {
+                column: Hydrostatic {
+                    rho0,
+                    g: g()?,
+                    surface: *surface,
+                    bottom,
+                    axis: *axis,
+                },
+                slabs: HYDROSTATIC_SLABS,
+            })
+        }
+        &proto::Reference::Poiseuille {
+            body_force,
+            width,
+            axis,
+        } => channel(
+            case,
+            "poiseuille",
+            ChannelDrive::Poiseuille { body_force },
+            width,
+            axis,
+        ),
+        &proto::Reference::Couette {
+            wall_velocity,
+            width,
+            axis,
+        } => channel(
+            case,
+            "couette",
+            ChannelDrive::Couette { wall_velocity },
+            width,
+            axis,
+        ),
+        &proto::Reference::DamBreak {
+            column_width,
+            column_height,
+        } => {
+            let up_axis = 1;
+            Some(CaseReference::DamBreak(DamBreak {
+                column_width,
+                column_height,
+                g: -case.physics.gravity.as_ref()?[up_axis],
+                wall: case.domain.min[0],
+                floor: case.domain.min[up_axis],
+                flow_axis: 0,
+                up_axis,
+                spacing: fluid_spacing(case)?,
+            }))
+        }
+        &proto::Reference::TaylorGreen { u0, reynolds } => {
+            Some(CaseReference::TaylorGreen(TaylorGreen { u0, reynolds }))
+        }
+        &proto::Reference::LidDrivenCavity {
+            reynolds,
+            lid_velocity,
+        } => {
+            let (x0, x1) = fluid_extent(case, 0)?;
+            let (y0, _) = fluid_extent(case, 1)?;
+            Some(CaseReference::LidDrivenCavity(LidDrivenCavity {
+                reynolds,
+                lid_velocity,
+                min: [x0, y0],
+                side: x1 - x0,
+                spacing: fluid_spacing(case)?,
+            }))
+        }
+    }
+}
+
+fn channel(
+    case: &proto::Case,
+    name: &'static str,
+    drive: ChannelDrive,
+    width: f64,
+    axis: usize,
+) -> Option<CaseReference> {
+    let proto::PhysicalViscosity::Morris1997 { nu } = case.physics.physical_viscosity else {
+        return None;
+    };
+    let (lower_plate, _) = fluid_extent(case, axis)?;
+    let slabs = (width / fluid_spacing(case)?).round() as usize;
+    Some(CaseReference::ChannelFlow {
+        name,
+        channel: ChannelFlow {
+            drive,
+            nu,
+            width,
+            lower_plate,
+            axis,
+            flow_axis: usize::from(axis == 0),
+        },
+        slabs: slabs.max(1),
+    })
+}
+
+impl CaseReference {
+    /// The reference's name, as a case declares it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::ShockTube(_) => "shock_tube",
+            Self::Hydrostatic { .. } => "hydrostatic",
+            Self::ChannelFlow { name, .. } => name,
+            Self::DamBreak(_) => "dam_break",
+            Self::TaylorGreen(_) => "taylor_green",
+            Self::LidDrivenCavity(_) => "lid_driven_cavity",
+        }
+    }
+
+    /// The errors of `frame` (the final one) against the reference; `None` when the frame
+    /// cannot be measured (a dam break without fluid on the floor, a cavity without a table at
+    /// its Reynolds number).
+    pub fn errors(&self, frame: &Frame) -> Option<ReferenceReport> {
+        let errors = match self {
+            Self::ShockTube(tube) => {
+                let e = tube.errors(frame);
+                vec![
                     ("l1_density", e.l1_density),
                     ("l1_velocity", e.l1_velocity),
                     ("l1_pressure", e.l1_pressure),
                     ("l1_internal_energy", e.l1_internal_energy),
                     ("linf_density", e.linf_density),
-                ],
-            })
-        }
-        proto::Reference::Hydrostatic { surface, axis } => {
-            let proto::Eos::Tait { rho0, .. } = case.physics.eos else {
-                return None;
-            };
-            let g = case
-                .physics
-                .gravity
-                .as_ref()?
-                .iter()
-                .map(|c| c * c)
-                .sum::<f64>()
-                .sqrt();
-            let (bottom, _) = fluid_extent(case, *axis)?;
-            let e = Hydrostatic {
-                rho0,
-                g,
-                surface: *surface,
-                bottom,
-                axis: *axis,
+                ]
             }
-            .errors(frame, 10);
-            Some(ReferenceReport {
-                reference: "hydrostatic",
-                errors: vec![
+            Self::Hydrostatic { column, slabs } => {
+                let e = column.errors(frame, *slabs);
+                vec![
                     ("pressure_profile", e.profile),
                     ("max_speed_over_sqrt_gh", e.max_speed),
-                ],
-            })
-        }
-        r @ (proto::Reference::Poiseuille { .. } | proto::Reference::Couette { .. }) => {
-            let (drive, width, axis, name) = match *r {
-                proto::Reference::Poiseuille {
-                    body_force,
-                    width,
-                    axis,
-                } => (
-                    ChannelDrive::Poiseuille { body_force },
-                    width,
-                    axis,
-                    "poiseuille",
-                ),
-                proto::Reference::Couette {
-                    wall_velocity,
-                    width,
-                    axis,
-                } => (
-                    ChannelDrive::Couette { wall_velocity },
-                    width,
-                    axis,
-                    "couette",
-                ),
-                _ => return None,
-            };
-            let proto::PhysicalViscosity::Morris1997 { nu } = case.physics.physical_viscosity
-            else {
-                return None;
-            };
-            let (lower_plate, _) = fluid_extent(case, axis)?;
-            let flow_axis = usize::from(axis == 0);
-            let channel = ChannelFlow {
-                drive,
-                nu,
-                width,
-                lower_plate,
-                axis,
-                flow_axis,
-            };
-            let slabs = (width
-                / case
-                    .blocks
-                    .iter()
-                    .find(|b| b.kind == proto::BlockKind::Fluid)?
-                    .spacing)
-                .round() as usize;
-            let e = channel.errors(frame, slabs.max(1));
-            Some(ReferenceReport {
-                reference: name,
-                errors: vec![
+                ]
+            }
+            Self::ChannelFlow { channel, slabs, .. } => {
+                let e = channel.errors(frame, *slabs);
+                vec![
                     ("profile_max_over_peak", e.max),
                     ("profile_rms_over_peak", e.rms),
-                ],
-            })
-        }
-        proto::Reference::DamBreak {
-            column_width,
-            column_height,
-        } => {
-            let g = case.physics.gravity.as_ref()?;
-            let up_axis = 1;
-            let dam = DamBreak {
-                column_width: *column_width,
-                column_height: *column_height,
-                g: -g[up_axis],
-                wall: case.domain.min[0],
-                floor: case.domain.min[up_axis],
-                flow_axis: 0,
-                up_axis,
-                spacing: case
-                    .blocks
-                    .iter()
-                    .find(|b| b.kind == proto::BlockKind::Fluid)?
-                    .spacing,
-            };
-            let s = dam.sample(frame)?;
-            let mut errors = vec![(
-                "front_relative_error",
-                s.relative_error().unwrap_or(f64::NAN),
-            )];
-            errors.push(("front_z_over_a", s.z_over_a));
-            errors.push(("t_star", s.t_star));
-            Some(ReferenceReport {
-                reference: "dam_break",
-                errors,
-            })
-        }
-        _ => None,
+                ]
+            }
+            Self::DamBreak(dam) => {
+                let s = dam.sample(frame)?;
+                vec![
+                    (
+                        "front_relative_error",
+                        s.relative_error().unwrap_or(f64::NAN),
+                    ),
+                    ("front_z_over_a", s.z_over_a),
+                    ("t_star", s.t_star),
+                ]
+            }
+            Self::TaylorGreen(tg) => {
+                let s = tg.sample(frame);
+                vec![
+                    ("max_speed_relative_error", s.relative_error()),
+                    ("max_speed", s.max_speed),
+                ]
+            }
+            Self::LidDrivenCavity(cavity) => {
+                vec![("centre_line_u_max_error", cavity.max_error(frame)?)]
+            }
+        };
+        Some(ReferenceReport {
+            reference: self.name(),
+            errors,
+        })
     }
+}
+
+/// The errors of `frame` (the final one) against `case`'s reference, if it declares one.
+pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceReport> {
+    case_reference(case)?.errors(frame)
 }

@@ -1,31 +1,76 @@
-//! `sph plot`: draws a recording.
+//! `sph plot`: draws a recording, or a case run on the fly.
 
 use std::path::Path;
+
+use sph_engine::Frame;
+use sph_proto::DiagnosticsRecord;
+use sph_runner::{Observer, ObserverError};
 
 use super::Failure;
 use crate::plot::PlotInput;
 
-pub fn plot(recording: &Path, output: &Path) -> Result<(), Failure> {
-    let rec = sph_runner::recording::read(recording)
-        .map_err(|e| Failure::failed(format!("{}: {e}", recording.display())))?;
-    let case = rec
-        .case_json
-        .as_deref()
-        .and_then(|j| sph_proto::parse_case(j, &Default::default()).ok());
+/// Draws `source` — an MCAP recording, or a case (`.json`), which is run first without
+/// recording — into `output`.
+pub fn plot(source: &Path, output: &Path) -> Result<(), Failure> {
+    let is_case = source
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let (case, diagnostics, frames) = if is_case {
+        run_case(source)?
+    } else {
+        let rec = sph_runner::recording::read(source)
+            .map_err(|e| Failure::failed(format!("{}: {e}", source.display())))?;
+        let case = rec
+            .case_json
+            .as_deref()
+            .and_then(|j| sph_proto::parse_case(j, &Default::default()).ok());
+        (case, rec.diagnostics, rec.frames)
+    };
     let title = case
         .as_ref()
         .map_or("recording".to_string(), |c| c.name.clone());
     let reference = case
         .as_ref()
-        .and_then(|c| sph_runner::scene::reference_from_case(c).ok().flatten());
+        .and_then(sph_runner::reference::case_reference);
     let input = PlotInput {
         title: &title,
-        diagnostics: &rec.diagnostics,
-        final_frame: rec.frames.last(),
-        shock_tube: reference.as_ref(),
+        diagnostics: &diagnostics,
+        frames: &frames,
+        reference: reference.as_ref(),
     };
     crate::plot::plot(&input, output)
         .map_err(|e| Failure::failed(format!("{}: {e:#}", output.display())))?;
     println!("{}", output.display());
     Ok(())
+}
+
+/// What a run hands the plot: every step's diagnostics and every frame.
+#[derive(Debug, Default)]
+struct Collect {
+    diagnostics: Vec<DiagnosticsRecord>,
+    frames: Vec<Frame>,
+}
+
+impl Observer for Collect {
+    fn on_diagnostics(&mut self, d: &DiagnosticsRecord) -> Result<(), ObserverError> {
+        self.diagnostics.push(*d);
+        Ok(())
+    }
+    fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
+        self.frames.push(f.clone());
+        Ok(())
+    }
+}
+
+type Run = (Option<sph_proto::Case>, Vec<DiagnosticsRecord>, Vec<Frame>);
+
+fn run_case(path: &Path) -> Result<Run, Failure> {
+    let case = crate::load_case(path)?;
+    for w in case.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let mut collect = Collect::default();
+    sph_runner::run(&case, &mut collect)
+        .map_err(|e| Failure::failed(format!("{}: run failed: {e}", case.name)))?;
+    Ok((Some(case), collect.diagnostics, collect.frames))
 }

@@ -163,6 +163,18 @@ impl ChannelFlow {
         v
     }
 
+    /// The exact profile at time `t`, `(y, v)` at `samples` (≥ 2) evenly spaced distances from
+    /// the lower plate to the upper one.
+    pub fn exact_profile(&self, t: f64, samples: usize) -> Vec<(f64, f64)> {
+        let n = samples.max(2);
+        (0..n)
+            .map(|k| {
+                let y = self.width * k as f64 / (n - 1) as f64;
+                (y, self.velocity(y, t))
+            })
+            .collect()
+    }
+
     /// Distance from the lower plate of a position.
     pub fn distance(&self, x: &[f64; 3]) -> f64 {
         x[self.axis] - self.lower_plate

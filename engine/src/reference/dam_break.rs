@@ -135,6 +135,14 @@ impl DamBreak {
             reference: martin_moyce(t_star),
         })
     }
+
+    /// The front history of a run: the sample of every frame that has one, in frame order.
+    pub fn front_history<'a>(
+        &self,
+        frames: impl IntoIterator<Item = &'a Frame>,
+    ) -> Vec<FrontSample> {
+        frames.into_iter().filter_map(|f| self.sample(f)).collect()
+    }
 }
 
 #[cfg(test)]

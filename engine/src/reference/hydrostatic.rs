@@ -25,28 +25,80 @@ pub struct HydrostaticErrors {
     pub max_speed: f64,
 }
 
+/// One slab of the measured pressure profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureBin {
+    /// Mean height (along the axis) of the slab's particles.
+    pub z: f64,
+    /// Mean pressure of the slab's particles.
+    pub p: f64,
+    /// Mean of the exact pressure at the particles' heights.
+    pub exact: f64,
+    pub count: usize,
+}
+
 impl Hydrostatic {
+    /// The exact pressure at height `z`, `ρ0 |g| (surface − z)`.
+    pub fn pressure(&self, z: f64) -> f64 {
+        self.rho0 * self.g * (self.surface - z)
+    }
+
+    /// The bottom pressure `ρ0 |g| H`, the scale of the profile error.
+    pub fn bottom_pressure(&self) -> f64 {
+        self.pressure(self.bottom)
+    }
+
+    /// The horizontally averaged pressure profile of `frame`, in `slabs` equal slabs from the
+    /// bottom to the surface; empty slabs (and particles outside the column) are left out.
+    pub fn profile(&self, frame: &Frame, slabs: usize) -> Vec<PressureBin> {
+        let depth = self.surface - self.bottom;
+        let mut bins = vec![
+            PressureBin {
+                z: 0.0,
+                p: 0.0,
+                exact: 0.0,
+                count: 0
+            };
+            slabs
+        ];
+        for (x, &p) in frame.x.iter().zip(&frame.p) {
+            let z = x[self.axis];
+            let k = ((z - self.bottom) / depth * slabs as f64).floor();
+            if k >= 0.0 && (k as usize) < slabs {
+                let b = &mut bins[k as usize];
+                b.z += z;
+                b.p += p;
+                b.exact += self.pressure(z);
+                b.count += 1;
+            }
+        }
+        bins.into_iter()
+            .filter(|b| b.count > 0)
+            .map(|b| {
+                let n = b.count as f64;
+                PressureBin {
+                    z: b.z / n,
+                    p: b.p / n,
+                    exact: b.exact / n,
+                    count: b.count,
+                }
+            })
+            .collect()
+    }
+
     /// Profile and speed errors of `frame`, in `slabs` slabs from bottom to surface.
     pub fn errors(&self, frame: &Frame, slabs: usize) -> HydrostaticErrors {
         let depth = self.surface - self.bottom;
-        let scale = self.rho0 * self.g * depth;
-        let mut sum = vec![0.0; slabs];
-        let mut count = vec![0usize; slabs];
-        let mut vmax: f64 = 0.0;
-        for i in 0..frame.x.len() {
-            let z = frame.x[i][self.axis];
-            let speed = frame.v[i].iter().map(|c| c * c).sum::<f64>().sqrt();
-            vmax = vmax.max(speed);
-            let k = ((z - self.bottom) / depth * slabs as f64).floor();
-            if k >= 0.0 && (k as usize) < slabs {
-                let exact = self.rho0 * self.g * (self.surface - z);
-                sum[k as usize] += frame.p[i] - exact;
-                count[k as usize] += 1;
-            }
-        }
-        let profile = (0..slabs)
-            .filter(|&k| count[k] > 0)
-            .map(|k| (sum[k] / count[k] as f64).abs() / scale)
+        let scale = self.bottom_pressure();
+        let profile = self
+            .profile(frame, slabs)
+            .iter()
+            .map(|b| (b.p - b.exact).abs() / scale)
+            .fold(0.0, f64::max);
+        let vmax = frame
+            .v
+            .iter()
+            .map(|v| v.iter().map(|c| c * c).sum::<f64>().sqrt())
             .fold(0.0, f64::max);
         HydrostaticErrors {
             profile,

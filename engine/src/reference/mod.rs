@@ -2,9 +2,11 @@
 
 pub mod channel_flow;
 pub mod dam_break;
+pub mod ghia;
 pub mod hydrostatic;
 pub mod riemann;
 pub mod shock_tube;
+pub mod taylor_green;
 
 pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};

@@ -1,0 +1,249 @@
+//! `sph plot`: one figure of a run. The top row is the diagnostics against time (energies,
+//! energy drift, momenta; [`diagnostics`]); below it, when the case declares a reference, the
+//! run against that reference, one module per kind of comparison:
+//!
+//! - [`shock_tube`]: the final profiles along the tube against the exact Riemann solution;
+//! - [`hydrostatic`]: the pressure against depth against `ρ0 g (H − z)`, and the errors in time;
+//! - [`channel_flow`]: Poiseuille or Couette velocity profiles across the channel at several
+//!   recorded times against the series solution at those times;
+//! - [`dam_break`]: the surge front `Z/a` against `T = t·sqrt(2g/a)` from every frame against
+//!   Martin & Moyce (1952);
+//! - [`taylor_green`]: the maximum speed against time against `U e^{−8π² U t/Re}`;
+//! - [`cavity`]: u on the vertical centre line against Ghia et al. (1982).
+//!
+//! The measurements are the engine's reference modules' (the same `sph run` reports), built
+//! from the case by [`sph_runner::reference::case_reference`]. Drawn with `plotters` into SVG or
+//! PNG (chosen by the output's extension). Text is laid out and rasterised with `ab_glyph` from
+//! DejaVu Sans embedded in the binary (`client/assets/DejaVuSans.ttf`, licence beside it), so
+//! plotting needs no system fonts.
+
+mod cavity;
+mod channel_flow;
+mod chart;
+mod dam_break;
+mod diagnostics;
+mod hydrostatic;
+mod shock_tube;
+mod taylor_green;
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use anyhow::{anyhow, bail};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::FontStyle;
+
+use sph_engine::Frame;
+use sph_proto::DiagnosticsRecord;
+use sph_runner::reference::CaseReference;
+
+/// What one figure shows.
+#[derive(Debug, Clone, Copy)]
+pub struct PlotInput<'a> {
+    /// The case name, shown in the title.
+    pub title: &'a str,
+    /// Every step's diagnostics (decimated for drawing).
+    pub diagnostics: &'a [DiagnosticsRecord],
+    /// The particle frames in time order (the recorded ones; the last is the final state).
+    pub frames: &'a [Frame],
+    /// The case's reference; with a non-empty final frame, adds the panels comparing the run
+    /// with it.
+    pub reference: Option<&'a CaseReference>,
+}
+
+/// Most points drawn per time-series line: longer series are reduced to the minimum and the
+/// maximum of each of `MAX_LINE_POINTS / 2` buckets, which keeps spikes visible.
+pub const MAX_LINE_POINTS: usize = 2000;
+/// Most particles drawn per profile panel (every k-th particle beyond that).
+pub const MAX_PROFILE_PARTICLES: usize = 20_000;
+
+const WIDTH: u32 = 1500;
+const TITLE_HEIGHT: u32 = 50;
+const DIAGNOSTICS_HEIGHT: u32 = 400;
+
+/// The family the embedded font is registered under; plotters' default text family.
+const FAMILY: &str = "sans-serif";
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// The figure's size in pixels (SVG user units): taller when it compares with a reference.
+pub fn canvas_size(input: &PlotInput) -> (u32, u32) {
+    let comparison = comparison(input).map_or(0, |(r, _)| comparison_height(r));
+    (WIDTH, TITLE_HEIGHT + DIAGNOSTICS_HEIGHT + comparison)
+}
+
+/// Draws `input` into `out`, an `.svg` or a `.png` file.
+pub fn plot(input: &PlotInput, out: &Path) -> anyhow::Result<()> {
+    let format = Format::of(out)?;
+    if input.diagnostics.is_empty() {
+        bail!("no diagnostics to plot");
+    }
+    register_font()?;
+    let size = canvas_size(input);
+    match format {
+        Format::Svg => {
+            let root = SVGBackend::new(out, size).into_drawing_area();
+            draw(&root, input)?;
+            root.present().map_err(plotting)?;
+        }
+        Format::Png => {
+            let root = BitMapBackend::new(out, size).into_drawing_area();
+            draw(&root, input)?;
+            root.present().map_err(plotting)?;
+        }
+    }
+    Ok(())
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Svg,
+    Png,
+}
+
+impl Format {
+    fn of(path: &Path) -> anyhow::Result<Self> {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_string());
+        match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
+            Some("svg") => Ok(Self::Svg),
+            Some("png") => Ok(Self::Png),
+            Some(_) => bail!(
+                "cannot plot to a .{} file: use .svg or .png",
+                ext.unwrap_or_default()
+            ),
+            None => bail!("no file extension: use .svg or .png"),
+        }
+    }
+}
+
+/// Registers the embedded font as plotters' `sans-serif` (bold and italic fall back to it).
+pub(crate) fn register_font() -> anyhow::Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED
+        .get_or_init(|| plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(anyhow!("the embedded font could not be loaded"))
+    }
+}
+
+fn plotting<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e}")
+}
+
+/// The reference and the final frame, when there is something to compare.
+fn comparison<'a>(input: &PlotInput<'a>) -> Option<(&'a CaseReference, &'a Frame)> {
+    let frame = input.frames.last().filter(|f| !f.x.is_empty())?;
+    Some((input.reference?, frame))
+}
+
+fn comparison_height(reference: &CaseReference) -> u32 {
+    match reference {
+        CaseReference::ShockTube(_) => shock_tube::HEIGHT,
+        CaseReference::Hydrostatic { .. } => hydrostatic::HEIGHT,
+        CaseReference::ChannelFlow { .. } => channel_flow::HEIGHT,
+        CaseReference::DamBreak(_) => dam_break::HEIGHT,
+        CaseReference::TaylorGreen(_) => taylor_green::HEIGHT,
+        CaseReference::LidDrivenCavity(_) => cavity::HEIGHT,
+    }
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    input: &PlotInput,
+) -> anyhow::Result<()> {
+    root.fill(&WHITE).map_err(plotting)?;
+    let t = input
+        .frames
+        .last()
+        .map(|f| f.t)
+        .or_else(|| input.diagnostics.last().map(|d| d.t))
+        .unwrap_or(0.0);
+    let steps = input.diagnostics.last().map_or(0, |d| d.step);
+    let (title, body) = root.split_vertically(TITLE_HEIGHT);
+    let style = TextStyle::from((FAMILY, 26).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    title
+        .draw_text(
+            &format!("{} — t = {}, {steps} steps", input.title, short(t)),
+            &style,
+            (WIDTH as i32 / 2, TITLE_HEIGHT as i32 * 3 / 5),
+        )
+        .map_err(plotting)?;
+
+    let (top, bottom) = body.split_vertically(DIAGNOSTICS_HEIGHT);
+    diagnostics::draw(&top, input.diagnostics)?;
+    let Some((reference, last)) = comparison(input) else {
+        return Ok(());
+    };
+    let frames = input.frames;
+    match reference {
+        CaseReference::ShockTube(tube) => shock_tube::draw(&bottom, tube, last),
+        CaseReference::Hydrostatic { column, slabs } => {
+            hydrostatic::draw(&bottom, column, *slabs, frames)
+        }
+        CaseReference::ChannelFlow { channel, slabs, .. } => {
+            channel_flow::draw(&bottom, channel, *slabs, frames)
+        }
+        CaseReference::DamBreak(dam) => dam_break::draw(&bottom, dam, frames),
+        CaseReference::TaylorGreen(tg) => taylor_green::draw(&bottom, tg, frames),
+        CaseReference::LidDrivenCavity(cavity) => cavity::draw(&bottom, cavity, last),
+    }
+}
+
+/// The particles of a frame of `n` drawn when at most `max` are: every k-th, and the legend
+/// label that says so.
+fn every_kth(n: usize, max: usize) -> (Vec<usize>, String) {
+    let stride = n.div_ceil(max.max(1)).max(1);
+    let label = if stride > 1 {
+        format!("particles (1 in {stride})")
+    } else {
+        "particles".to_string()
+    };
+    ((0..n).step_by(stride).collect(), label)
+}
+
+/// At most `max` points of `points` (taken as ordered in x): all of them if there are few
+/// enough, else the first, the last, and the minimum and maximum (in y) of each of
+/// `(max − 2) / 2` consecutive buckets, in their original order.
+pub fn decimate(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
+    let max = max.max(4);
+    if points.len() <= max {
+        return points.to_vec();
+    }
+    let inner = &points[1..points.len() - 1];
+    let buckets = (max - 2) / 2;
+    let size = inner.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(max);
+    out.push(points[0]);
+    for chunk in inner.chunks(size) {
+        let (mut lo, mut hi) = (0, 0);
+        for (k, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = k;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = k;
+            }
+        }
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out.push(points[points.len() - 1]);
+    out
+}
+
+/// A time for a title: at most four decimals, no trailing zeros.
+fn short(t: f64) -> String {
+    let s = format!("{t:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}

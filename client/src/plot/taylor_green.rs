@@ -1,0 +1,69 @@
+//! The Taylor–Green vortex: the maximum particle speed of every recorded frame against the
+//! exact `U e^{−8π² U t/Re}`, and its relative error.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use sph_engine::reference::taylor_green::TaylorGreen;
+use sph_engine::Frame;
+
+use super::chart::{xy_chart, Panel, Series, Style, BLUE, RED};
+
+pub(super) const HEIGHT: u32 = 480;
+
+/// Samples of the exact decay over the run.
+const EXACT_SAMPLES: usize = 400;
+
+pub(super) fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    tg: &TaylorGreen,
+    frames: &[Frame],
+) -> anyhow::Result<()> {
+    let panels = area.split_evenly((1, 2));
+    let samples: Vec<_> = frames.iter().map(|f| tg.sample(f)).collect();
+    let end = samples.iter().map(|s| s.t).fold(0.0, f64::max);
+    let exact = (0..EXACT_SAMPLES)
+        .map(|k| {
+            let t = end * k as f64 / (EXACT_SAMPLES - 1) as f64;
+            (t, tg.max_speed(t))
+        })
+        .collect();
+    let caption = format!("Maximum speed, Re = {}", super::short(tg.reynolds));
+    xy_chart(
+        &panels[0],
+        &Panel {
+            y_include: &[0.0],
+            ..Panel::new(&caption, "t", "max |v|")
+        },
+        &[
+            Series::new(
+                "SPH",
+                BLUE,
+                Style::LineDots(3),
+                samples.iter().map(|s| (s.t, s.max_speed)).collect(),
+            ),
+            Series::new("exact U e^(−8π² U t/Re)", RED, Style::Line, exact),
+        ],
+        None,
+    )?;
+    xy_chart(
+        &panels[1],
+        &Panel {
+            y_include: &[0.0],
+            ..Panel::new(
+                "Maximum speed against the exact decay",
+                "t",
+                "(SPH − exact) / exact (%)",
+            )
+        },
+        &[Series::new(
+            "SPH",
+            BLUE,
+            Style::LineDots(3),
+            samples
+                .iter()
+                .map(|s| (s.t, 100.0 * s.relative_error()))
+                .collect(),
+        )],
+        None,
+    )
+}
