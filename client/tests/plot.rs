@@ -482,3 +482,97 @@ fn the_cavity_plots_its_centre_line_against_ghia() {
     assert!(svg.contains("No Ghia et al. table at Re = 400"));
     assert!(!svg.contains("Ghia et al. 1982"));
 }
+
+/// The Taylor–Green vortex at Re = 100 in the periodic unit box, 20 × 20 particles, run to
+/// t = 0.1 in process: the case format has no initial velocity field yet, so the exact field
+/// at t = 0 is set on the scene's particles before the run. Frames every 0.02.
+fn taylor_green_run() -> (sph_proto::Case, Vec<DiagnosticsRecord>, Vec<Frame>) {
+    use std::f64::consts::PI;
+    let case = serde_json::json!({
+        "name": "taylor_green_2d",
+        "dimension": 2,
+        "domain": {"min": [0.0, 0.0], "max": [1.0, 1.0], "boundaries": ["periodic", "periodic"]},
+        "particles": [{"box": {"min": [0.0, 0.0], "max": [1.0, 1.0]}, "spacing": 0.05,
+                       "density": 1.0}],
+        "physics": {
+            "eos": {"tait": {"rho0": 1.0, "c0": 10.0}},
+            "viscosity": "none",
+            "physical_viscosity": {"morris1997": {"nu": 0.01}},
+        },
+        "sph": {"kernel": "quintic_spline", "eta": 1.0, "density": "continuity",
+                "smoothing_length": "fixed"},
+        "time": {"end": 0.1},
+        "reference": {"taylor_green": {"u0": 1.0, "reynolds": 100.0}},
+    });
+    let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
+    let scene = sph_runner::scene::scene_from_case(&case);
+    let mut init = scene.particles::<2>().unwrap();
+    for (x, v) in init.x.iter().zip(init.v.iter_mut()) {
+        let (a, b) = (2.0 * PI * x[0], 2.0 * PI * x[1]);
+        *v = sph_engine::Vector::<2>::new(-a.cos() * b.sin(), a.sin() * b.cos());
+    }
+    let sim = sph_engine::Simulation::new(scene.config::<2>().unwrap(), init).unwrap();
+    let mut sim = sph_engine::AnySimulation::D2(sim);
+    let record =
+        |s: &sph_engine::AnySimulation| sph_runner::records::diagnostics_record(&s.diagnostics());
+    let (mut diagnostics, mut frames) = (vec![record(&sim)], vec![sim.frame()]);
+    while !sim.finished() {
+        sim.step().unwrap();
+        diagnostics.push(record(&sim));
+        if sim.time() >= 0.02 * frames.len() as f64 - 1e-12 || sim.finished() {
+            frames.push(sim.frame());
+        }
+    }
+    (case, diagnostics, frames)
+}
+
+#[test]
+fn the_taylor_green_vortex_plots_its_decay_against_the_exact_one() {
+    let (case, diagnostics, frames) = taylor_green_run();
+    assert_eq!(frames.len(), 6, "t = 0, 0.02, …, 0.1");
+    let reference = sph_runner::reference::case_reference(&case);
+    let Some(CaseReference::TaylorGreen(tg)) = &reference else {
+        panic!("taylor_green_2d declares a Taylor–Green vortex");
+    };
+    // The initial field is the exact one. The lattice misses the peak (x = 0, y = 1/4) by half
+    // a spacing along both axes, so its largest speed is U (cos⁴(πΔx) + sin⁴(πΔx))^½, 0.9758 U.
+    let s0 = tg.sample(&frames[0]);
+    let c = (std::f64::consts::PI * 0.05).cos().powi(2);
+    let expected = (c * c + (1.0 - c) * (1.0 - c)).sqrt();
+    assert!(
+        (s0.max_speed - expected).abs() < 1e-12,
+        "{s0:?} vs {expected}"
+    );
+    // The run decays: the last frame is slower.
+    let s1 = tg.sample(frames.last().unwrap());
+    assert!(s1.max_speed < s0.max_speed, "{s1:?}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = kept_or(dir.path());
+    let with = PlotInput {
+        title: &case.name,
+        diagnostics: &diagnostics,
+        frames: &frames,
+        reference: reference.as_ref(),
+    };
+    let path = out.join("taylor_green_2d.svg");
+    plot::plot(&with, &path).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    for label in [
+        "taylor_green_2d",
+        "Maximum speed, Re = 100",
+        "exact U e^(−8π² U t/Re)",
+        "Maximum speed against the exact decay",
+        "(SPH − exact) / exact (%)",
+    ] {
+        assert!(svg.contains(label), "the SVG lacks {label:?}");
+    }
+    let without = PlotInput {
+        reference: None,
+        ..with
+    };
+    let path = dir.path().join("no_reference.svg");
+    plot::plot(&without, &path).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.contains("kinetic") && !svg.contains("Maximum speed"));
+    assert!(plot::canvas_size(&with).1 > plot::canvas_size(&without).1);
+}

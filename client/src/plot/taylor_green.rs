@@ -30,10 +30,7 @@ pub(super) fn draw<DB: DrawingBackend>(
     let caption = format!("Maximum speed, Re = {}", super::short(tg.reynolds));
     xy_chart(
         &panels[0],
-        &Panel {
-            y_include: &[0.0],
-            ..Panel::new(&caption, "t", "max |v|")
-        },
+        &Panel::new(&caption, "t", "max |v|"),
         &[
             Series::new(
                 "SPH",
