@@ -576,3 +576,34 @@ fn the_taylor_green_vortex_plots_its_decay_against_the_exact_one() {
     assert!(svg.contains("kinetic") && !svg.contains("Maximum speed"));
     assert!(plot::canvas_size(&with).1 > plot::canvas_size(&without).1);
 }
+
+#[test]
+fn sph_plot_of_a_missing_recording_or_an_invalid_case_fails_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.svg");
+    let run = |source: &Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args([
+                "plot",
+                source.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap()
+    };
+    let missing = run(&dir.path().join("missing.mcap"));
+    assert_eq!(missing.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&missing.stderr);
+    assert!(
+        err.contains("missing.mcap") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+    let mut bad = preset("dam_break_2d");
+    bad["particles"][0]["spacing"] = (-0.1).into();
+    let invalid = run(&write_case(dir.path(), "bad", &bad));
+    assert_eq!(invalid.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&invalid.stderr);
+    assert!(err.contains("/particles/0/spacing"), "{err}");
+    assert!(!out.exists());
+}

@@ -106,3 +106,41 @@ impl Hydrostatic {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_exact_column_has_no_profile_error_and_a_bias_shows_in_its_slab() {
+        let column = Hydrostatic {
+            rho0: 1000.0,
+            g: 9.81,
+            surface: 1.5,
+            bottom: 0.5,
+            axis: 1,
+        };
+        let mut frame = Frame::default();
+        for i in 0..4 {
+            for j in 0..20 {
+                let z = 0.5 + (j as f64 + 0.5) * 0.05;
+                frame.x.push([i as f64 * 0.05, z, 0.0]);
+                frame.v.push([0.0; 3]);
+                frame.p.push(column.pressure(z));
+            }
+        }
+        let bins = column.profile(&frame, 10);
+        assert_eq!(bins.len(), 10);
+        assert!(bins
+            .iter()
+            .all(|b| b.count == 8 && (b.p - b.exact).abs() < 1e-9));
+        // Slab means: the mean height of the slab's two rows, and the pressure there.
+        assert!((bins[0].z - 0.55).abs() < 1e-12, "{}", bins[0].z);
+        assert!((bins[0].exact - column.pressure(0.55)).abs() < 1e-9);
+        assert_eq!(column.errors(&frame, 10).profile, 0.0);
+        // One particle 8 % of ρ0 g H high: 1 % on its slab of 8.
+        frame.p[0] += 0.08 * column.bottom_pressure();
+        let e = column.errors(&frame, 10);
+        assert!((e.profile - 0.01).abs() < 1e-12, "{}", e.profile);
+    }
+}
