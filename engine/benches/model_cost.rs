@@ -42,6 +42,7 @@ fn liquid_3d(n: usize) -> Scene {
             velocity: vec![0.0; 3],
             kind: BlockKind::Fluid,
             hydrostatic: true,
+            velocity_field: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.3,
@@ -74,6 +75,7 @@ fn liquid_3d(n: usize) -> Scene {
         wall_slip: WallSlip::NoSlip,
         xsph: None,
         shepard_every: None,
+        transport: None,
     }
 }
 

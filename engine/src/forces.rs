@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::kernel::Kernel;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
-use crate::physics::{PairState, Terms, WallSlip};
+use crate::physics::{PairState, Terms, TransportVelocity, WallSlip};
 
 /// Rates of one fluid particle.
 #[derive(Debug, Clone, Copy)]
@@ -26,6 +26,7 @@ struct Rates<const D: usize> {
     v_sig: f64,
     neighbours: u32,
     xsph: Vector<D>,
+    a_transport: Vector<D>,
 }
 
 /// Computes `a`, `du`, `drho` (when allocated), `v_sig` and the neighbour counts of the fluid
@@ -55,6 +56,7 @@ pub fn compute<const D: usize>(
             let mut v_sig = pr.c[a];
             let mut neighbours = 0u32;
             let mut xsph = Vector::<D>::zeros();
+            let mut a_transport = Vector::<D>::zeros();
             grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
                 let hb = pr.h[b];
                 let hmax = ha.max(hb);
@@ -134,6 +136,26 @@ pub fn compute<const D: usize>(
                         xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
                     }
                 }
+                if let Some(tv) = &terms.transport {
+                    let grad = (f_mean / r) * r_ab;
+                    a_transport += tv.background(m_b, rho_a, rho_b, &grad);
+                    // Walls and ghosts do not drift: their stress is zero.
+                    let shift_b = if b < n_fluid {
+                        pr.v_shift[b]
+                    } else {
+                        Vector::zeros()
+                    };
+                    acc += TransportVelocity::stress(
+                        m_b,
+                        rho_a,
+                        rho_b,
+                        &vel[a],
+                        &vel[b],
+                        &pr.v_shift[a],
+                        &shift_b,
+                        &grad,
+                    );
+                }
                 let w = vr_over_r.min(0.0);
                 v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
             });
@@ -147,10 +169,12 @@ pub fn compute<const D: usize>(
                 v_sig,
                 neighbours,
                 xsph,
+                a_transport,
             }
         })
         .collect();
     let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
+    let has_transport = !p.a_transport.is_empty();
     for (i, r) in rates.into_iter().enumerate() {
         p.a[i] = r.a;
         if has_du {
@@ -158,6 +182,9 @@ pub fn compute<const D: usize>(
         }
         if has_xsph {
             p.xsph[i] = r.xsph;
+        }
+        if has_transport {
+            p.a_transport[i] = r.a_transport;
         }
         if has_drho {
             p.drho[i] = r.drho;

@@ -8,6 +8,8 @@
 //! **Leapfrog, kick–drift–kick**: `v½ = v⁰ + Δt/2 a⁰`, `r¹ = r⁰ + Δt v½`; forces at `r¹` with
 //! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
 //! `u¹ = u½ + Δt/2 u̇¹`.
+//!
+//! Particles drift with `v`, or with XSPH's or the transport velocity's correction of it.
 
 use crate::config::Integrator;
 use crate::error::EngineError;
@@ -22,14 +24,21 @@ pub(crate) fn advance<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Resul
     }
 }
 
-fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
+/// Moves the fluid particles by `dt` of a step `dt_step` long, with XSPH's smoothed velocity
+/// or the transport velocity `v + dt_step/2 · â` when the scene enables them.
+fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64, dt_step: f64) {
     let eps = sim.cfg.terms.xsph.unwrap_or(0.0);
     let p = &mut sim.p;
     let has_xsph = !p.xsph.is_empty();
+    let has_transport = !p.a_transport.is_empty();
     for i in 0..p.n_real {
         let mut v_drift = p.v[i];
         if has_xsph {
             v_drift += eps * p.xsph[i];
+        }
+        if has_transport {
+            p.v_shift[i] = (0.5 * dt_step) * p.a_transport[i];
+            v_drift += p.v_shift[i];
         }
         let mut x = p.x[i] + dt * v_drift;
         let mut v = p.v[i];
@@ -42,7 +51,7 @@ fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
 fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
     let n = sim.p.n_real;
     let half = 0.5 * dt;
-    drift(sim, half);
+    drift(sim, half, dt);
     let p = &mut sim.p;
     let nu = p.du.len(); // 0 without an energy equation
     let u0: Vec<f64> = p.u[..nu].to_vec();
@@ -67,7 +76,7 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     for (i, r0) in rho0.iter().enumerate() {
         p.rho[i] = r0 + dt * p.drho[i];
     }
-    drift(sim, half);
+    drift(sim, half, dt);
     Ok(())
 }
 
@@ -85,7 +94,7 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for (i, dr) in p.drho.iter().enumerate() {
         p.rho[i] += half * dr;
     }
-    drift(sim, dt);
+    drift(sim, dt, dt);
     let p = &mut sim.p;
     let u_half: Vec<f64> = p.u[..nu].to_vec();
     let rho_half: Vec<f64> = p.rho[..p.drho.len()].to_vec();

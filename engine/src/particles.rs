@@ -4,7 +4,8 @@
 //! then the ghost particles of the mirror walls (see `boundary.rs`), rebuilt before every
 //! density evaluation. Fields that the case's physics does not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
-//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH.
+//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
+//! `a_transport`/`v_shift` only with the transport velocity.
 
 use nalgebra::SVector;
 
@@ -46,6 +47,10 @@ pub struct Particles<const D: usize> {
     pub v_wall: Vec<Vector<D>>,
     /// The XSPH velocity correction of each fluid particle.
     pub xsph: Vec<Vector<D>>,
+    /// The background-pressure acceleration â of each fluid particle (transport velocity).
+    pub a_transport: Vec<Vector<D>>,
+    /// ṽ − v of each fluid particle in its last drift (transport velocity).
+    pub v_shift: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -133,7 +138,11 @@ impl<const D: usize> Particles<D> {
                 + self.drho.capacity()
                 + self.v_sig.capacity())
                 * f
-            + (self.v_wall.capacity() + self.xsph.capacity()) * v
+            + (self.v_wall.capacity()
+                + self.xsph.capacity()
+                + self.a_transport.capacity()
+                + self.v_shift.capacity())
+                * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4
     }
 }

@@ -7,7 +7,10 @@ use crate::diagnostics::{pad, Diagnostics};
 use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::particles::Vector;
-use crate::physics::{DeltaSph, Eos, Morris1997, Price2008, Terms, Viscosity, WallSlip};
+use crate::physics::{
+    DeltaSph, Eos, Morris1997, Price2008, Terms, TransportVelocity, Viscosity, WallSlip,
+};
+use crate::reference::TaylorGreen;
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
 
 /// What a block's particles are.
@@ -32,6 +35,69 @@ pub struct LatticeBlock {
     /// A liquid at rest under gravity: the density follows `p = ρ0 |g| (H − z)` through the
     /// Tait EOS, H the block's top against gravity, and each particle's mass is `ρ(z) Δx^d`.
     pub hydrostatic: bool,
+    /// A velocity field replacing `velocity` (fluid blocks).
+    pub velocity_field: Option<VelocityField>,
+}
+
+/// An initial velocity field over a block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VelocityField {
+    /// The Taylor–Green vortex of amplitude U filling a square 2D block (its side is the
+    /// period, its lower corner the origin); see [`crate::reference::taylor_green`]. A liquid
+    /// starts with the vortex's pressure too (through the Tait density), so that no acoustic
+    /// wave is launched at t = 0.
+    TaylorGreen { amplitude: f64 },
+}
+
+impl VelocityField {
+    /// The vortex of a block with lower corner `min` and side `side`.
+    fn vortex<const D: usize>(
+        amplitude: f64,
+        min: &Vector<D>,
+        side: f64,
+    ) -> Result<TaylorGreen, EngineError> {
+        if D != 2 {
+            return Err(EngineError::InvalidScene(
+                "the Taylor–Green vortex needs 2 dimensions".into(),
+            ));
+        }
+        Ok(TaylorGreen {
+            u0: amplitude,
+            reynolds: f64::INFINITY, // t = 0: the decay does not matter
+            period: side,
+            origin: [min[0], min[1]],
+        })
+    }
+
+    /// The velocity at `x` in a block with lower corner `min` and side `side`.
+    fn velocity<const D: usize>(
+        &self,
+        x: &Vector<D>,
+        min: &Vector<D>,
+        side: f64,
+    ) -> Result<Vector<D>, EngineError> {
+        match *self {
+            VelocityField::TaylorGreen { amplitude } => {
+                let v = Self::vortex(amplitude, min, side)?.velocity([x[0], x[1]], 0.0);
+                Ok(Vector::<D>::from_iterator(v))
+            }
+        }
+    }
+
+    /// The pressure at `x` that goes with the field in a fluid of density `rho`.
+    fn pressure<const D: usize>(
+        &self,
+        x: &Vector<D>,
+        min: &Vector<D>,
+        side: f64,
+        rho: f64,
+    ) -> Result<f64, EngineError> {
+        match *self {
+            VelocityField::TaylorGreen { amplitude } => {
+                Ok(Self::vortex(amplitude, min, side)?.pressure(rho, [x[0], x[1]], 0.0))
+            }
+        }
+    }
 }
 
 /// Everything needed to start a simulation, with vectors of `dimension` entries.
@@ -58,6 +124,8 @@ pub struct Scene {
     pub wall_slip: WallSlip,
     pub xsph: Option<f64>,
     pub shepard_every: Option<u32>,
+    /// Transport-velocity formulation; its background pressure is not in the EOS.
+    pub transport: Option<TransportVelocity>,
 }
 
 fn vector<const D: usize>(v: &[f64], what: &str) -> Result<Vector<D>, EngineError> {
@@ -116,16 +184,23 @@ impl Scene {
                 for k in 0..D {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
                 }
-                let rho = match hydro {
-                    Some((t, up, top, g)) => {
+                let side = block.counts[0] as f64 * block.spacing;
+                let rho = match (hydro, &block.velocity_field, self.eos) {
+                    (Some((t, up, top, g)), _, _) => {
                         t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure)
                     }
-                    None => block.density,
+                    (None, Some(field), Eos::Tait(t)) => {
+                        t.density(field.pressure(&x, &min, side, t.rho0)? + t.background_pressure)
+                    }
+                    _ => block.density,
                 };
                 match block.kind {
                     BlockKind::Fluid => {
                         init.x.push(x);
-                        init.v.push(vel);
+                        init.v.push(match &block.velocity_field {
+                            Some(field) => field.velocity(&x, &min, side)?,
+                            None => vel,
+                        });
                         init.m.push(rho * volume);
                         init.rho.push(rho);
                         init.thermo.push(block.thermo);
@@ -257,6 +332,7 @@ impl Scene {
                 },
                 wall_slip: self.wall_slip,
                 xsph: self.xsph,
+                transport: self.transport,
             },
             integrator: self.integrator,
             time: self.time,

@@ -136,6 +136,16 @@ impl<const D: usize> Simulation<D> {
             } else {
                 Vec::new()
             },
+            a_transport: if cfg.terms.transport.is_some() {
+                vec![Vector::zeros(); n]
+            } else {
+                Vec::new()
+            },
+            v_shift: if cfg.terms.transport.is_some() {
+                vec![Vector::zeros(); n]
+            } else {
+                Vec::new()
+            },
         };
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);

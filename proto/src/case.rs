@@ -89,7 +89,8 @@ impl Case {
     ///   H the largest height of a fluid block's top above the lowest point along −g of any
     ///   block (fluid or wall) and, when gravity has a component along an axis whose boundary
     ///   is not `"none"`, of the domain (whose faces hold the fluid there); 0 without gravity;
-    /// - the largest |velocity| of any block, fluid or wall (a moving lid);
+    /// - the largest |velocity| of any block, fluid or wall (a moving lid), or the amplitude
+    ///   of its velocity field;
     /// - `physics.expected_max_speed`, if given.
     pub fn expected_max_speed(&self) -> f64 {
         let fall = match self.physics.gravity.as_deref() {
@@ -99,7 +100,10 @@ impl Case {
         let moving = self
             .blocks
             .iter()
-            .map(|b| norm(&b.velocity))
+            .map(|b| match b.velocity_field {
+                Some(VelocityField::TaylorGreen { amplitude }) => amplitude,
+                None => norm(&b.velocity),
+            })
             .fold(0.0, f64::max);
         let hint = self.physics.expected_max_speed.unwrap_or(0.0);
         fall.max(moving).max(hint)
@@ -272,6 +276,15 @@ pub struct Block {
     /// Start at hydrostatic equilibrium (fluid blocks only, with gravity and the tait
     /// equation of state): see [`Case::initial_density`].
     pub hydrostatic: bool,
+    /// A velocity field replacing `velocity` (fluid blocks only).
+    pub velocity_field: Option<VelocityField>,
+}
+
+/// An initial velocity field over a block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VelocityField {
+    /// The Taylor–Green vortex filling a square 2D block, amplitude > 0.
+    TaylorGreen { amplitude: f64 },
 }
 
 /// What the particles of a block are.

@@ -120,6 +120,24 @@ pub struct BlockSpec {
     /// false.
     #[serde(default)]
     pub hydrostatic: bool,
+    /// A velocity field over the block instead of the uniform `velocity` (fluid blocks only).
+    /// Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_field: Option<VelocityFieldSpec>,
+}
+
+/// An initial velocity field over a block.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum VelocityFieldSpec {
+    /// The Taylor–Green vortex (Taylor & Green 1937) filling the block:
+    /// `u = −U cos k(x − x0) sin k(y − y0)`, `v = U sin k(x − x0) cos k(y − y0)`, `k = 2π/L`,
+    /// with (x0, y0) the block's lower corner and L its side. Needs `dimension` 2 and a square
+    /// block.
+    TaylorGreen {
+        /// Velocity amplitude U (m/s, > 0).
+        amplitude: f64,
+    },
 }
 
 /// What the particles of a block are.

@@ -621,3 +621,72 @@ fn the_schema_documents_the_liquid_defaults() {
         "none"
     );
 }
+
+/// The Taylor–Green vortex in the periodic unit box, as the preset sets it up.
+fn vortex() -> Value {
+    json!({
+        "name": "vortex",
+        "dimension": 2,
+        "domain": { "min": [0.0, 0.0], "max": [1.0, 1.0],
+                    "boundaries": ["periodic", "periodic"] },
+        "particles": [
+            { "box": { "min": [0.0, 0.0], "max": [1.0, 1.0] }, "spacing": 0.05,
+              "density": 1.0, "velocity_field": { "taylor_green": { "amplitude": 1.0 } } }
+        ],
+        "physics": {
+            "eos": { "tait": { "rho0": 1.0, "background_pressure": 100.0 } },
+            "viscosity": "none",
+            "physical_viscosity": { "morris1997": { "nu": 0.01 } }
+        },
+        "sph": { "shifting": "transport_velocity", "smoothing_length": "fixed" },
+        "time": { "end": 0.1 },
+        "reference": { "taylor_green": { "u0": 1.0, "reynolds": 100.0 } }
+    })
+}
+
+#[test]
+fn a_taylor_green_block_sets_the_expected_speed_and_the_sound_speed() {
+    let case = valid(&vortex());
+    assert_eq!(
+        case.blocks[0].velocity_field,
+        Some(sph_proto::VelocityField::TaylorGreen { amplitude: 1.0 })
+    );
+    assert_eq!(case.sph.shifting, Shifting::TransportVelocity);
+    // c0 derived from the field's amplitude: 10 × U.
+    assert!(close(case.expected_max_speed(), 1.0));
+    assert!(close(case.sound_speed().unwrap(), 10.0));
+}
+
+#[test]
+fn a_velocity_field_is_refused_where_it_cannot_apply() {
+    let mut c = vortex();
+    c["particles"][0]["velocity"] = json!([1.0, 0.0]);
+    refused(c, "/particles/0/velocity_field", "not both");
+
+    let mut c = vortex();
+    c["particles"][0]["velocity_field"]["taylor_green"]["amplitude"] = json!(0.0);
+    refused(
+        c,
+        "/particles/0/velocity_field/taylor_green/amplitude",
+        "> 0",
+    );
+
+    let mut c = vortex();
+    c["domain"]["max"] = json!([2.0, 1.0]);
+    c["particles"][0]["box"]["max"] = json!([2.0, 1.0]);
+    refused(c, "/particles/0/box", "square");
+
+    let mut c = vortex();
+    c["particles"].as_array_mut().unwrap().push(json!({
+        "kind": "wall", "box": { "min": [0.0, 0.0], "max": [0.1, 0.1] }, "spacing": 0.05,
+        "density": 1.0, "velocity_field": { "taylor_green": { "amplitude": 1.0 } }
+    }));
+    c["particles"][0]["box"]["min"] = json!([0.1, 0.0]);
+    let errors = errors(&c);
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.pointer == "/particles/1/velocity_field" && e.detail.contains("fluid")),
+        "{errors:#?}"
+    );
+}

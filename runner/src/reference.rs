@@ -3,7 +3,7 @@
 
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
-use sph_engine::reference::Hydrostatic;
+use sph_engine::reference::{Hydrostatic, TaylorGreen};
 use sph_engine::Frame;
 use sph_proto as proto;
 
@@ -156,6 +156,22 @@ pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceRe
             Some(ReferenceReport {
                 reference: "dam_break",
                 errors,
+            })
+        }
+        proto::Reference::TaylorGreen { u0, reynolds } => {
+            let e = TaylorGreen {
+                u0: *u0,
+                reynolds: *reynolds,
+                period: case.domain.max[0] - case.domain.min[0],
+                origin: [case.domain.min[0], case.domain.min[1]],
+            }
+            .errors(frame);
+            Some(ReferenceReport {
+                reference: "taylor_green",
+                errors: vec![
+                    ("max_speed_relative_error", e.max_speed),
+                    ("l1_velocity_over_max", e.l1_velocity),
+                ],
             })
         }
         _ => None,

@@ -2,11 +2,11 @@
 //! the only place that knows both vocabularies.
 
 use sph_engine::physics::{
-    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, Price2008, Tait, Viscosity,
-    WallSlip,
+    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, Price2008, Tait,
+    TransportVelocity, Viscosity, WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
-use sph_engine::scene::{BlockKind, LatticeBlock};
+use sph_engine::scene::{BlockKind, LatticeBlock, VelocityField};
 use sph_engine::{
     Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
 };
@@ -33,8 +33,15 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                 proto::BlockKind::Wall => BlockKind::Wall,
             },
             hydrostatic: b.hydrostatic,
+            velocity_field: b.velocity_field.map(|f| match f {
+                proto::VelocityField::TaylorGreen { amplitude } => {
+                    VelocityField::TaylorGreen { amplitude }
+                }
+            }),
         })
         .collect();
+    let sph = &case.sph;
+    let transport_velocity = sph.shifting == proto::Shifting::TransportVelocity;
     let eos = match case.physics.eos {
         proto::Eos::IdealGas { gamma } => Eos::IdealGas(IdealGas { gamma }),
         proto::Eos::Tait {
@@ -47,10 +54,15 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             // Validation resolved c0 (given, or 10 × the expected maximum speed).
             c0: case.sound_speed().unwrap_or(f64::NAN),
             gamma,
-            background_pressure,
+            // With the transport velocity the background pressure drives only the transport
+            // correction (Adami et al. 2013), not the momentum equation.
+            background_pressure: if transport_velocity {
+                0.0
+            } else {
+                background_pressure
+            },
         }),
     };
-    let sph = &case.sph;
     Scene {
         dimension: case.dimension,
         domain_min: case.domain.min.clone(),
@@ -134,6 +146,18 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
         },
         xsph: sph.xsph,
         shepard_every: sph.shepard_every,
+        transport: match (transport_velocity, case.physics.eos) {
+            (
+                true,
+                proto::Eos::Tait {
+                    background_pressure,
+                    ..
+                },
+            ) => Some(TransportVelocity {
+                background_pressure,
+            }),
+            _ => None,
+        },
     }
 }
 

@@ -4,6 +4,7 @@
 //! enable is `None` and costs one predictable branch per pair, nothing per particle.
 
 pub mod adami2012_wall;
+pub mod adami2013_transport;
 pub mod cleary1998_viscosity;
 pub mod ideal_gas;
 pub mod molteni2009_delta;
@@ -14,6 +15,7 @@ pub mod price2008_conductivity;
 pub mod tait;
 
 pub use adami2012_wall::WallSlip;
+pub use adami2013_transport::TransportVelocity;
 pub use cleary1998_viscosity::Cleary1998;
 pub use ideal_gas::IdealGas;
 pub use molteni2009_delta::DeltaSph;
@@ -104,4 +106,7 @@ pub struct Terms<const D: usize> {
     /// XSPH velocity smoothing ε (Monaghan 1989): particles drift with
     /// `v_a + ε Σ_b m_b/ρ̄_ab (v_b − v_a) W_ab`.
     pub xsph: Option<f64>,
+    /// Transport-velocity formulation (Adami et al. 2013): particles drift with
+    /// `v_a + Δt/2 â_a`, and the momentum equation gains the stress of that correction.
+    pub transport: Option<TransportVelocity>,
 }

@@ -5,7 +5,9 @@ pub mod dam_break;
 pub mod hydrostatic;
 pub mod riemann;
 pub mod shock_tube;
+pub mod taylor_green;
 
 pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
 pub use shock_tube::{ShockTube, ShockTubeErrors};
+pub use taylor_green::{TaylorGreen, TaylorGreenErrors};

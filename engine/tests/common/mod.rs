@@ -23,6 +23,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             velocity: vec![0.0; d],
             kind: BlockKind::Fluid,
             hydrostatic: false,
+            velocity_field: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,
@@ -49,6 +50,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
         wall_slip: WallSlip::NoSlip,
         xsph: None,
         shepard_every: None,
+        transport: None,
     }
 }
 

@@ -6,8 +6,8 @@
 //! out-of-memory abort.
 
 use super::check::{short, Checker};
-use crate::case::{Block, BlockKind, Domain, Limits, Thermo};
-use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec, PhysicsSpec};
+use crate::case::{Block, BlockKind, Domain, Limits, Thermo, VelocityField};
+use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec, PhysicsSpec, VelocityFieldSpec};
 
 /// Relative tolerance of the lattice fit: `|n·spacing − extent| ≤ 1e-6·extent + 1e-9`.
 const LATTICE_RTOL: f64 = 1e-6;
@@ -55,6 +55,7 @@ pub(crate) fn blocks(
             Some(v) => c.vector(&format!("{p}/velocity"), v, dimension),
             None => dimension.map(|d| vec![0.0; d]),
         };
+        let velocity_field = velocity_field(c, &p, spec, dimension, region.as_ref());
         let counts = match (&region, spacing) {
             (Some(l), Some(s)) => counts(c, &p, l, s, limits, &mut total, &mut budget_ok),
             _ => None,
@@ -71,6 +72,7 @@ pub(crate) fn blocks(
             Some(initial),
             Some(v),
             Some(hydrostatic),
+            Some(velocity_field),
         ) = (
             &region,
             spacing,
@@ -79,6 +81,7 @@ pub(crate) fn blocks(
             initial,
             velocity,
             hydrostatic,
+            velocity_field,
         ) {
             blocks.push(Block {
                 kind: match spec.kind {
@@ -93,6 +96,7 @@ pub(crate) fn blocks(
                 initial,
                 velocity: v,
                 hydrostatic,
+                velocity_field,
             });
         }
         lattices.push(region);
@@ -165,6 +169,58 @@ fn thermo(c: &mut Checker, p: &str, spec: &BlockSpec, eos: &EosSpec) -> Option<T
                 "give exactly one of pressure or internal_energy, got neither",
             );
             None
+        }
+    }
+}
+
+/// A velocity field only on a fluid block without a uniform `velocity`; the Taylor–Green
+/// vortex needs 2 dimensions, a square box and an amplitude > 0.
+fn velocity_field(
+    c: &mut Checker,
+    p: &str,
+    spec: &BlockSpec,
+    dimension: Option<usize>,
+    region: Option<&Lattice>,
+) -> Option<Option<VelocityField>> {
+    let Some(field) = &spec.velocity_field else {
+        return Some(None);
+    };
+    let pointer = format!("{p}/velocity_field");
+    let mut ok = true;
+    if spec.kind == BlockKindSpec::Wall {
+        c.push(
+            &pointer,
+            "only fluid blocks take a velocity field; a wall block moves with its velocity",
+        );
+        ok = false;
+    }
+    if spec.velocity.is_some() {
+        c.push(&pointer, "give velocity or velocity_field, not both");
+        ok = false;
+    }
+    match field {
+        VelocityFieldSpec::TaylorGreen { amplitude } => {
+            let amplitude = c.positive(&format!("{pointer}/taylor_green/amplitude"), *amplitude);
+            if dimension.is_some_and(|d| d != 2) {
+                c.push(&pointer, "the taylor_green vortex needs dimension 2");
+                ok = false;
+            }
+            if let Some(l) = region.filter(|l| l.min.len() == 2) {
+                let (wx, wy) = (l.max[0] - l.min[0], l.max[1] - l.min[1]);
+                if (wx - wy).abs() > GEOMETRY_RTOL * wx.max(wy) {
+                    c.push(
+                        format!("{p}/box"),
+                        format!(
+                            "must be square for the taylor_green vortex, got {} × {}",
+                            short(wx),
+                            short(wy)
+                        ),
+                    );
+                    ok = false;
+                }
+            }
+            let amplitude = amplitude?;
+            ok.then_some(Some(VelocityField::TaylorGreen { amplitude }))
         }
     }
 }
