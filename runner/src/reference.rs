@@ -5,8 +5,7 @@
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
 use sph_engine::reference::ghia::LidDrivenCavity;
-use sph_engine::reference::taylor_green::TaylorGreen;
-use sph_engine::reference::{Hydrostatic, ShockTube};
+use sph_engine::reference::{Hydrostatic, ShockTube, TaylorGreen};
 use sph_engine::Frame;
 use sph_proto as proto;
 
@@ -130,7 +129,12 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
             }))
         }
         &proto::Reference::TaylorGreen { u0, reynolds } => {
-            Some(CaseReference::TaylorGreen(TaylorGreen { u0, reynolds }))
+            Some(CaseReference::TaylorGreen(TaylorGreen {
+                u0,
+                reynolds,
+                period: case.domain.max[0] - case.domain.min[0],
+                origin: [case.domain.min[0], case.domain.min[1]],
+            }))
         }
         &proto::Reference::LidDrivenCavity {
             reynolds,
@@ -229,10 +233,10 @@ impl CaseReference {
                 ]
             }
             Self::TaylorGreen(tg) => {
-                let s = tg.sample(frame);
+                let e = tg.errors(frame);
                 vec![
-                    ("max_speed_relative_error", s.relative_error()),
-                    ("max_speed", s.max_speed),
+                    ("max_speed_relative_error", e.max_speed),
+                    ("l1_velocity_over_max", e.l1_velocity),
                 ]
             }
             Self::LidDrivenCavity(cavity) => {

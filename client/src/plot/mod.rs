@@ -8,7 +8,7 @@
 //!   recorded times against the series solution at those times;
 //! - [`dam_break`]: the surge front `Z/a` against `T = t·sqrt(2g/a)` from every frame against
 //!   Martin & Moyce (1952);
-//! - [`taylor_green`]: the maximum speed against time against `U e^{−8π² U t/Re}`;
+//! - [`taylor_green`]: the maximum speed against time against `U e^{−8π² U t/(Re L)}`;
 //! - [`cavity`]: u on the vertical centre line against Ghia et al. (1982).
 //!
 //! The measurements are the engine's reference modules' (the same `sph run` reports), built

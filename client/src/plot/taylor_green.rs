@@ -1,12 +1,15 @@
-//! The Taylor–Green vortex: the maximum particle speed of every recorded frame against the
-//! exact `U e^{−8π² U t/Re}`, and its relative error.
+//! The Taylor–Green vortex: the largest particle speed of every recorded frame against the
+//! exact `U e^{bt}`, `b = −8π² U/(Re L)` (`−8π²/Re` in the unit box at U = 1), and its relative
+//! error.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use sph_engine::reference::taylor_green::TaylorGreen;
+use sph_engine::reference::taylor_green::largest_speed;
+use sph_engine::reference::TaylorGreen;
 use sph_engine::Frame;
 
 use super::chart::{xy_chart, Panel, Series, Style, BLUE, RED};
+use super::short;
 
 pub(super) const HEIGHT: u32 = 480;
 
@@ -19,15 +22,14 @@ pub(super) fn draw<DB: DrawingBackend>(
     frames: &[Frame],
 ) -> anyhow::Result<()> {
     let panels = area.split_evenly((1, 2));
-    let samples: Vec<_> = frames.iter().map(|f| tg.sample(f)).collect();
-    let end = samples.iter().map(|s| s.t).fold(0.0, f64::max);
+    let end = frames.iter().map(|f| f.t).fold(0.0, f64::max);
     let exact = (0..EXACT_SAMPLES)
         .map(|k| {
             let t = end * k as f64 / (EXACT_SAMPLES - 1) as f64;
             (t, tg.max_speed(t))
         })
         .collect();
-    let caption = format!("Maximum speed, Re = {}", super::short(tg.reynolds));
+    let caption = format!("Maximum speed, Re = {}", short(tg.reynolds));
     xy_chart(
         &panels[0],
         &Panel::new(&caption, "t", "max |v|"),
@@ -36,9 +38,9 @@ pub(super) fn draw<DB: DrawingBackend>(
                 "SPH",
                 BLUE,
                 Style::LineDots(3),
-                samples.iter().map(|s| (s.t, s.max_speed)).collect(),
+                frames.iter().map(|f| (f.t, largest_speed(f))).collect(),
             ),
-            Series::new("exact U e^(−8π² U t/Re)", RED, Style::Line, exact),
+            Series::new("exact U e^(−8π² U t / (Re L))", RED, Style::Line, exact),
         ],
         None,
     )?;
@@ -56,9 +58,9 @@ pub(super) fn draw<DB: DrawingBackend>(
             "SPH",
             BLUE,
             Style::LineDots(3),
-            samples
+            frames
                 .iter()
-                .map(|s| (s.t, 100.0 * s.relative_error()))
+                .map(|f| (f.t, 100.0 * tg.errors(f).max_speed))
                 .collect(),
         )],
         None,

@@ -11,3 +11,4 @@ pub mod taylor_green;
 pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
 pub use shock_tube::{ShockTube, ShockTubeErrors};
+pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
