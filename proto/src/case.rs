@@ -471,8 +471,6 @@ pub struct Sph {
 pub enum Shifting {
     /// None.
     None,
-    /// Lind et al. (2012) Fickian shifting.
-    Lind2012,
     /// Adami et al. (2013) transport velocity, with the tait background pressure (> 0).
     TransportVelocity,
 }

@@ -316,7 +316,6 @@ fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
     };
     let shifting = match spec.shifting {
         ShiftingSpec::None => Some(Shifting::None),
-        ShiftingSpec::Lind2012 => Some(Shifting::Lind2012),
         ShiftingSpec::TransportVelocity => match *eos {
             EosSpec::Tait {
                 background_pressure,

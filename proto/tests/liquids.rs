@@ -393,8 +393,13 @@ fn continuity_options() {
 #[test]
 fn shifting() {
     let mut c = tank();
+    // Only the schemes the engine runs are offered.
     c["sph"]["shifting"] = json!("lind2012");
-    assert_eq!(valid(&c).sph.shifting, Shifting::Lind2012);
+    malformed(
+        &c.to_string(),
+        "/sph/shifting",
+        "unknown variant `lind2012`",
+    );
     c["sph"]["shifting"] = json!("transport_velocity");
     refused(
         c.clone(),
@@ -544,7 +549,8 @@ fn liquid_references_validate_their_shape() {
 fn the_tank_round_trips_through_json() {
     let mut c = tank();
     c["physics"]["physical_viscosity"] = json!({ "morris1997": { "nu": 1.0e-6 } });
-    c["sph"]["shifting"] = json!("lind2012");
+    c["sph"]["shifting"] = json!("transport_velocity");
+    c["physics"]["eos"]["tait"]["background_pressure"] = json!(1.0e3);
     c["reference"] = json!({ "hydrostatic": { "surface": 0.56, "axis": 1 } });
     let spec = parse_case_spec(&c.to_string()).unwrap();
     let again: CaseSpec =

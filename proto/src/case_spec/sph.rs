@@ -109,18 +109,16 @@ pub enum IntegratorSpec {
     LeapfrogKdk,
 }
 
-/// Particle shifting: keeps the particle distribution regular where the flow stretches it
-/// (tensile instability). Needed in internal flows at low speed (Taylor–Green, lid-driven
-/// cavity, channel flows); a free-surface flow (dam break) does without.
+/// Particle regularisation against the tensile instability: keeps the particle distribution
+/// regular where the flow stretches it. Needed in internal flows whose pressure falls to about
+/// zero or below (Taylor–Green, lid-driven cavity); a free-surface flow under gravity (dam
+/// break, tank) and wall-driven channel flows do without.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ShiftingSpec {
     /// No shifting.
     #[default]
     None,
-    /// Fickian particle shifting of Lind et al. (2012), J. Comput. Phys. 231, 1499: each step
-    /// moves particles down the gradient of the particle concentration.
-    Lind2012,
     /// The transport-velocity formulation of Adami, Hu & Adams (2013), J. Comput. Phys. 241,
     /// 292: particles are advected with a velocity corrected by a background pressure, taken
     /// from the tait `background_pressure` (which must then be > 0).
