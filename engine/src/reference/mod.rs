@@ -2,6 +2,7 @@
 
 pub mod channel_flow;
 pub mod dam_break;
+pub mod ghia;
 pub mod hydrostatic;
 pub mod riemann;
 pub mod shock_tube;
