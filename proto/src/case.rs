@@ -140,29 +140,6 @@ impl Case {
         }
     }
 
-    /// The initial density of a particle of `block` at `position` (a lattice point of the
-    /// block): `block.density`, except for a hydrostatic block, where it is the tait density
-    /// of the pressure `ρ0·|g|·(H − z')` above the background, H the block's top against
-    /// gravity: `ρ0·(1 + ρ0·|g|·(H − z')/B)^(1/γ)`, `B = ρ0·c0²/γ`.
-    pub fn initial_density(&self, block: &Block, position: &[f64]) -> f64 {
-        let (Eos::Tait { rho0, gamma, .. }, Some(g), Some(c0)) = (
-            self.physics.eos,
-            self.physics.gravity.as_deref(),
-            self.sound_speed(),
-        ) else {
-            return block.density;
-        };
-        if !block.hydrostatic {
-            return block.density;
-        }
-        let up = up(g);
-        let top = height_range(&block.min, &block.max, &up).1;
-        let z: f64 = position.iter().zip(&up).map(|(x, u)| x * u).sum();
-        let b = rho0 * c0 * c0 / gamma;
-        let p = rho0 * norm(g) * (top - z).max(0.0);
-        rho0 * (1.0 + p / b).powf(1.0 / gamma)
-    }
-
     /// Advice that does not make the case invalid, each at the pointer of the value concerned:
     /// a given tait `c0` below 10 × [`Case::expected_max_speed`] (density errors above 1 %).
     pub fn warnings(&self) -> Vec<FieldError> {
@@ -265,8 +242,8 @@ pub struct Block {
     pub spacing: f64,
     /// Lattice points per axis, each ≥ 1: `(max − min)/spacing`, a whole number.
     pub counts: Vec<usize>,
-    /// Initial density, > 0; for a hydrostatic block, the density at its free surface (= ρ0),
-    /// see [`Case::initial_density`].
+    /// Initial density, > 0; for a hydrostatic block, the density at its free surface (= ρ0):
+    /// the engine derives the density below it from the depth.
     pub density: f64,
     /// Initial thermodynamic state: [`Thermo::FromDensity`] for wall blocks and with the tait
     /// equation of state, a pressure or internal energy for fluid blocks of an ideal gas.
@@ -274,7 +251,8 @@ pub struct Block {
     /// Initial velocity; a wall block's prescribed velocity for the whole run.
     pub velocity: Vec<f64>,
     /// Start at hydrostatic equilibrium (fluid blocks only, with gravity and the tait
-    /// equation of state): see [`Case::initial_density`].
+    /// equation of state): the density follows the depth through the Tait EOS (in the
+    /// engine's scene, tested in `runner/tests/hydrostatic_init.rs`).
     pub hydrostatic: bool,
     /// A velocity field replacing `velocity` (fluid blocks only).
     pub velocity_field: Option<VelocityField>,

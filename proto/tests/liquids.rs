@@ -159,27 +159,6 @@ fn block_velocities_and_the_hint_raise_the_expected_speed() {
 }
 
 #[test]
-fn the_hydrostatic_density_follows_the_depth() {
-    let mut c = tank();
-    c["physics"]["eos"]["tait"]["c0"] = json!(40.0);
-    c["physics"]["eos"]["tait"]["background_pressure"] = json!(100.0);
-    let case = valid(&c);
-    let block = &case.blocks[0];
-    let b = 1000.0 * 40.0 * 40.0 / 7.0;
-    // The bottom row sits half a spacing above the block's floor: 0.49 below the surface.
-    let x = block.position(&[3, 0]);
-    let expected = 1000.0 * (1.0 + 1000.0 * G * 0.49 / b).powf(1.0 / 7.0);
-    assert!(close(case.initial_density(block, &x), expected));
-    // The top row, 0.01 below the surface: ρ − ρ0 ≈ p/c0² to first order in p/B (4e-4).
-    let top = case.initial_density(block, &block.position(&[3, 24]));
-    let linear = 1000.0 * G * 0.01 / (40.0 * 40.0);
-    assert!(((top - 1000.0) / linear - 1.0).abs() < 1e-3, "{top}");
-    // Wall blocks and non-hydrostatic blocks keep their density.
-    let wall = &case.blocks[1];
-    assert_eq!(case.initial_density(wall, &wall.position(&[0, 0])), 1000.0);
-}
-
-#[test]
 fn a_small_c0_is_a_warning_not_an_error() {
     let mut c = tank();
     // Water 0.2 high above the floor: sqrt(2 g 0.2) = 1.98 m/s.
