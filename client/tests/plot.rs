@@ -411,56 +411,18 @@ fn the_dam_break_plots_its_front_against_martin_and_moyce() {
     assert_eq!(squares, 2, "{squares} squares");
 }
 
-/// A lid-driven cavity at Re = 100: the unit box of fluid in three rows of no-slip wall, the
-/// top row sliding at U = 1; ν = U L / Re.
-fn cavity(spacing: f64) -> serde_json::Value {
-    let w = 3.0 * spacing;
-    let block = |min: [f64; 2], max: [f64; 2], kind: Option<&str>, lid: bool| {
-        let mut b = serde_json::json!({
-            "box": {"min": min, "max": max}, "spacing": spacing, "density": 1.0,
-        });
-        if let Some(kind) = kind {
-            b["kind"] = kind.into();
-        }
-        if lid {
-            b["velocity"] = serde_json::json!([1.0, 0.0]);
-        }
-        b
-    };
-    serde_json::json!({
-        "name": "lid_driven_cavity_2d",
-        "dimension": 2,
-        "domain": {"min": [-w, -w], "max": [1.0 + w, 1.0 + w], "boundaries": ["none", "none"]},
-        "particles": [
-            block([0.0, 0.0], [1.0, 1.0], None, false),
-            block([-w, -w], [0.0, 1.0], Some("wall"), false),
-            block([1.0, -w], [1.0 + w, 1.0], Some("wall"), false),
-            block([0.0, -w], [1.0, 0.0], Some("wall"), false),
-            block([-w, 1.0], [1.0 + w, 1.0 + w], Some("wall"), true),
-        ],
-        "physics": {
-            "eos": {"tait": {"rho0": 1.0, "c0": 10.0}},
-            "viscosity": "none",
-            "physical_viscosity": {"morris1997": {"nu": 0.01}},
-            "wall": {"slip": "no_slip"},
-        },
-        "sph": {"kernel": "quintic_spline", "eta": 1.0, "density": "continuity",
-                "smoothing_length": "fixed"},
-        "time": {"end": 0.2},
-        "output": {"frame_interval": 0.1},
-        "reference": {"lid_driven_cavity": {"reynolds": 100.0, "lid_velocity": 1.0}},
-    })
-}
-
 #[test]
 fn the_cavity_plots_its_centre_line_against_ghia() {
-    // 20 × 20 particles to t = 0.2: far from steady, but the comparison is drawn all the same.
-    let case = cavity(0.05);
+    // The preset's 50 × 50 to t = 0.1 (about 200 steps): far from steady, but the comparison
+    // is drawn all the same.
+    let mut case = preset("lid_driven_cavity_2d");
+    case["time"]["end"] = 0.1.into();
+    case["output"]["frame_interval"] = 0.05.into();
     let svg = plot_with_and_without_reference(
         "lid_driven_cavity_2d",
         &case,
         &[
-            "u on the vertical centre line at t = 0.2",
+            "u on the vertical centre line at t = 0.1",
             "SPH (rows of one spacing)",
             "Ghia et al. 1982, Re = 100",
             "SPH − Ghia at the tabulated points (max ",
