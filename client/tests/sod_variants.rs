@@ -36,6 +36,10 @@ fn every_option_stays_accurate() {
         ("/physics/viscosity", json!({"monaghan1992": {}})),
         ("/physics/viscosity", json!({"cleary1998": {}})),
         ("/physics/conductivity", json!("none")),
+        (
+            "/physics/viscosity_switch",
+            json!({"morris_monaghan1997": {}}),
+        ),
         ("/sph/integrator", json!("leapfrog_kdk")),
         ("/sph/density", json!("continuity")),
         ("/sph/shepard", json!(true)),
@@ -86,4 +90,27 @@ fn fixed_h_converges_on_a_weak_tube() {
         fine <= 1.5 * adaptive,
         "fixed {fine} vs adaptive {adaptive}"
     );
+}
+
+#[test]
+fn a_pinned_viscosity_switch_reproduces_the_constant_alpha_run() {
+    // With α_min equal to the viscosity's α, the switch's α never moves (no decay above the
+    // floor, no room below the ceiling), so the per-pair ᾱ_ab is the constant α and the run
+    // must match the one without a switch to the last bit: the switch's state is threaded
+    // through both integrators and the ghosts without perturbing anything else.
+    for integrator in ["verlet_dkd", "leapfrog_kdk"] {
+        let mut plain = sod();
+        plain["sph"]["integrator"] = json!(integrator);
+        let mut pinned = plain.clone();
+        pinned["physics"]["viscosity_switch"] = json!({"morris_monaghan1997": {"alpha_min": 1.0}});
+        let run = |c: &Value| {
+            let c = sph_proto::parse_case(&c.to_string(), &Default::default()).unwrap();
+            runner::run(&c, &mut Quiet).unwrap()
+        };
+        let (a, b) = (run(&plain), run(&pinned));
+        assert_eq!(a.steps, b.steps, "{integrator}");
+        assert_eq!(a.final_frame.x, b.final_frame.x, "{integrator}");
+        assert_eq!(a.final_frame.rho, b.final_frame.rho, "{integrator}");
+        assert_eq!(a.final_frame.u, b.final_frame.u, "{integrator}");
+    }
 }

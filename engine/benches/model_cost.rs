@@ -67,6 +67,7 @@ fn liquid_3d(n: usize) -> Scene {
             beta: 0.0,
             epsilon: 0.01,
         })),
+        viscosity_switch: None,
         conductivity: None,
         gravity: Some(vec![0.0, 0.0, -9.81]),
         physical_viscosity: None,

@@ -6,7 +6,9 @@
 //! `du_a/dt = P_a/(Ω_a ρ_a²) Σ_b m_b v_ab·∇_a W_ab(h_a) + ½ Σ_b m_b Π_ab v_ab·∇_a W̄_ab + conductivity`
 //! `dρ_a/dt = Σ_b m_b v_ab·∇_a W̄_ab`
 //!
-//! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. Each pair term is antisymmetric in a and b, so
+//! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. With a viscosity switch, `Π_ab` takes
+//! `ᾱ_ab = ½(α_a + α_b)` and the pass also yields `dα_a/dt` from `∇·v_a = −(1/ρ_a) Σ_b m_b
+//! v_ab·∇_a W̄_ab`. Each pair term is antisymmetric in a and b, so
 //! linear momentum, angular momentum and total energy are conserved up to round-off and the
 //! time integration error.
 
@@ -26,9 +28,10 @@ struct Rates<const D: usize> {
     v_sig: f64,
     neighbours: u32,
     xsph: Vector<D>,
+    dalpha: f64,
 }
 
-/// Computes `a`, `du`, `drho` (when allocated), `v_sig` and the neighbour counts of the fluid
+/// Computes `a`, `du`, `drho`, `dalpha` (when allocated), `v_sig` and the neighbour counts of the fluid
 /// particles from the state in `p` and the velocities `vel` (fluid and ghosts).
 pub fn compute<const D: usize>(
     p: &mut Particles<D>,
@@ -43,6 +46,7 @@ pub fn compute<const D: usize>(
     let has_u = !pr.u.is_empty();
     let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
+    let switch = terms.viscosity_switch;
     let rates: Vec<Rates<D>> = (0..pr.n_real)
         .into_par_iter()
         .map(|a| {
@@ -55,6 +59,8 @@ pub fn compute<const D: usize>(
             let mut v_sig = pr.c[a];
             let mut neighbours = 0u32;
             let mut xsph = Vector::<D>::zeros();
+            // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
+            let mut compression = 0.0;
             grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
                 let hb = pr.h[b];
                 let hmax = ha.max(hb);
@@ -98,7 +104,17 @@ pub fn compute<const D: usize>(
                         u_b: if has_u { pr.u[b] } else { 0.0 },
                     };
                     if let Some(visc) = &terms.viscosity {
-                        pi = visc.pi(&s);
+                        pi = if switch.is_some() {
+                            // A wall particle has no α of its own: the pair takes the fluid's.
+                            let alpha_b = if b >= n_fluid && b < n_persistent {
+                                pr.alpha[a]
+                            } else {
+                                pr.alpha[b]
+                            };
+                            visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
+                        } else {
+                            visc.pi(&s)
+                        };
                     }
                     if let Some(cond) = &terms.conductivity {
                         du += m_b * cond.du(&s, f_mean);
@@ -111,6 +127,9 @@ pub fn compute<const D: usize>(
                     du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
                 }
                 drho += m_b * f_mean * vr_over_r;
+                if switch.is_some() {
+                    compression += m_b * f_mean * vr_over_r;
+                }
                 let is_wall = b >= n_fluid && b < n_persistent;
                 let h_mean = 0.5 * (ha + hb);
                 if let Some(visc) = &terms.physical_viscosity {
@@ -140,6 +159,10 @@ pub fn compute<const D: usize>(
             if let Some(g) = terms.gravity {
                 acc += g;
             }
+            let dalpha = match switch {
+                Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
+                None => 0.0,
+            };
             Rates {
                 a: acc,
                 du,
@@ -147,10 +170,12 @@ pub fn compute<const D: usize>(
                 v_sig,
                 neighbours,
                 xsph,
+                dalpha,
             }
         })
         .collect();
     let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
+    let has_alpha = !p.dalpha.is_empty();
     for (i, r) in rates.into_iter().enumerate() {
         p.a[i] = r.a;
         if has_du {
@@ -161,6 +186,9 @@ pub fn compute<const D: usize>(
         }
         if has_drho {
             p.drho[i] = r.drho;
+        }
+        if has_alpha {
+            p.dalpha[i] = r.dalpha;
         }
         p.v_sig[i] = r.v_sig;
         p.neighbours[i] = r.neighbours;

@@ -8,6 +8,8 @@
 //! **Leapfrog, kick–drift–kick**: `v½ = v⁰ + Δt/2 a⁰`, `r¹ = r⁰ + Δt v½`; forces at `r¹` with
 //! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
 //! `u¹ = u½ + Δt/2 u̇¹`.
+//!
+//! A viscosity switch's α is advanced like u, and kept within its bounds after each update.
 
 use crate::config::Integrator;
 use crate::error::EngineError;
@@ -39,6 +41,19 @@ fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
     }
 }
 
+/// `α += dt · dα/dt` from `base` (α itself when `None`), clamped to the switch's bounds; a
+/// no-op without a switch.
+fn advance_alpha<const D: usize>(sim: &mut Simulation<D>, base: Option<&[f64]>, dt: f64) {
+    let Some(switch) = sim.cfg.terms.viscosity_switch else {
+        return;
+    };
+    let p = &mut sim.p;
+    for i in 0..p.dalpha.len() {
+        let from = base.map_or(p.alpha[i], |b| b[i]);
+        p.alpha[i] = switch.clamp(from + dt * p.dalpha[i]);
+    }
+}
+
 fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
     let n = sim.p.n_real;
     let half = 0.5 * dt;
@@ -54,9 +69,12 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
         p.rho[i] += half * dr;
     }
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    let alpha0: Vec<f64> = p.alpha[..p.dalpha.len()].to_vec();
+    advance_alpha(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
+    advance_alpha(sim, Some(&alpha0), dt);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += dt * p.a[i];
@@ -85,6 +103,7 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for (i, dr) in p.drho.iter().enumerate() {
         p.rho[i] += half * dr;
     }
+    advance_alpha(sim, None, half);
     drift(sim, dt);
     let p = &mut sim.p;
     let u_half: Vec<f64> = p.u[..nu].to_vec();
@@ -96,9 +115,12 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
+    let alpha_half: Vec<f64> = sim.p.alpha[..sim.p.dalpha.len()].to_vec();
+    advance_alpha(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
+    advance_alpha(sim, Some(&alpha_half), half);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += half * p.a[i];

@@ -4,7 +4,8 @@
 //! then the ghost particles of the mirror walls (see `boundary.rs`), rebuilt before every
 //! density evaluation. Fields that the case's physics does not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
-//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH.
+//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
+//! `alpha`/`dalpha` only with a viscosity switch.
 
 use nalgebra::SVector;
 
@@ -46,6 +47,11 @@ pub struct Particles<const D: usize> {
     pub v_wall: Vec<Vector<D>>,
     /// The XSPH velocity correction of each fluid particle.
     pub xsph: Vec<Vector<D>>,
+    /// Per-particle artificial-viscosity coefficient α (viscosity switch only; fluid, walls and
+    /// ghosts, so pairs can average it).
+    pub alpha: Vec<f64>,
+    /// dα/dt (viscosity switch only; fluid particles).
+    pub dalpha: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -79,6 +85,9 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.truncate(n);
         }
+        if !self.alpha.is_empty() {
+            self.alpha.truncate(n);
+        }
         self.ghost_of.clear();
     }
 
@@ -97,6 +106,9 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.push(self.omega[of]);
         }
+        if !self.alpha.is_empty() {
+            self.alpha.push(self.alpha[of]);
+        }
         self.ghost_of.push(of as u32);
     }
 
@@ -113,6 +125,9 @@ impl<const D: usize> Particles<D> {
             self.h[g] = self.h[of];
             if !self.omega.is_empty() {
                 self.omega[g] = self.omega[of];
+            }
+            if !self.alpha.is_empty() {
+                self.alpha[g] = self.alpha[of];
             }
         }
     }
@@ -131,7 +146,9 @@ impl<const D: usize> Particles<D> {
                 + self.h.capacity()
                 + self.omega.capacity()
                 + self.drho.capacity()
-                + self.v_sig.capacity())
+                + self.v_sig.capacity()
+                + self.alpha.capacity()
+                + self.dalpha.capacity())
                 * f
             + (self.v_wall.capacity() + self.xsph.capacity()) * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4

@@ -7,7 +7,9 @@ use crate::diagnostics::{pad, Diagnostics};
 use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::particles::Vector;
-use crate::physics::{DeltaSph, Eos, Morris1997, Price2008, Terms, Viscosity, WallSlip};
+use crate::physics::{
+    DeltaSph, Eos, Morris1997, MorrisMonaghan1997, Price2008, Terms, Viscosity, WallSlip,
+};
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
 
 /// What a block's particles are.
@@ -50,6 +52,8 @@ pub struct Scene {
     pub time: TimeControl,
     pub eos: Eos,
     pub viscosity: Option<Viscosity>,
+    /// Per-particle α for `viscosity` (Morris & Monaghan 1997).
+    pub viscosity_switch: Option<MorrisMonaghan1997>,
     pub conductivity: Option<Price2008>,
     pub gravity: Option<Vec<f64>>,
     pub physical_viscosity: Option<Morris1997>,
@@ -243,6 +247,17 @@ impl Scene {
             terms: Terms {
                 eos: self.eos,
                 viscosity: self.viscosity,
+                viscosity_switch: match (self.viscosity_switch, self.viscosity) {
+                    (Some(sw), Some(v)) if v.takes_switch() => Some(sw),
+                    (Some(_), _) => {
+                        return Err(EngineError::InvalidScene(
+                            "a viscosity switch needs a viscosity with a coefficient alpha \
+                             (monaghan1992 or monaghan1997)"
+                                .into(),
+                        ))
+                    }
+                    (None, _) => None,
+                },
                 conductivity: self.conductivity,
                 gravity,
                 physical_viscosity: self.physical_viscosity,

@@ -136,6 +136,15 @@ impl<const D: usize> Simulation<D> {
             } else {
                 Vec::new()
             },
+            alpha: match cfg.terms.viscosity_switch {
+                Some(s) => vec![s.alpha_max; total],
+                None => Vec::new(),
+            },
+            dalpha: if cfg.terms.viscosity_switch.is_some() {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
         };
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);

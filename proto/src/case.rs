@@ -327,6 +327,8 @@ pub struct Physics {
     pub eos: Eos,
     /// Artificial viscosity.
     pub viscosity: Viscosity,
+    /// Per-particle viscosity coefficients; `None` unless the viscosity has an α.
+    pub viscosity_switch: ViscositySwitch,
     /// Artificial conductivity; always `None` with the tait equation of state.
     pub conductivity: Conductivity,
     /// Physical (laminar) viscosity.
@@ -409,6 +411,20 @@ pub enum Viscosity {
         alpha: f64,
         /// Signal-velocity coefficient.
         beta: f64,
+    },
+}
+
+/// Artificial-viscosity switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViscositySwitch {
+    /// The viscosity's α everywhere.
+    None,
+    /// Morris & Monaghan (1997); the ceiling is the viscosity's α.
+    MorrisMonaghan1997 {
+        /// Floor, in [0, the viscosity's α].
+        alpha_min: f64,
+        /// σ of `τ = h/(σ c)`, > 0.
+        decay: f64,
     },
 }
 

@@ -13,12 +13,12 @@ use check::Checker;
 
 use crate::case::{
     Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel, Limits, Output,
-    PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity, WallSlip,
+    PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity, ViscositySwitch, WallSlip,
 };
 use crate::case_spec::{
     BoundarySpec, CaseSpec, ConductivitySpec, DensitySpec, EosSpec, IntegratorSpec, KernelSpec,
     OutputSpec, PhysicalViscositySpec, PhysicsSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    ViscositySpec, WallSlipSpec,
+    ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
 };
 use crate::error::ValidationErrors;
 
@@ -229,10 +229,52 @@ fn viscosity(c: &mut Checker, spec: &ViscositySpec) -> Option<Viscosity> {
     }
 }
 
+fn viscosity_switch(
+    c: &mut Checker,
+    spec: &ViscositySwitchSpec,
+    viscosity: &ViscositySpec,
+) -> Option<ViscositySwitch> {
+    let ViscositySwitchSpec::MorrisMonaghan1997 { alpha_min, decay } = *spec else {
+        return Some(ViscositySwitch::None);
+    };
+    let s = "/physics/viscosity_switch/morris_monaghan1997";
+    let ceiling = match *viscosity {
+        ViscositySpec::Monaghan1992 { alpha, .. } | ViscositySpec::Monaghan1997 { alpha, .. } => {
+            alpha
+        }
+        ViscositySpec::None | ViscositySpec::Cleary1998 { .. } => {
+            c.push(
+                "/physics/viscosity_switch",
+                "a switch sets the coefficient alpha of the viscosity per particle: it needs \
+                 monaghan1992 or monaghan1997",
+            );
+            return None;
+        }
+    };
+    let decay = c.positive(&format!("{s}/decay"), decay);
+    let alpha_min = c
+        .non_negative(&format!("{s}/alpha_min"), alpha_min)
+        .filter(|&a| {
+            let fits = a <= ceiling;
+            if !fits {
+                c.push(
+                    format!("{s}/alpha_min"),
+                    format!(
+                        "must not exceed the viscosity's alpha ({ceiling}), the switch's ceiling"
+                    ),
+                );
+            }
+            fits
+        });
+    let (alpha_min, decay) = (alpha_min?, decay?);
+    Some(ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay })
+}
+
 fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
     // Each part in its own function, so that a `?` there never skips the checks after it.
     let eos = eos(c, &spec.eos);
     let viscosity = viscosity(c, &spec.viscosity);
+    let viscosity_switch = viscosity_switch(c, &spec.viscosity_switch, &spec.viscosity);
     let tait = matches!(spec.eos, EosSpec::Tait { .. });
     let conductivity = match (&spec.conductivity, tait) {
         (None, true) | (Some(ConductivitySpec::None), _) => Some(Conductivity::None),
@@ -270,6 +312,7 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
     Some(Physics {
         eos: eos?,
         viscosity: viscosity?,
+        viscosity_switch: viscosity_switch?,
         conductivity: conductivity?,
         physical_viscosity: physical_viscosity?,
         gravity: gravity?,

@@ -386,3 +386,30 @@ fn every_problem_is_reported_at_once() {
         .lines()
         .any(|l| l == "/particles/1/spacing: must be > 0, got -0.01"));
 }
+
+#[test]
+fn viscosity_switch_needs_an_alpha_and_sane_coefficients() {
+    let mut c = sod_1d();
+    c["physics"]["viscosity"] = json!({ "cleary1998": {} });
+    c["physics"]["viscosity_switch"] = json!({ "morris_monaghan1997": {} });
+    refused(
+        c,
+        "/physics/viscosity_switch",
+        "a switch sets the coefficient alpha of the viscosity per particle: it needs \
+         monaghan1992 or monaghan1997",
+    );
+    let mut c = sod_1d();
+    c["physics"]["viscosity_switch"] = json!({ "morris_monaghan1997": { "alpha_min": 1.5 } });
+    refused(
+        c,
+        "/physics/viscosity_switch/morris_monaghan1997/alpha_min",
+        "must not exceed the viscosity's alpha (1), the switch's ceiling",
+    );
+    let mut c = sod_1d();
+    c["physics"]["viscosity_switch"] = json!({ "morris_monaghan1997": { "decay": 0 } });
+    refused(
+        c,
+        "/physics/viscosity_switch/morris_monaghan1997/decay",
+        "must be > 0, got 0",
+    );
+}

@@ -2,8 +2,8 @@
 //! the only place that knows both vocabularies.
 
 use sph_engine::physics::{
-    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, Price2008, Tait, Viscosity,
-    WallSlip,
+    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, MorrisMonaghan1997,
+    Price2008, Tait, Viscosity, WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, LatticeBlock};
@@ -117,6 +117,18 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             proto::Viscosity::Monaghan1997 { alpha, beta } => {
                 Some(Viscosity::Monaghan1997(Monaghan1997 { alpha, beta }))
             }
+        },
+        viscosity_switch: match (case.physics.viscosity_switch, case.physics.viscosity) {
+            (
+                proto::ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay },
+                proto::Viscosity::Monaghan1992 { alpha, .. }
+                | proto::Viscosity::Monaghan1997 { alpha, .. },
+            ) => Some(MorrisMonaghan1997 {
+                alpha_min,
+                alpha_max: alpha,
+                decay,
+            }),
+            _ => None,
         },
         conductivity: match case.physics.conductivity {
             proto::Conductivity::None => None,

@@ -10,6 +10,7 @@ pub mod molteni2009_delta;
 pub mod monaghan1992_viscosity;
 pub mod monaghan1997_viscosity;
 pub mod morris1997_viscosity;
+pub mod morris_monaghan1997_switch;
 pub mod price2008_conductivity;
 pub mod tait;
 
@@ -20,6 +21,7 @@ pub use molteni2009_delta::DeltaSph;
 pub use monaghan1992_viscosity::Monaghan1992;
 pub use monaghan1997_viscosity::Monaghan1997;
 pub use morris1997_viscosity::Morris1997;
+pub use morris_monaghan1997_switch::MorrisMonaghan1997;
 pub use price2008_conductivity::Price2008;
 pub use tait::Tait;
 
@@ -85,6 +87,24 @@ impl Viscosity {
             Viscosity::Monaghan1997(v) => v.pi(s),
         }
     }
+
+    /// Whether the scheme has a linear coefficient α that a switch may set per pair.
+    pub fn takes_switch(&self) -> bool {
+        matches!(
+            self,
+            Viscosity::Monaghan1992(_) | Viscosity::Monaghan1997(_)
+        )
+    }
+
+    /// The same scheme with its linear coefficient α replaced (a viscosity switch's `ᾱ_ab`).
+    #[inline]
+    pub fn with_alpha(&self, alpha: f64) -> Viscosity {
+        match *self {
+            Viscosity::Monaghan1992(v) => Viscosity::Monaghan1992(Monaghan1992 { alpha, ..v }),
+            Viscosity::Monaghan1997(v) => Viscosity::Monaghan1997(Monaghan1997 { alpha, ..v }),
+            other => other,
+        }
+    }
 }
 
 /// The terms a scene enables, built once from its configuration.
@@ -92,6 +112,8 @@ impl Viscosity {
 pub struct Terms<const D: usize> {
     pub eos: Eos,
     pub viscosity: Option<Viscosity>,
+    /// Per-particle viscosity coefficients α (only with a viscosity that has an α).
+    pub viscosity_switch: Option<MorrisMonaghan1997>,
     pub conductivity: Option<Price2008>,
     /// Uniform body acceleration; potential energy `−Σ m g·x`.
     pub gravity: Option<crate::particles::Vector<D>>,

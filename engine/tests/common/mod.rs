@@ -42,6 +42,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             alpha: 1.0,
             beta: 2.0,
         })),
+        viscosity_switch: None,
         conductivity: Some(Price2008 { alpha_u: 1.0 }),
         gravity: None,
         physical_viscosity: None,

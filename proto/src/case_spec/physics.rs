@@ -13,6 +13,10 @@ pub struct PhysicsSpec {
     /// Artificial viscosity. Default: `{"monaghan1997": {"alpha": 1.0, "beta": 2.0}}` (for
     /// liquids, `{"monaghan1992": {"alpha": 0.1, "beta": 0}}` is the usual free-surface choice).
     pub viscosity: ViscositySpec,
+    /// A switch that gives every particle its own viscosity coefficient α, raised by
+    /// compression and decaying elsewhere; the viscosity's `alpha` is then the ceiling and the
+    /// value at t = 0. Only with `monaghan1992` or `monaghan1997`. Default: `"none"`.
+    pub viscosity_switch: ViscositySwitchSpec,
     /// Artificial thermal conductivity. Default: `{"price2008": {"alpha_u": 1.0}}` with the
     /// ideal gas; `"none"` with the tait equation of state, which has no energy equation (any
     /// other value is refused there).
@@ -123,6 +127,26 @@ impl Default for ViscositySpec {
     }
 }
 
+/// Artificial-viscosity switch.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum ViscositySwitchSpec {
+    /// The viscosity's α everywhere.
+    #[default]
+    None,
+    /// Morris & Monaghan (1997), J. Comput. Phys. 136, 41, with the source bounded as in
+    /// Rosswog et al. (2000): `dα/dt = −(α − alpha_min)·decay·c/h + max(−∇·v, 0)·(α_max − α)`,
+    /// α_max the viscosity's `alpha`.
+    MorrisMonaghan1997 {
+        /// The floor α decays to (≥ 0, ≤ the viscosity's `alpha`). Default: 0.1.
+        #[serde(default = "default_alpha_min")]
+        alpha_min: f64,
+        /// σ of the decay time `τ = h/(σ·c)` (> 0). Default: 0.1.
+        #[serde(default = "default_decay")]
+        decay: f64,
+    },
+}
+
 /// Artificial thermal conductivity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -194,6 +218,12 @@ fn default_alpha() -> f64 {
 }
 fn default_beta() -> f64 {
     2.0
+}
+fn default_alpha_min() -> f64 {
+    0.1
+}
+fn default_decay() -> f64 {
+    0.1
 }
 fn default_epsilon() -> f64 {
     0.01
