@@ -124,3 +124,37 @@ fn sod_2d_cross_section_matches_the_1d_profile() {
 fn sod_3d_cross_section_matches_the_1d_profile() {
     multi_d_matches_1d("sod_3d");
 }
+
+#[test]
+fn sod_1d_pysph_preset_meets_the_peer_figure() {
+    // PySPH's sod_shocktube example: 640 + 80 equal-mass particles on [−0.5, 0.5], t = 0.15,
+    // e = p/((γ−1)ρ) from the nominal densities. The issue quotes 0.0017 to 0.0019 for
+    // PySPH's best schemes there; the bar is the upper end of that range, measured as our
+    // particle mean over −0.4 ≤ x ≤ 0.4 (stricter than a mean over the whole tube, which also
+    // counts the undisturbed particles near the walls).
+    let case = preset("sod_1d_pysph");
+    let (s, _) = run(&case);
+    let e = s.shock_tube.unwrap();
+    println!(
+        "sod_1d_pysph: L1 ρ {:.5} v {:.5} P {:.5} u {:.5}",
+        e.l1_density, e.l1_velocity, e.l1_pressure, e.l1_internal_energy
+    );
+    assert_eq!(s.particles, 720);
+    assert!((s.final_frame.t - 0.15).abs() < 1e-12);
+    assert!(e.l1_density <= 0.0019, "L1(ρ) = {}", e.l1_density);
+    let (x, xe) = (e.shock_position.unwrap(), e.exact_shock_position.unwrap());
+    let f = &s.final_frame;
+    let near = (0..f.x.len())
+        .min_by(|&a, &b| (f.x[a][0] - xe).abs().total_cmp(&(f.x[b][0] - xe).abs()))
+        .unwrap();
+    assert!(
+        (x - xe).abs() <= 2.0 * f.h[near],
+        "shock at {x}, exact {xe}"
+    );
+    // The switches only redistribute dissipation: energy is conserved as in the main preset.
+    assert!(
+        s.energy_drift().abs() <= 1e-3,
+        "energy drift {}",
+        s.energy_drift()
+    );
+}

@@ -40,6 +40,7 @@ fn every_option_stays_accurate() {
             "/physics/viscosity_switch",
             json!({"morris_monaghan1997": {}}),
         ),
+        ("/physics/conductivity_switch", json!({"price2008": {}})),
         ("/sph/integrator", json!("leapfrog_kdk")),
         ("/sph/density", json!("continuity")),
         ("/sph/shepard", json!(true)),
@@ -93,11 +94,12 @@ fn fixed_h_converges_on_a_weak_tube() {
 }
 
 #[test]
-fn a_pinned_viscosity_switch_reproduces_the_constant_alpha_run() {
-    // With α_min equal to the viscosity's α, the switch's α never moves (no decay above the
-    // floor, no room below the ceiling), so the per-pair ᾱ_ab is the constant α and the run
-    // must match the one without a switch to the last bit: the switch's state is threaded
-    // through both integrators and the ghosts without perturbing anything else.
+fn pinned_switches_reproduce_the_constant_coefficient_run() {
+    // With each floor equal to its ceiling (the viscosity's α, the conductivity's α_u), the
+    // switches' coefficients never move (no decay above the floor, no room below the ceiling),
+    // so the per-pair means are the constants and the run must match the one without switches
+    // to the last bit: the switches' state is threaded through both integrators and the ghosts
+    // without perturbing anything else.
     for integrator in ["verlet_dkd", "leapfrog_kdk"] {
         let mut plain = sod();
         plain["sph"]["integrator"] = json!(integrator);

@@ -69,6 +69,7 @@ fn liquid_3d(n: usize) -> Scene {
         })),
         viscosity_switch: None,
         conductivity: None,
+        conductivity_switch: None,
         gravity: Some(vec![0.0, 0.0, -9.81]),
         physical_viscosity: None,
         delta_sph: None,

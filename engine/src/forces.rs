@@ -8,7 +8,8 @@
 //!
 //! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. With a viscosity switch, `Π_ab` takes
 //! `ᾱ_ab = ½(α_a + α_b)` and the pass also yields `dα_a/dt` from `∇·v_a = −(1/ρ_a) Σ_b m_b
-//! v_ab·∇_a W̄_ab`. Each pair term is antisymmetric in a and b, so
+//! v_ab·∇_a W̄_ab`; likewise a conductivity switch's `ᾱ_u,ab` and `dα_u,a/dt` from
+//! `∇²u_a = 2 Σ_b (m_b/ρ_b)(u_a − u_b) F̄_ab/|r_ab|`. Each pair term is antisymmetric in a and b, so
 //! linear momentum, angular momentum and total energy are conserved up to round-off and the
 //! time integration error.
 
@@ -29,6 +30,7 @@ struct Rates<const D: usize> {
     neighbours: u32,
     xsph: Vector<D>,
     dalpha: f64,
+    dalpha_u: f64,
 }
 
 /// Computes `a`, `du`, `drho`, `dalpha` (when allocated), `v_sig` and the neighbour counts of the fluid
@@ -47,6 +49,7 @@ pub fn compute<const D: usize>(
     let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
     let switch = terms.viscosity_switch;
+    let u_switch = terms.conductivity_switch;
     let rates: Vec<Rates<D>> = (0..pr.n_real)
         .into_par_iter()
         .map(|a| {
@@ -61,6 +64,7 @@ pub fn compute<const D: usize>(
             let mut xsph = Vector::<D>::zeros();
             // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
             let mut compression = 0.0;
+            let mut laplacian_u = 0.0;
             grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
                 let hb = pr.h[b];
                 let hmax = ha.max(hb);
@@ -117,7 +121,19 @@ pub fn compute<const D: usize>(
                         };
                     }
                     if let Some(cond) = &terms.conductivity {
-                        du += m_b * cond.du(&s, f_mean);
+                        du += m_b
+                            * if u_switch.is_some() {
+                                let alpha_b = if b >= n_fluid && b < n_persistent {
+                                    pr.alpha_u[a]
+                                } else {
+                                    pr.alpha_u[b]
+                                };
+                                laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
+                                cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
+                                    .du(&s, f_mean)
+                            } else {
+                                cond.du(&s, f_mean)
+                            };
                     }
                 }
                 let scalar = fa * dwa + fb * dwb + pi * f_mean;
@@ -163,6 +179,10 @@ pub fn compute<const D: usize>(
                 Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
                 None => 0.0,
             };
+            let dalpha_u = match u_switch {
+                Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
+                None => 0.0,
+            };
             Rates {
                 a: acc,
                 du,
@@ -171,11 +191,12 @@ pub fn compute<const D: usize>(
                 neighbours,
                 xsph,
                 dalpha,
+                dalpha_u,
             }
         })
         .collect();
     let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
-    let has_alpha = !p.dalpha.is_empty();
+    let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
     for (i, r) in rates.into_iter().enumerate() {
         p.a[i] = r.a;
         if has_du {
@@ -189,6 +210,9 @@ pub fn compute<const D: usize>(
         }
         if has_alpha {
             p.dalpha[i] = r.dalpha;
+        }
+        if has_alpha_u {
+            p.dalpha_u[i] = r.dalpha_u;
         }
         p.v_sig[i] = r.v_sig;
         p.neighbours[i] = r.neighbours;

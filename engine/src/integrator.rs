@@ -9,7 +9,7 @@
 //! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
 //! `u¹ = u½ + Δt/2 u̇¹`.
 //!
-//! A viscosity switch's α is advanced like u, and kept within its bounds after each update.
+//! The switches' α and α_u are advanced like u, and kept within their bounds after each update.
 
 use crate::config::Integrator;
 use crate::error::EngineError;
@@ -41,16 +41,34 @@ fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) {
     }
 }
 
-/// `α += dt · dα/dt` from `base` (α itself when `None`), clamped to the switch's bounds; a
-/// no-op without a switch.
-fn advance_alpha<const D: usize>(sim: &mut Simulation<D>, base: Option<&[f64]>, dt: f64) {
-    let Some(switch) = sim.cfg.terms.viscosity_switch else {
-        return;
-    };
+/// The switches' coefficients α and α_u of the fluid particles (empty without switches).
+fn switch_state<const D: usize>(sim: &Simulation<D>) -> [Vec<f64>; 2] {
+    let p = &sim.p;
+    [
+        p.alpha[..p.dalpha.len()].to_vec(),
+        p.alpha_u[..p.dalpha_u.len()].to_vec(),
+    ]
+}
+
+/// `α += dt · dα/dt` (and α_u likewise) from `base` (the current values when `None`), clamped
+/// to each switch's bounds; a no-op without switches.
+fn advance_switches<const D: usize>(
+    sim: &mut Simulation<D>,
+    base: Option<&[Vec<f64>; 2]>,
+    dt: f64,
+) {
     let p = &mut sim.p;
-    for i in 0..p.dalpha.len() {
-        let from = base.map_or(p.alpha[i], |b| b[i]);
-        p.alpha[i] = switch.clamp(from + dt * p.dalpha[i]);
+    if let Some(sw) = sim.cfg.terms.viscosity_switch {
+        for i in 0..p.dalpha.len() {
+            let from = base.map_or(p.alpha[i], |b| b[0][i]);
+            p.alpha[i] = sw.clamp(from + dt * p.dalpha[i]);
+        }
+    }
+    if let Some(sw) = sim.cfg.terms.conductivity_switch {
+        for i in 0..p.dalpha_u.len() {
+            let from = base.map_or(p.alpha_u[i], |b| b[1][i]);
+            p.alpha_u[i] = sw.clamp(from + dt * p.dalpha_u[i]);
+        }
     }
 }
 
@@ -69,12 +87,12 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
         p.rho[i] += half * dr;
     }
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
-    let alpha0: Vec<f64> = p.alpha[..p.dalpha.len()].to_vec();
-    advance_alpha(sim, None, half);
+    let switches0 = switch_state(sim);
+    advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
-    advance_alpha(sim, Some(&alpha0), dt);
+    advance_switches(sim, Some(&switches0), dt);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += dt * p.a[i];
@@ -103,7 +121,7 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for (i, dr) in p.drho.iter().enumerate() {
         p.rho[i] += half * dr;
     }
-    advance_alpha(sim, None, half);
+    advance_switches(sim, None, half);
     drift(sim, dt);
     let p = &mut sim.p;
     let u_half: Vec<f64> = p.u[..nu].to_vec();
@@ -115,12 +133,12 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
-    let alpha_half: Vec<f64> = sim.p.alpha[..sim.p.dalpha.len()].to_vec();
-    advance_alpha(sim, None, half);
+    let switches_half = switch_state(sim);
+    advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
-    advance_alpha(sim, Some(&alpha_half), half);
+    advance_switches(sim, Some(&switches_half), half);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += half * p.a[i];

@@ -5,7 +5,8 @@
 //! density evaluation. Fields that the case's physics does not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
 //! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
-//! `alpha`/`dalpha` only with a viscosity switch.
+//! `alpha`/`dalpha` only with a viscosity switch, `alpha_u`/`dalpha_u` only with a conductivity
+//! switch.
 
 use nalgebra::SVector;
 
@@ -52,6 +53,11 @@ pub struct Particles<const D: usize> {
     pub alpha: Vec<f64>,
     /// dα/dt (viscosity switch only; fluid particles).
     pub dalpha: Vec<f64>,
+    /// Per-particle conductivity coefficient α_u (conductivity switch only; fluid, walls and
+    /// ghosts).
+    pub alpha_u: Vec<f64>,
+    /// dα_u/dt (conductivity switch only; fluid particles).
+    pub dalpha_u: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -88,6 +94,9 @@ impl<const D: usize> Particles<D> {
         if !self.alpha.is_empty() {
             self.alpha.truncate(n);
         }
+        if !self.alpha_u.is_empty() {
+            self.alpha_u.truncate(n);
+        }
         self.ghost_of.clear();
     }
 
@@ -109,6 +118,9 @@ impl<const D: usize> Particles<D> {
         if !self.alpha.is_empty() {
             self.alpha.push(self.alpha[of]);
         }
+        if !self.alpha_u.is_empty() {
+            self.alpha_u.push(self.alpha_u[of]);
+        }
         self.ghost_of.push(of as u32);
     }
 
@@ -129,6 +141,9 @@ impl<const D: usize> Particles<D> {
             if !self.alpha.is_empty() {
                 self.alpha[g] = self.alpha[of];
             }
+            if !self.alpha_u.is_empty() {
+                self.alpha_u[g] = self.alpha_u[of];
+            }
         }
     }
 
@@ -148,7 +163,9 @@ impl<const D: usize> Particles<D> {
                 + self.drho.capacity()
                 + self.v_sig.capacity()
                 + self.alpha.capacity()
-                + self.dalpha.capacity())
+                + self.dalpha.capacity()
+                + self.alpha_u.capacity()
+                + self.dalpha_u.capacity())
                 * f
             + (self.v_wall.capacity() + self.xsph.capacity()) * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4

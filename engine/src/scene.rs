@@ -8,7 +8,8 @@ use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::particles::Vector;
 use crate::physics::{
-    DeltaSph, Eos, Morris1997, MorrisMonaghan1997, Price2008, Terms, Viscosity, WallSlip,
+    DeltaSph, Eos, Morris1997, MorrisMonaghan1997, Price2008, Price2008Switch, Terms, Viscosity,
+    WallSlip,
 };
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
 
@@ -55,6 +56,8 @@ pub struct Scene {
     /// Per-particle α for `viscosity` (Morris & Monaghan 1997).
     pub viscosity_switch: Option<MorrisMonaghan1997>,
     pub conductivity: Option<Price2008>,
+    /// Per-particle α_u for `conductivity` (Price 2008).
+    pub conductivity_switch: Option<Price2008Switch>,
     pub gravity: Option<Vec<f64>>,
     pub physical_viscosity: Option<Morris1997>,
     /// δ of the δ-SPH density diffusion.
@@ -259,6 +262,15 @@ impl Scene {
                     (None, _) => None,
                 },
                 conductivity: self.conductivity,
+                conductivity_switch: match (self.conductivity_switch, self.conductivity) {
+                    (Some(sw), Some(_)) => Some(sw),
+                    (Some(_), None) => {
+                        return Err(EngineError::InvalidScene(
+                            "a conductivity switch needs a conductivity".into(),
+                        ))
+                    }
+                    (None, _) => None,
+                },
                 gravity,
                 physical_viscosity: self.physical_viscosity,
                 delta_sph: match (self.delta_sph, self.eos) {

@@ -145,6 +145,15 @@ impl<const D: usize> Simulation<D> {
             } else {
                 Vec::new()
             },
+            alpha_u: match cfg.terms.conductivity_switch {
+                Some(s) => vec![s.alpha_max; total],
+                None => Vec::new(),
+            },
+            dalpha_u: if cfg.terms.conductivity_switch.is_some() {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
         };
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);

@@ -331,6 +331,8 @@ pub struct Physics {
     pub viscosity_switch: ViscositySwitch,
     /// Artificial conductivity; always `None` with the tait equation of state.
     pub conductivity: Conductivity,
+    /// Per-particle conductivity coefficients; `None` without a conductivity.
+    pub conductivity_switch: ConductivitySwitch,
     /// Physical (laminar) viscosity.
     pub physical_viscosity: PhysicalViscosity,
     /// Uniform gravity (m/s²), `dimension` entries, if any.
@@ -423,6 +425,20 @@ pub enum ViscositySwitch {
     MorrisMonaghan1997 {
         /// Floor, in [0, the viscosity's α].
         alpha_min: f64,
+        /// σ of `τ = h/(σ c)`, > 0.
+        decay: f64,
+    },
+}
+
+/// Artificial-conductivity switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConductivitySwitch {
+    /// The conductivity's α_u everywhere.
+    None,
+    /// Price (2008); the ceiling is the conductivity's α_u.
+    Price2008 {
+        /// Floor, in [0, the conductivity's α_u].
+        alpha_u_min: f64,
         /// σ of `τ = h/(σ c)`, > 0.
         decay: f64,
     },

@@ -11,8 +11,8 @@ mod physics;
 mod sph;
 
 pub use physics::{
-    ConductivitySpec, EosSpec, PhysicalViscositySpec, PhysicsSpec, ViscositySpec,
-    ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    ConductivitySpec, ConductivitySwitchSpec, EosSpec, PhysicalViscositySpec, PhysicsSpec,
+    ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };
 pub use sph::{DensitySpec, IntegratorSpec, KernelSpec, ShiftingSpec, SmoothingSpec, SphSpec};
 

@@ -56,15 +56,15 @@ mod stream;
 mod validate;
 
 pub use case::{
-    Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel,
-    Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState, Shifting, Sph, Thermo,
-    Time, Viscosity, ViscositySwitch, WallSlip,
+    Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos,
+    Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState,
+    Shifting, Sph, Thermo, Time, Viscosity, ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
-    BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec,
-    DomainSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec,
-    PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
+    ConductivitySwitchSpec, DensitySpec, DomainSpec, EosSpec, IntegratorSpec, KernelSpec,
+    OutputSpec, PhysicalViscositySpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec,
+    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

@@ -12,13 +12,14 @@ pub(crate) use check::short;
 use check::Checker;
 
 use crate::case::{
-    Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel, Limits, Output,
-    PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity, ViscositySwitch, WallSlip,
+    Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos, Integrator,
+    Kernel, Limits, Output, PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity,
+    ViscositySwitch, WallSlip,
 };
 use crate::case_spec::{
-    BoundarySpec, CaseSpec, ConductivitySpec, DensitySpec, EosSpec, IntegratorSpec, KernelSpec,
-    OutputSpec, PhysicalViscositySpec, PhysicsSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
+    BoundarySpec, CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, EosSpec,
+    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, ShiftingSpec,
+    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
 };
 use crate::error::ValidationErrors;
 
@@ -270,6 +271,46 @@ fn viscosity_switch(
     Some(ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay })
 }
 
+fn conductivity_switch(
+    c: &mut Checker,
+    spec: &ConductivitySwitchSpec,
+    conductivity: Option<Conductivity>,
+) -> Option<ConductivitySwitch> {
+    let ConductivitySwitchSpec::Price2008 { alpha_u_min, decay } = *spec else {
+        return Some(ConductivitySwitch::None);
+    };
+    let s = "/physics/conductivity_switch/price2008";
+    let ceiling = match conductivity? {
+        Conductivity::Price2008 { alpha_u } => alpha_u,
+        Conductivity::None => {
+            c.push(
+                "/physics/conductivity_switch",
+                "a switch sets the coefficient alpha_u of the conductivity per particle: it \
+                 needs a conductivity",
+            );
+            return None;
+        }
+    };
+    let decay = c.positive(&format!("{s}/decay"), decay);
+    let alpha_u_min = c
+        .non_negative(&format!("{s}/alpha_u_min"), alpha_u_min)
+        .filter(|&a| {
+            let fits = a <= ceiling;
+            if !fits {
+                c.push(
+                    format!("{s}/alpha_u_min"),
+                    format!(
+                        "must not exceed the conductivity's alpha_u ({ceiling}), the switch's \
+                         ceiling"
+                    ),
+                );
+            }
+            fits
+        });
+    let (alpha_u_min, decay) = (alpha_u_min?, decay?);
+    Some(ConductivitySwitch::Price2008 { alpha_u_min, decay })
+}
+
 fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
     // Each part in its own function, so that a `?` there never skips the checks after it.
     let eos = eos(c, &spec.eos);
@@ -291,6 +332,7 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
             .non_negative("/physics/conductivity/price2008/alpha_u", *alpha_u)
             .map(|alpha_u| Conductivity::Price2008 { alpha_u }),
     };
+    let conductivity_switch = conductivity_switch(c, &spec.conductivity_switch, conductivity);
     let physical_viscosity = match spec.physical_viscosity {
         PhysicalViscositySpec::None => Some(PhysicalViscosity::None),
         PhysicalViscositySpec::Morris1997 { nu } => c
@@ -314,6 +356,7 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
         viscosity: viscosity?,
         viscosity_switch: viscosity_switch?,
         conductivity: conductivity?,
+        conductivity_switch: conductivity_switch?,
         physical_viscosity: physical_viscosity?,
         gravity: gravity?,
         wall_slip,

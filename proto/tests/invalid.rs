@@ -413,3 +413,30 @@ fn viscosity_switch_needs_an_alpha_and_sane_coefficients() {
         "must be > 0, got 0",
     );
 }
+
+#[test]
+fn conductivity_switch_needs_a_conductivity_and_sane_coefficients() {
+    let mut c = sod_1d();
+    c["physics"]["conductivity"] = json!("none");
+    c["physics"]["conductivity_switch"] = json!({ "price2008": {} });
+    refused(
+        c,
+        "/physics/conductivity_switch",
+        "a switch sets the coefficient alpha_u of the conductivity per particle: it needs a \
+         conductivity",
+    );
+    let mut c = sod_1d();
+    c["physics"]["conductivity_switch"] = json!({ "price2008": { "alpha_u_min": 2 } });
+    refused(
+        c,
+        "/physics/conductivity_switch/price2008/alpha_u_min",
+        "must not exceed the conductivity's alpha_u (1), the switch's ceiling",
+    );
+    let mut c = sod_1d();
+    c["physics"]["conductivity_switch"] = json!({ "price2008": { "decay": -1 } });
+    refused(
+        c,
+        "/physics/conductivity_switch/price2008/decay",
+        "must be > 0, got -1",
+    );
+}

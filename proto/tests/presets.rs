@@ -2,8 +2,8 @@
 //! Spec → JSON → Spec round trip.
 
 use sph_proto::{
-    parse_case, parse_case_spec, validate_case, Boundary, Case, CaseSpec, Conductivity, Eos,
-    Kernel, Limits, Reference, Thermo, Viscosity,
+    parse_case, parse_case_spec, validate_case, Boundary, Case, CaseSpec, Conductivity,
+    ConductivitySwitch, Eos, Kernel, Limits, Reference, Thermo, Viscosity, ViscositySwitch,
 };
 
 fn preset(name: &str) -> String {
@@ -15,7 +15,7 @@ fn case(name: &str) -> Case {
     parse_case(&preset(name), &Limits::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-const PRESETS: [&str; 3] = ["sod_1d", "sod_2d", "sod_3d"];
+const PRESETS: [&str; 4] = ["sod_1d", "sod_2d", "sod_3d", "sod_1d_pysph"];
 
 /// Relative closeness for masses computed from decimal spacings.
 fn close(a: f64, b: f64) -> bool {
@@ -112,6 +112,35 @@ fn sod_3d_has_equal_masses() {
         case.blocks[0].particle_mass(),
         case.blocks[1].particle_mass()
     ));
+}
+
+#[test]
+fn sod_1d_pysph_is_pysphs_setup_with_both_switches() {
+    let case = case("sod_1d_pysph");
+    assert_eq!(case.blocks[0].counts, vec![640]);
+    assert_eq!(case.blocks[1].counts, vec![80]);
+    assert!(close(
+        case.blocks[0].particle_mass(),
+        case.blocks[1].particle_mass()
+    ));
+    // PySPH sets e = p/((γ−1)ρ) from the nominal densities.
+    assert_eq!(case.blocks[0].initial, Thermo::InternalEnergy(2.5));
+    assert_eq!(case.blocks[1].initial, Thermo::InternalEnergy(2.0));
+    assert_eq!(case.time.end, 0.15);
+    assert_eq!(
+        case.physics.viscosity_switch,
+        ViscositySwitch::MorrisMonaghan1997 {
+            alpha_min: 0.1,
+            decay: 0.1
+        }
+    );
+    assert_eq!(
+        case.physics.conductivity_switch,
+        ConductivitySwitch::Price2008 {
+            alpha_u_min: 0.0,
+            decay: 0.1
+        }
+    );
 }
 
 #[test]

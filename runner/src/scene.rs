@@ -3,7 +3,7 @@
 
 use sph_engine::physics::{
     Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, MorrisMonaghan1997,
-    Price2008, Tait, Viscosity, WallSlip,
+    Price2008, Price2008Switch, Tait, Viscosity, WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, LatticeBlock};
@@ -133,6 +133,17 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
         conductivity: match case.physics.conductivity {
             proto::Conductivity::None => None,
             proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
+        },
+        conductivity_switch: match (case.physics.conductivity_switch, case.physics.conductivity) {
+            (
+                proto::ConductivitySwitch::Price2008 { alpha_u_min, decay },
+                proto::Conductivity::Price2008 { alpha_u },
+            ) => Some(Price2008Switch {
+                alpha_min: alpha_u_min,
+                alpha_max: alpha_u,
+                decay,
+            }),
+            _ => None,
         },
         gravity: case.physics.gravity.clone(),
         physical_viscosity: match case.physics.physical_viscosity {

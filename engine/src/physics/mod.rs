@@ -12,6 +12,7 @@ pub mod monaghan1997_viscosity;
 pub mod morris1997_viscosity;
 pub mod morris_monaghan1997_switch;
 pub mod price2008_conductivity;
+pub mod price2008_conductivity_switch;
 pub mod tait;
 
 pub use adami2012_wall::WallSlip;
@@ -23,6 +24,7 @@ pub use monaghan1997_viscosity::Monaghan1997;
 pub use morris1997_viscosity::Morris1997;
 pub use morris_monaghan1997_switch::MorrisMonaghan1997;
 pub use price2008_conductivity::Price2008;
+pub use price2008_conductivity_switch::Price2008Switch;
 pub use tait::Tait;
 
 /// The equation of state.
@@ -115,6 +117,8 @@ pub struct Terms<const D: usize> {
     /// Per-particle viscosity coefficients α (only with a viscosity that has an α).
     pub viscosity_switch: Option<MorrisMonaghan1997>,
     pub conductivity: Option<Price2008>,
+    /// Per-particle conductivity coefficients α_u (only with a conductivity).
+    pub conductivity_switch: Option<Price2008Switch>,
     /// Uniform body acceleration; potential energy `−Σ m g·x`.
     pub gravity: Option<crate::particles::Vector<D>>,
     /// Laminar viscosity.

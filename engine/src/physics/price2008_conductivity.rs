@@ -15,6 +15,12 @@ pub struct Price2008 {
 }
 
 impl Price2008 {
+    /// The same term with coefficient `alpha_u` (a conductivity switch's `ᾱ_u,ab`).
+    #[inline]
+    pub fn with_alpha_u(&self, alpha_u: f64) -> Price2008 {
+        Price2008 { alpha_u }
+    }
+
     /// The pair's contribution to `du_a/dt`, without the factor `m_b`; `f_mean` is F̄_ab.
     #[inline]
     pub fn du(&self, s: &PairState, f_mean: f64) -> f64 {

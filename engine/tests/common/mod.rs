@@ -44,6 +44,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
         })),
         viscosity_switch: None,
         conductivity: Some(Price2008 { alpha_u: 1.0 }),
+        conductivity_switch: None,
         gravity: None,
         physical_viscosity: None,
         delta_sph: None,

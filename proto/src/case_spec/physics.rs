@@ -22,6 +22,11 @@ pub struct PhysicsSpec {
     /// other value is refused there).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub conductivity: Option<ConductivitySpec>,
+    /// A switch that gives every particle its own conductivity coefficient α_u, raised where
+    /// the internal energy has a kink (a contact) and decaying elsewhere; the conductivity's
+    /// `alpha_u` is then the ceiling and the value at t = 0. Only with a conductivity.
+    /// Default: `"none"`.
+    pub conductivity_switch: ConductivitySwitchSpec,
     /// Physical (laminar) viscosity of the fluid. Default: `"none"`.
     pub physical_viscosity: PhysicalViscositySpec,
     /// Uniform gravitational acceleration (m/s²), `dimension` entries. Default: none.
@@ -141,6 +146,26 @@ pub enum ViscositySwitchSpec {
         /// The floor α decays to (≥ 0, ≤ the viscosity's `alpha`). Default: 0.1.
         #[serde(default = "default_alpha_min")]
         alpha_min: f64,
+        /// σ of the decay time `τ = h/(σ·c)` (> 0). Default: 0.1.
+        #[serde(default = "default_decay")]
+        decay: f64,
+    },
+}
+
+/// Artificial-conductivity switch.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum ConductivitySwitchSpec {
+    /// The conductivity's α_u everywhere.
+    #[default]
+    None,
+    /// Price (2008), J. Comput. Phys. 227, 10040, §4.2, with the source bounded like the
+    /// viscosity switch's: `dα_u/dt = −(α_u − alpha_u_min)·decay·c/h + h·|∇²u|/sqrt(u)·(α_u,max
+    /// − α_u)`, α_u,max the conductivity's `alpha_u`.
+    Price2008 {
+        /// The floor α_u decays to (≥ 0, ≤ the conductivity's `alpha_u`). Default: 0.
+        #[serde(default)]
+        alpha_u_min: f64,
         /// σ of the decay time `τ = h/(σ·c)` (> 0). Default: 0.1.
         #[serde(default = "default_decay")]
         decay: f64,
