@@ -78,6 +78,8 @@ pub fn draw(
         )?;
         chart
             .configure_series_labels()
+            // The front runs from the upper left to the lower right: the upper right is clear.
+            .position(SeriesLabelPosition::UpperRight)
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .draw()?;
@@ -133,6 +135,9 @@ pub fn draw(
         }
         chart
             .configure_series_labels()
+            // Errors fall towards the lower right: the lower left stays clear of data.
+            .position(SeriesLabelPosition::LowerLeft)
+            .label_font(("sans-serif", 12))
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .draw()?;
