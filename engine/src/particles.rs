@@ -7,6 +7,7 @@
 //! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
 //! `alpha`/`dalpha` only with a viscosity switch, `alpha_u`/`dalpha_u` only with a conductivity
 //! switch.
+//! `a_transport`/`v_shift` only with the transport velocity.
 
 use nalgebra::SVector;
 
@@ -58,6 +59,10 @@ pub struct Particles<const D: usize> {
     pub alpha_u: Vec<f64>,
     /// dα_u/dt (conductivity switch only; fluid particles).
     pub dalpha_u: Vec<f64>,
+    /// The background-pressure acceleration â of each fluid particle (transport velocity).
+    pub a_transport: Vec<Vector<D>>,
+    /// ṽ − v of each fluid particle in its last drift (transport velocity).
+    pub v_shift: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -167,7 +172,11 @@ impl<const D: usize> Particles<D> {
                 + self.alpha_u.capacity()
                 + self.dalpha_u.capacity())
                 * f
-            + (self.v_wall.capacity() + self.xsph.capacity()) * v
+            + (self.v_wall.capacity()
+                + self.xsph.capacity()
+                + self.a_transport.capacity()
+                + self.v_shift.capacity())
+                * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4
     }
 }

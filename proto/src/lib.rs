@@ -58,13 +58,14 @@ mod validate;
 pub use case::{
     Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos,
     Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState,
-    Shifting, Sph, Thermo, Time, Viscosity, ViscositySwitch, WallSlip,
+    Shifting, Sph, Thermo, Time, VelocityField, Viscosity, ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, DensitySpec, DomainSpec, EosSpec, IntegratorSpec, KernelSpec,
     OutputSpec, PhysicalViscositySpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec,
-    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
+    WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};
