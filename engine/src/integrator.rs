@@ -9,6 +9,7 @@
 //! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
 //! `u¹ = u½ + Δt/2 u̇¹`.
 //!
+//! The switches' α and α_u are advanced like u, and kept within their bounds after each update.
 //! Particles drift with `v`, or with XSPH's or the transport velocity's correction of it.
 
 use crate::config::Integrator;
@@ -48,6 +49,37 @@ fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64, dt_step: f64) {
     }
 }
 
+/// The switches' coefficients α and α_u of the fluid particles (empty without switches).
+fn switch_state<const D: usize>(sim: &Simulation<D>) -> [Vec<f64>; 2] {
+    let p = &sim.p;
+    [
+        p.alpha[..p.dalpha.len()].to_vec(),
+        p.alpha_u[..p.dalpha_u.len()].to_vec(),
+    ]
+}
+
+/// `α += dt · dα/dt` (and α_u likewise) from `base` (the current values when `None`), clamped
+/// to each switch's bounds; a no-op without switches.
+fn advance_switches<const D: usize>(
+    sim: &mut Simulation<D>,
+    base: Option<&[Vec<f64>; 2]>,
+    dt: f64,
+) {
+    let p = &mut sim.p;
+    if let Some(sw) = sim.cfg.terms.viscosity_switch {
+        for i in 0..p.dalpha.len() {
+            let from = base.map_or(p.alpha[i], |b| b[0][i]);
+            p.alpha[i] = sw.clamp(from + dt * p.dalpha[i]);
+        }
+    }
+    if let Some(sw) = sim.cfg.terms.conductivity_switch {
+        for i in 0..p.dalpha_u.len() {
+            let from = base.map_or(p.alpha_u[i], |b| b[1][i]);
+            p.alpha_u[i] = sw.clamp(from + dt * p.dalpha_u[i]);
+        }
+    }
+}
+
 fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
     let n = sim.p.n_real;
     let half = 0.5 * dt;
@@ -63,9 +95,12 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
         p.rho[i] += half * dr;
     }
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    let switches0 = switch_state(sim);
+    advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
+    advance_switches(sim, Some(&switches0), dt);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += dt * p.a[i];
@@ -94,6 +129,7 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for (i, dr) in p.drho.iter().enumerate() {
         p.rho[i] += half * dr;
     }
+    advance_switches(sim, None, half);
     drift(sim, dt, dt);
     let p = &mut sim.p;
     let u_half: Vec<f64> = p.u[..nu].to_vec();
@@ -105,9 +141,12 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for i in 0..nu {
         p.u[i] += half * p.du[i];
     }
+    let switches_half = switch_state(sim);
+    advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
+    advance_switches(sim, Some(&switches_half), half);
     let p = &mut sim.p;
     for i in 0..n {
         p.v[i] += half * p.a[i];

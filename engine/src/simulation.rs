@@ -136,6 +136,24 @@ impl<const D: usize> Simulation<D> {
             } else {
                 Vec::new()
             },
+            alpha: match cfg.terms.viscosity_switch {
+                Some(s) => vec![s.alpha_max; total],
+                None => Vec::new(),
+            },
+            dalpha: if cfg.terms.viscosity_switch.is_some() {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
+            alpha_u: match cfg.terms.conductivity_switch {
+                Some(s) => vec![s.alpha_max; total],
+                None => Vec::new(),
+            },
+            dalpha_u: if cfg.terms.conductivity_switch.is_some() {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
             a_transport: if cfg.terms.transport.is_some() {
                 vec![Vector::zeros(); n]
             } else {

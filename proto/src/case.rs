@@ -318,8 +318,12 @@ pub struct Physics {
     pub eos: Eos,
     /// Artificial viscosity.
     pub viscosity: Viscosity,
+    /// Per-particle viscosity coefficients; `None` unless the viscosity has an α.
+    pub viscosity_switch: ViscositySwitch,
     /// Artificial conductivity; always `None` with the tait equation of state.
     pub conductivity: Conductivity,
+    /// Per-particle conductivity coefficients; `None` without a conductivity.
+    pub conductivity_switch: ConductivitySwitch,
     /// Physical (laminar) viscosity.
     pub physical_viscosity: PhysicalViscosity,
     /// Uniform gravity (m/s²), `dimension` entries, if any.
@@ -400,6 +404,34 @@ pub enum Viscosity {
         alpha: f64,
         /// Signal-velocity coefficient.
         beta: f64,
+    },
+}
+
+/// Artificial-viscosity switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViscositySwitch {
+    /// The viscosity's α everywhere.
+    None,
+    /// Morris & Monaghan (1997); the ceiling is the viscosity's α.
+    MorrisMonaghan1997 {
+        /// Floor, in [0, the viscosity's α].
+        alpha_min: f64,
+        /// σ of `τ = h/(σ c)`, > 0.
+        decay: f64,
+    },
+}
+
+/// Artificial-conductivity switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConductivitySwitch {
+    /// The conductivity's α_u everywhere.
+    None,
+    /// Price (2008); the ceiling is the conductivity's α_u.
+    Price2008 {
+        /// Floor, in [0, the conductivity's α_u].
+        alpha_u_min: f64,
+        /// σ of `τ = h/(σ c)`, > 0.
+        decay: f64,
     },
 }
 

@@ -56,15 +56,16 @@ mod stream;
 mod validate;
 
 pub use case::{
-    Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel,
-    Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState, Shifting, Sph, Thermo,
-    Time, VelocityField, Viscosity, WallSlip,
+    Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos,
+    Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState,
+    Shifting, Sph, Thermo, Time, VelocityField, Viscosity, ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
-    BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec,
-    DomainSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec,
-    PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    VelocityFieldSpec, ViscositySpec, WallSlipSpec, WallSpec,
+    BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
+    ConductivitySwitchSpec, DensitySpec, DomainSpec, EosSpec, IntegratorSpec, KernelSpec,
+    OutputSpec, PhysicalViscositySpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec,
+    SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
+    WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};
