@@ -23,10 +23,9 @@ struct SteadyAverage {
 impl Observer for SteadyAverage {
     fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
         // No fluid particle ever crosses a wall: every one stays in the unit square.
-        if let Some(x) = f
-            .x
-            .iter()
-            .find(|x| !(0.0..=1.0).contains(&x[0]) || !(0.0..=1.0).contains(&x[1]))
+        if let Some(x) =
+            f.x.iter()
+                .find(|x| !(0.0..=1.0).contains(&x[0]) || !(0.0..=1.0).contains(&x[1]))
         {
             self.leaked = Some(*x);
         }
