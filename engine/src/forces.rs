@@ -6,7 +6,10 @@
 //! `du_a/dt = P_a/(Ω_a ρ_a²) Σ_b m_b v_ab·∇_a W_ab(h_a) + ½ Σ_b m_b Π_ab v_ab·∇_a W̄_ab + conductivity`
 //! `dρ_a/dt = Σ_b m_b v_ab·∇_a W̄_ab`
 //!
-//! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. Each pair term is antisymmetric in a and b, so
+//! with `∇_a W̄ = ½(∇_a W(h_a) + ∇_a W(h_b))`. With a viscosity switch, `Π_ab` takes
+//! `ᾱ_ab = ½(α_a + α_b)` and the pass also yields `dα_a/dt` from `∇·v_a = −(1/ρ_a) Σ_b m_b
+//! v_ab·∇_a W̄_ab`; likewise a conductivity switch's `ᾱ_u,ab` and `dα_u,a/dt` from
+//! `∇²u_a = 2 Σ_b (m_b/ρ_b)(u_a − u_b) F̄_ab/|r_ab|`. Each pair term is antisymmetric in a and b, so
 //! linear momentum, angular momentum and total energy are conserved up to round-off and the
 //! time integration error.
 
@@ -26,10 +29,12 @@ struct Rates<const D: usize> {
     v_sig: f64,
     neighbours: u32,
     xsph: Vector<D>,
+    dalpha: f64,
+    dalpha_u: f64,
     a_transport: Vector<D>,
 }
 
-/// Computes `a`, `du`, `drho` (when allocated), `v_sig` and the neighbour counts of the fluid
+/// Computes `a`, `du`, `drho`, `dalpha` (when allocated), `v_sig` and the neighbour counts of the fluid
 /// particles from the state in `p` and the velocities `vel` (fluid and ghosts).
 pub fn compute<const D: usize>(
     p: &mut Particles<D>,
@@ -44,6 +49,8 @@ pub fn compute<const D: usize>(
     let has_u = !pr.u.is_empty();
     let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
+    let switch = terms.viscosity_switch;
+    let u_switch = terms.conductivity_switch;
     let rates: Vec<Rates<D>> = (0..pr.n_real)
         .into_par_iter()
         .map(|a| {
@@ -56,6 +63,9 @@ pub fn compute<const D: usize>(
             let mut v_sig = pr.c[a];
             let mut neighbours = 0u32;
             let mut xsph = Vector::<D>::zeros();
+            // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
+            let mut compression = 0.0;
+            let mut laplacian_u = 0.0;
             let mut a_transport = Vector::<D>::zeros();
             grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
                 let hb = pr.h[b];
@@ -100,10 +110,32 @@ pub fn compute<const D: usize>(
                         u_b: if has_u { pr.u[b] } else { 0.0 },
                     };
                     if let Some(visc) = &terms.viscosity {
-                        pi = visc.pi(&s);
+                        pi = if switch.is_some() {
+                            // A wall particle has no α of its own: the pair takes the fluid's.
+                            let alpha_b = if b >= n_fluid && b < n_persistent {
+                                pr.alpha[a]
+                            } else {
+                                pr.alpha[b]
+                            };
+                            visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
+                        } else {
+                            visc.pi(&s)
+                        };
                     }
                     if let Some(cond) = &terms.conductivity {
-                        du += m_b * cond.du(&s, f_mean);
+                        du += m_b
+                            * if u_switch.is_some() {
+                                let alpha_b = if b >= n_fluid && b < n_persistent {
+                                    pr.alpha_u[a]
+                                } else {
+                                    pr.alpha_u[b]
+                                };
+                                laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
+                                cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
+                                    .du(&s, f_mean)
+                            } else {
+                                cond.du(&s, f_mean)
+                            };
                     }
                 }
                 let scalar = fa * dwa + fb * dwb + pi * f_mean;
@@ -113,6 +145,9 @@ pub fn compute<const D: usize>(
                     du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
                 }
                 drho += m_b * f_mean * vr_over_r;
+                if switch.is_some() {
+                    compression += m_b * f_mean * vr_over_r;
+                }
                 let is_wall = b >= n_fluid && b < n_persistent;
                 let h_mean = 0.5 * (ha + hb);
                 if let Some(visc) = &terms.physical_viscosity {
@@ -162,6 +197,14 @@ pub fn compute<const D: usize>(
             if let Some(g) = terms.gravity {
                 acc += g;
             }
+            let dalpha = match switch {
+                Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
+                None => 0.0,
+            };
+            let dalpha_u = match u_switch {
+                Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
+                None => 0.0,
+            };
             Rates {
                 a: acc,
                 du,
@@ -169,11 +212,14 @@ pub fn compute<const D: usize>(
                 v_sig,
                 neighbours,
                 xsph,
+                dalpha,
+                dalpha_u,
                 a_transport,
             }
         })
         .collect();
     let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
+    let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
     let has_transport = !p.a_transport.is_empty();
     for (i, r) in rates.into_iter().enumerate() {
         p.a[i] = r.a;
@@ -188,6 +234,12 @@ pub fn compute<const D: usize>(
         }
         if has_drho {
             p.drho[i] = r.drho;
+        }
+        if has_alpha {
+            p.dalpha[i] = r.dalpha;
+        }
+        if has_alpha_u {
+            p.dalpha_u[i] = r.dalpha_u;
         }
         p.v_sig[i] = r.v_sig;
         p.neighbours[i] = r.neighbours;
