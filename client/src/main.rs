@@ -47,6 +47,9 @@ enum Command {
         /// Rayon threads (default: all cores).
         #[arg(long, env = "SPH_THREADS")]
         threads: Option<usize>,
+        /// Stop after this many steps, before the end time if need be.
+        #[arg(long)]
+        steps: Option<u64>,
     },
     /// Check a case file and report every problem with its JSON pointer.
     Validate { case: PathBuf },
@@ -127,7 +130,8 @@ fn main() -> ExitCode {
             case,
             output,
             threads,
-        } => commands::run(&case, output.as_deref(), threads, json),
+            steps,
+        } => commands::run(&case, output.as_deref(), threads, steps, json),
         Command::Validate { case } => commands::validate(&case, json),
         Command::Schema => {
             println!("{}", sph_proto::case_schema_text());

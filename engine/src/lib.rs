@@ -19,6 +19,7 @@ pub mod reference;
 pub mod scene;
 pub mod simulation;
 pub mod timestep;
+pub mod timing;
 pub mod walls;
 
 pub use boundary::{Boundary, Domain};
@@ -29,3 +30,4 @@ pub use kernel::Kernel;
 pub use particles::{Particles, Vector};
 pub use scene::{AnySimulation, Frame, Scene};
 pub use simulation::{InitialParticles, InitialThermo, Simulation};
+pub use timing::PhaseTimes;

@@ -339,6 +339,11 @@ impl AnySimulation {
         each!(self, s => s.refresh_state())
     }
 
+    /// Wall time per phase and the pair count since the simulation was built.
+    pub fn phase_times(&self) -> crate::timing::PhaseTimes {
+        each!(self, s => *s.phase_times())
+    }
+
     /// Number of wall particles.
     pub fn wall_count(&self) -> usize {
         each!(self, s => s.particles().n_wall)

@@ -12,7 +12,9 @@ use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
 use crate::physics::Eos;
 use crate::timestep::{self, StepLimit};
+use crate::timing::{add_since, PhaseTimes};
 use crate::walls;
+use std::time::Instant;
 
 /// The initial thermodynamic state of one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,6 +59,7 @@ pub struct Simulation<const D: usize> {
     pub(crate) next: StepLimit,
     /// Width of the wall ghost band of the current grid: the largest support it serves.
     pub(crate) band: f64,
+    pub(crate) timing: PhaseTimes,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -159,6 +162,7 @@ impl<const D: usize> Simulation<D> {
                 limiter: "cfl",
             },
             band: 0.0,
+            timing: PhaseTimes::default(),
         };
         sim.update_density()?;
         if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
@@ -187,6 +191,11 @@ impl<const D: usize> Simulation<D> {
 
     pub fn step_count(&self) -> u64 {
         self.step
+    }
+
+    /// Wall time per phase and the pair count, accumulated since the simulation was built.
+    pub fn phase_times(&self) -> &PhaseTimes {
+        &self.timing
     }
 
     pub fn time(&self) -> f64 {
@@ -239,6 +248,8 @@ impl<const D: usize> Simulation<D> {
         } else {
             next.dt
         };
+        let started = Instant::now();
+        let before = self.timing;
         integrator::advance(self, dt)?;
         self.step += 1;
         self.t = if dt == remaining {
@@ -255,16 +266,29 @@ impl<const D: usize> Simulation<D> {
                     // Wall densities enter the Shepard sums: bring them up to date first.
                     let vel = self.velocities_with_ghosts(&self.p.v[..self.p.n_real]);
                     let grid = self.grid.as_ref().expect("grid built by update_density");
+                    let t = Instant::now();
                     walls::update(&mut self.p, &vel, grid, self.cfg.kernel, &self.cfg.terms);
+                    add_since(&mut self.timing.walls, t);
                 }
+                let t = Instant::now();
                 self.p.refresh_ghosts();
+                add_since(&mut self.timing.neighbour_search, t);
+                let t = Instant::now();
                 let grid = self.grid.as_ref().expect("grid built by update_density");
                 density::shepard_reinit(&mut self.p, grid, self.cfg.kernel);
+                add_since(&mut self.timing.density, t);
             }
         }
+        let t = Instant::now();
         self.check()?;
         self.next = timestep::next(&self.p, &self.cfg.time, &self.cfg.terms);
-        Ok(self.diagnostics())
+        let diagnostics = self.diagnostics();
+        add_since(&mut self.timing.diagnostics, t);
+        // Integration is the rest of the step: what the other phases did not account for.
+        let inner = self.timing.since(&before).total();
+        self.timing.integration += started.elapsed().saturating_sub(inner);
+        self.timing.steps += 1;
+        Ok(diagnostics)
     }
 
     /// Recomputes density, pressure and sound speed at the current positions, for output at the
@@ -306,6 +330,7 @@ impl<const D: usize> Simulation<D> {
             self.build_grid(zeta * h_cap, h_needed)?;
             let cap = self.band / zeta;
             let grid = self.grid.take().expect("grid just built");
+            let t = Instant::now();
             let pass = density::summation(
                 &mut self.p,
                 &grid,
@@ -316,12 +341,15 @@ impl<const D: usize> Simulation<D> {
                 self.step,
             );
             self.grid = Some(grid);
+            add_since(&mut self.timing.density, t);
             match pass? {
                 DensityPass::Done => {
                     if let DensityMethod::Summation { shepard: true } = self.cfg.density {
+                        let t = Instant::now();
                         self.p.refresh_ghosts();
                         let grid = self.grid.as_ref().expect("grid");
                         density::shepard(&mut self.p, grid, self.cfg.kernel);
+                        add_since(&mut self.timing.density, t);
                     }
                     return Ok(());
                 }
@@ -350,6 +378,7 @@ impl<const D: usize> Simulation<D> {
     /// during this evaluation; it may shrink to half a periodic width as long as the support of
     /// `h_needed` still fits) and the neighbour grid.
     fn build_grid(&mut self, radius: f64, h_needed: f64) -> Result<(), EngineError> {
+        let started = Instant::now();
         let domain = &self.cfg.domain;
         let width = domain.width();
         let zeta = self.cfg.kernel.support();
@@ -384,11 +413,13 @@ impl<const D: usize> Simulation<D> {
             domain.periodic(),
             zeta * h_min,
         ));
+        add_since(&mut self.timing.neighbour_search, started);
         Ok(())
     }
 
     /// Pressure and sound speed of the fluid particles from their density and energy.
     pub(crate) fn apply_eos(&mut self) {
+        let started = Instant::now();
         let eos = self.cfg.terms.eos;
         let has_u = !self.p.u.is_empty();
         for i in 0..self.p.n_real {
@@ -397,6 +428,7 @@ impl<const D: usize> Simulation<D> {
             self.p.p[i] = p;
             self.p.c[i] = c;
         }
+        add_since(&mut self.timing.density, started);
     }
 
     /// Fluid velocities `v` extended with the walls' prescribed velocities and the mirrored
@@ -413,14 +445,25 @@ impl<const D: usize> Simulation<D> {
     pub(crate) fn update_forces(&mut self, vel: &[Vector<D>]) {
         self.apply_eos();
         if self.p.n_wall > 0 {
+            let t = Instant::now();
             let grid = self.grid.as_ref().expect("grid built by update_density");
             walls::update(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+            add_since(&mut self.timing.walls, t);
         }
+        let t = Instant::now();
         self.p.refresh_ghosts();
         let grid = self.grid.as_mut().expect("grid built by update_density");
         grid.refresh_h(&self.p.h);
+        add_since(&mut self.timing.neighbour_search, t);
+        let t = Instant::now();
         let grid = self.grid.as_ref().expect("grid built by update_density");
         forces::compute(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+        add_since(&mut self.timing.forces, t);
+        let n = self.p.n_real;
+        let within: u64 = self.p.neighbours[..n].iter().map(|&k| u64::from(k)).sum();
+        // Each particle counts itself among its neighbours.
+        self.timing.pairs += within.saturating_sub(n as u64);
+        self.timing.force_evaluations += 1;
     }
 
     /// Fails on the first non-finite or non-physical value of a fluid particle.

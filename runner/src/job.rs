@@ -7,7 +7,7 @@ use sph_engine::Frame;
 use sph_proto::{Case, DiagnosticsRecord, JobStatus, StatusRecord};
 
 use crate::recorder::Recorder;
-use crate::run::{run, Observer, ObserverError, RunError, RunSummary};
+use crate::run::{run_steps, Observer, ObserverError, RunError, RunSummary};
 
 /// What to run.
 #[derive(Debug, Clone, Copy)]
@@ -17,6 +17,8 @@ pub struct JobSpec<'a> {
     pub case_json: &'a str,
     /// Where the finished recording goes (written as `…​.partial` until the end), if anywhere.
     pub recording: Option<&'a Path>,
+    /// Stop after this many steps, before the end time if need be (benchmarks).
+    pub stop_after_steps: Option<u64>,
 }
 
 /// How a job ended.
@@ -97,7 +99,7 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         error: None,
     };
     let result = match tee.on_status(&running) {
-        Ok(()) => run(spec.case, &mut tee),
+        Ok(()) => run_steps(spec.case, &mut tee, spec.stop_after_steps),
         Err(e) => Err(RunError::Output(e)),
     };
     let (step, t) = tee.last.map_or((0, 0.0), |d| (d.step, d.t));

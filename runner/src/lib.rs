@@ -10,4 +10,4 @@ mod run;
 pub mod scene;
 
 pub use job::{run_job, JobOutcome, JobSpec};
-pub use run::{run, Observer, ObserverError, Quiet, RunError, RunSummary};
+pub use run::{run, run_steps, Observer, ObserverError, Quiet, RunError, RunSummary};

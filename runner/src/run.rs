@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 use sph_engine::reference::{ShockTube, ShockTubeErrors};
-use sph_engine::{AnySimulation, Diagnostics, EngineError, Frame};
+use sph_engine::{AnySimulation, Diagnostics, EngineError, Frame, PhaseTimes};
 use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
 
 use crate::records::diagnostics_record;
@@ -43,9 +43,18 @@ impl Observer for Quiet {}
 /// What a finished run measured.
 #[derive(Debug, Clone)]
 pub struct RunSummary {
+    /// Fluid particles.
     pub particles: usize,
+    /// Wall (boundary) particles.
+    pub wall_particles: usize,
     pub steps: u64,
     pub wall: Duration,
+    /// Building the simulation: particles, the first density and forces.
+    pub setup: Duration,
+    /// The engine's phase times over the steps (the set-up excluded).
+    pub phases: PhaseTimes,
+    /// Making the output frames and handing them to the observer (recording).
+    pub recording: Duration,
     pub first: Diagnostics,
     pub last: Diagnostics,
     pub final_frame: Frame,
@@ -87,20 +96,35 @@ pub enum RunError {
 
 /// Runs `case` to its end time.
 pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunError> {
+    run_steps(case, observer, None)
+}
+
+/// Runs `case` to its end time, or for `steps` steps if that comes first.
+pub fn run_steps(
+    case: &Case,
+    observer: &mut dyn Observer,
+    steps: Option<u64>,
+) -> Result<RunSummary, RunError> {
     let reference: Option<ShockTube> = reference_from_case(case).map_err(RunError::Reference)?;
     let started = Instant::now();
     let mut sim = AnySimulation::new(&scene_from_case(case))?;
+    let setup = started.elapsed();
+    let phases_before = sim.phase_times();
     let first = sim.diagnostics();
     observer
         .on_diagnostics(&diagnostics_record(&first))
         .map_err(RunError::Output)?;
+    let mut recording = Duration::ZERO;
+    let t = Instant::now();
     observer
         .on_frame(&output_frame(&sim)?)
         .map_err(RunError::Output)?;
+    recording += t.elapsed();
     let interval = case.output.frame_interval;
     let mut next_frame = interval;
     let mut last = first;
-    while !sim.finished() {
+    let limit = steps.unwrap_or(u64::MAX);
+    while !sim.finished() && sim.step_count() < limit {
         if observer.cancelled() {
             return Err(RunError::Cancelled {
                 step: sim.step_count(),
@@ -110,25 +134,33 @@ pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunEr
         observer
             .on_diagnostics(&diagnostics_record(&last))
             .map_err(RunError::Output)?;
-        if sim.finished() {
+        if sim.finished() || sim.step_count() >= limit {
             break;
         }
         if sim.time() >= next_frame * (1.0 - 1e-12) {
+            let t = Instant::now();
             observer
                 .on_frame(&output_frame(&sim)?)
                 .map_err(RunError::Output)?;
+            recording += t.elapsed();
             while next_frame <= sim.time() * (1.0 + 1e-12) {
                 next_frame += interval;
             }
         }
     }
+    let t = Instant::now();
     let final_frame = output_frame(&sim)?;
     observer.on_frame(&final_frame).map_err(RunError::Output)?;
+    recording += t.elapsed();
     let wall = started.elapsed();
     Ok(RunSummary {
         particles: sim.particle_count(),
+        wall_particles: sim.wall_count(),
         steps: sim.step_count(),
         wall,
+        setup,
+        phases: sim.phase_times().since(&phases_before),
+        recording,
         first,
         last,
         shock_tube: reference.map(|r| r.errors(&final_frame)),

@@ -61,6 +61,7 @@ fn record(path: &Path) -> Collect {
     let mut seen = Collect::default();
     let outcome = run_job(
         JobSpec {
+            stop_after_steps: None,
             case: &case,
             case_json: CASE,
             recording: Some(path),

@@ -55,6 +55,7 @@ pub fn run(
     path: &Path,
     output: Option<&Path>,
     threads: Option<usize>,
+    steps: Option<u64>,
     json: bool,
 ) -> Result<(), Failure> {
     let case = crate::load_case(path)?;
@@ -92,6 +93,7 @@ pub fn run(
         case: &case,
         case_json: &case_json,
         recording,
+        stop_after_steps: steps,
     };
     let outcome = pool.install(|| run_job(spec, &mut progress));
     bar.finish_and_clear();
@@ -137,6 +139,18 @@ fn summary_json(name: &str, s: &RunSummary, threads: usize) -> serde_json::Value
         "mean_neighbours": s.last.mean_neighbours,
     });
     v["peak_rss_bytes"] = crate::output::peak_rss_bytes().into();
+    v["wall_particles"] = s.wall_particles.into();
+    v["setup_seconds"] = s.setup.as_secs_f64().into();
+    v["recording_seconds"] = s.recording.as_secs_f64().into();
+    v["pairs"] = s.phases.pairs.into();
+    v["force_evaluations"] = s.phases.force_evaluations.into();
+    v["phase_seconds"] = s
+        .phases
+        .phases()
+        .iter()
+        .map(|(k, d)| (k.to_string(), serde_json::json!(d.as_secs_f64())))
+        .collect::<serde_json::Map<_, _>>()
+        .into();
     if let Some(r) = &s.reference {
         // The error norms a study compares, the primary one first.
         v["reference"] = r.reference.into();

@@ -47,6 +47,7 @@ fn drive(manager: &Manager, pending: Pending) {
     let recording = manager.store.recording(&job.id);
     let mut observer = JobObserver::new(manager, &job);
     let spec = JobSpec {
+        stop_after_steps: None,
         case: &case,
         case_json: &case_json,
         recording: Some(&recording),
