@@ -93,8 +93,34 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         speed: f64,
     },
-    /// Draw energies and momentum against time (and, for shock tubes, the final profile
-    /// against the exact solution) from a recording.
+    /// Measure whole-case throughput: particle-steps/s (fluid, and fluid + boundary), pair
+    /// interactions/s, ns per pair, the time split by phase and bytes per particle (peak RSS),
+    /// each size in its own child process. Without a case, runs the default suite.
+    Bench {
+        /// A preset (sod_1d, sod_3d, dam_break_2d, dam_break_3d) or a case file; default: the
+        /// suite (sod_1d 1e3–1e5, sod_3d 1e5–1e6, dam_break_2d 4e3–1e6, dam_break_3d 1e5–1e6).
+        case: Option<String>,
+        /// Target particle counts, fluid + boundary (the spacing is refined to reach them);
+        /// default: the suite's sizes, or the case's own resolution.
+        #[arg(long, value_delimiter = ',')]
+        particles: Vec<f64>,
+        /// Steps per run; default: to the end time for a case at its own resolution, else
+        /// about 2e7 particle-steps.
+        #[arg(long)]
+        steps: Option<u64>,
+        /// Thread counts to compare.
+        #[arg(long, value_delimiter = ',', default_value = "1,2")]
+        threads: Vec<usize>,
+        /// Smaller suite sizes (seconds, not minutes).
+        #[arg(long)]
+        quick: bool,
+        /// Runs per size and thread count; the median by rate is reported.
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
+        /// Where the scaled case files go.
+        #[arg(long, default_value = "bench")]
+        dir: PathBuf,
+    },
     /// Run the cartesian product of variants of a case and measure the speed/accuracy trade:
     /// errors against the reference, wall time, steps, particles, peak memory, drifts.
     Study {
@@ -113,6 +139,8 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Draw energies and momentum against time (and, for shock tubes, the final profile
+    /// against the exact solution) from a recording.
     Plot {
         recording: PathBuf,
         /// Output file, .svg or .png.
@@ -175,6 +203,26 @@ fn main() -> ExitCode {
             }
         }
         Command::Plot { recording, output } => commands::plot(&recording, &output),
+        Command::Bench {
+            case,
+            particles,
+            steps,
+            threads,
+            quick,
+            repeat,
+            dir,
+        } => commands::bench(
+            &commands::BenchOptions {
+                case,
+                particles,
+                steps,
+                threads,
+                quick,
+                repeat,
+                dir,
+            },
+            json,
+        ),
         Command::Study {
             case,
             vary,

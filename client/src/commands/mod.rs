@@ -1,11 +1,14 @@
 //! The subcommands of `sph`, each returning a [`Failure`] with its exit code.
 
+mod bench;
+mod child;
 mod local;
 mod plot;
 mod remote;
 mod replay;
 mod study;
 
+pub use bench::{bench, BenchOptions, BenchRow};
 pub use local::{run, validate};
 pub use plot::plot;
 pub use remote::{cancel, delete, download, list, status, submit, watch};

@@ -2,7 +2,7 @@
 //! processes, in parallel, or as jobs on a server) and writes the study reports.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -155,28 +155,9 @@ fn run_local(v: &Variant, dir: &Path, threads: usize) -> StudyRow {
     ) {
         return empty_row(v, format!("cannot write {}: {e}", file.display()));
     }
-    let exe = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("sph"));
-    let out = std::process::Command::new(exe)
-        .args(["--json", "run"])
-        .arg(&file)
-        .args(["--threads", &threads.to_string()])
-        .output();
-    let out = match out {
-        Ok(o) => o,
-        Err(e) => return empty_row(v, format!("cannot start sph: {e}")),
-    };
-    if !out.status.success() {
-        let err = String::from_utf8_lossy(&out.stderr);
-        let line = err
-            .lines()
-            .rfind(|l| l.starts_with("error"))
-            .unwrap_or("failed")
-            .trim_start_matches("error: ");
-        return empty_row(v, line.to_string());
-    }
-    let s: Value = match serde_json::from_slice(&out.stdout) {
+    let s = match super::child::run_json(&file, threads, None) {
         Ok(s) => s,
-        Err(e) => return empty_row(v, format!("unreadable summary: {e}")),
+        Err(e) => return empty_row(v, e),
     };
     let mut row = empty_row(v, "succeeded".into());
     row.particles = s["particles"].as_u64();
