@@ -43,19 +43,29 @@ pub fn compute<const D: usize>(
     let has_u = !pr.u.is_empty();
     let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
+    // P/(Ω ρ²) of every particle, once per evaluation rather than once per pair.
+    let f: Vec<f64> = (0..pr.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let omega = if has_omega { pr.omega[i] } else { 1.0 };
+            pr.p[i] / (omega * pr.rho[i] * pr.rho[i])
+        })
+        .collect();
     let rates: Vec<Rates<D>> = (0..pr.n_real)
         .into_par_iter()
-        .map(|a| {
+        .with_min_len(64)
+        .map_init(Vec::new, |buf, a| {
             let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
-            let omega_a = if has_omega { pr.omega[a] } else { 1.0 };
-            let fa = pa / (omega_a * rho_a * rho_a);
+            let hinv_a = 1.0 / ha;
+            let fa = f[a];
             let mut acc = Vector::<D>::zeros();
             let mut du = 0.0;
             let mut drho = 0.0;
             let mut v_sig = pr.c[a];
             let mut neighbours = 0u32;
             let mut xsph = Vector::<D>::zeros();
-            grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
+            grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
                 let hb = pr.h[b];
                 let hmax = ha.max(hb);
                 if r2 >= zeta * zeta * hmax * hmax {
@@ -68,12 +78,13 @@ pub fn compute<const D: usize>(
                     return; // self, or a coincident particle: no direction, no force
                 }
                 let r = r2.sqrt();
-                let dwa = kernel.dw_dr(r, ha, D);
-                let dwb = kernel.dw_dr(r, hb, D);
+                let inv_r = 1.0 / r;
+                let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
+                // Equal smoothing lengths (fixed h): the same value, without a second kernel.
+                let dwb = if hb == ha { dwa } else { kernel.dw_dr(r, hb, D) };
                 let f_mean = 0.5 * (dwa + dwb);
-                let omega_b = if has_omega { pr.omega[b] } else { 1.0 };
                 let (rho_b, pb) = (pr.rho[b], pr.p[b]);
-                let fb = pb / (omega_b * rho_b * rho_b);
+                let fb = f[b];
                 let v_ab = vel[a] - vel[b];
                 let vr = v_ab.dot(&r_ab);
                 let m_b = pr.m[b];
@@ -105,8 +116,8 @@ pub fn compute<const D: usize>(
                     }
                 }
                 let scalar = fa * dwa + fb * dwb + pi * f_mean;
-                acc -= (m_b * scalar / r) * r_ab;
-                let vr_over_r = vr / r;
+                acc -= (m_b * scalar * inv_r) * r_ab;
+                let vr_over_r = vr * inv_r;
                 if has_u {
                     du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
                 }

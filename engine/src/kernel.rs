@@ -43,6 +43,7 @@ impl Kernel {
     }
 
     /// Normalisation σ_d for dimension `d` (1, 2 or 3).
+    #[inline(always)]
     pub fn sigma(self, d: usize) -> f64 {
         match (self, d) {
             (Kernel::CubicSpline, 1) => 1.0 / 6.0,
@@ -61,7 +62,7 @@ impl Kernel {
     }
 
     /// The shape f(q) and its derivative f'(q), for dimension `d`.
-    #[inline]
+    #[inline(always)]
     pub fn shape(self, q: f64, d: usize) -> (f64, f64) {
         match self {
             Kernel::CubicSpline => {
@@ -126,21 +127,28 @@ impl Kernel {
     }
 
     /// W(r, h) in dimension `d`.
-    #[inline]
+    #[inline(always)]
     pub fn w(self, r: f64, h: f64, d: usize) -> f64 {
         let hinv = 1.0 / h;
         self.sigma(d) * hinv.powi(d as i32) * self.shape(r * hinv, d).0
     }
 
     /// ∂W/∂r (≤ 0); `∇_a W_ab = ∂W/∂r · r_ab / |r_ab|`.
-    #[inline]
+    #[inline(always)]
     pub fn dw_dr(self, r: f64, h: f64, d: usize) -> f64 {
         let hinv = 1.0 / h;
         self.sigma(d) * hinv.powi(d as i32 + 1) * self.shape(r * hinv, d).1
     }
 
+    /// ∂W/∂r from `1/h` (for loops that hold it per particle): the same value as
+    /// [`Kernel::dw_dr`] without its division.
+    #[inline(always)]
+    pub fn dw_dr_hinv(self, r: f64, hinv: f64, d: usize) -> f64 {
+        self.sigma(d) * hinv.powi(d as i32 + 1) * self.shape(r * hinv, d).1
+    }
+
     /// ∂W/∂h = −σ_d / h^(d+1) · (d f(q) + q f'(q)).
-    #[inline]
+    #[inline(always)]
     pub fn dw_dh(self, r: f64, h: f64, d: usize) -> f64 {
         let hinv = 1.0 / h;
         let q = r * hinv;
@@ -149,7 +157,7 @@ impl Kernel {
     }
 
     /// W, ∂W/∂r and ∂W/∂h together, sharing one shape evaluation.
-    #[inline]
+    #[inline(always)]
     pub fn eval(self, r: f64, h: f64, d: usize) -> KernelValue {
         let hinv = 1.0 / h;
         let q = r * hinv;

@@ -10,6 +10,9 @@ use rayon::prelude::*;
 
 use crate::particles::Vector;
 
+/// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: `(j, r_aj, |r_aj|²)`.
+pub type Candidate<const D: usize> = (u32, Vector<D>, f64);
+
 /// Cells over an axis-aligned box.
 #[derive(Debug, Clone)]
 pub struct CellGrid<const D: usize> {
@@ -20,6 +23,8 @@ pub struct CellGrid<const D: usize> {
     inv_side: Vector<D>,
     dims: [usize; D],
     periodic: [bool; D],
+    /// Any axis periodic: separations need the minimum image.
+    any_periodic: bool,
     /// `order[start[c]..start[c + 1]]` are the particles of cell `c`.
     start: Vec<u32>,
     order: Vec<u32>,
@@ -86,6 +91,7 @@ impl<const D: usize> CellGrid<D> {
             inv_side,
             dims,
             periodic,
+            any_periodic: periodic.iter().any(|&p| p),
             start: Vec::new(),
             order: Vec::new(),
             cell_h: Vec::new(),
@@ -142,9 +148,12 @@ impl<const D: usize> CellGrid<D> {
         self.h_max
     }
 
+    #[inline]
     fn coord(&self, p: &Vector<D>, k: usize) -> usize {
-        let c = ((p[k] - self.lo[k]) * self.inv_side[k]).floor();
-        c.clamp(0.0, (self.dims[k] - 1) as f64) as usize
+        // `as` truncates towards zero and saturates negatives (and NaN) to 0, so with the
+        // clamp this is floor-then-clamp without a libm call.
+        let c = ((p[k] - self.lo[k]) * self.inv_side[k]) as usize;
+        c.min(self.dims[k] - 1)
     }
 
     fn cell_of(&self, p: &Vector<D>) -> usize {
@@ -159,6 +168,9 @@ impl<const D: usize> CellGrid<D> {
     #[inline]
     pub fn separation(&self, a: &Vector<D>, b: &Vector<D>) -> Vector<D> {
         let mut d = a - b;
+        if !self.any_periodic {
+            return d;
+        }
         for k in 0..D {
             if self.periodic[k] {
                 let w = self.width[k];
@@ -178,7 +190,8 @@ impl<const D: usize> CellGrid<D> {
         for k in 0..D {
             let n = self.dims[k];
             let c = self.coord(xa, k);
-            let reach = (radius * self.inv_side[k]).ceil() as usize;
+            let x = radius * self.inv_side[k];
+            let reach = x as usize + usize::from((x as usize as f64) < x); // ceil
             out[k] = if self.periodic[k] {
                 if 2 * reach + 1 >= n {
                     AxisRange { first: 0, len: n }
@@ -228,7 +241,11 @@ impl<const D: usize> CellGrid<D> {
         loop {
             let mut cell = 0;
             for k in (0..D).rev() {
-                let c = (ranges[k].first + idx[k]) % self.dims[k];
+                // first < dims and idx < len ≤ dims: one subtraction wraps (no division).
+                let mut c = ranges[k].first + idx[k];
+                if c >= self.dims[k] {
+                    c -= self.dims[k];
+                }
                 coords[k] = c;
                 cell = cell * self.dims[k] + c;
             }
@@ -313,6 +330,46 @@ impl<const D: usize> CellGrid<D> {
                 }
             }
         });
+    }
+
+    /// As [`CellGrid::for_each_pair`], in two passes: the candidates within range are first
+    /// gathered into `buf` without a branch (each is written, and the count advances by the
+    /// test), then `f` runs over them in the same order. The distance test of a cell stencil
+    /// fails for about two candidates in three at random, which costs a mispredicted branch
+    /// each when `f` runs inside the scan; this way the pair loop sees only partners.
+    #[inline]
+    pub fn for_each_pair_buffered(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        h_a: f64,
+        zeta: f64,
+        buf: &mut Vec<Candidate<D>>,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let reach = zeta * h_a.max(self.h_max);
+        let ranges = self.ranges(xa, reach);
+        let mut n = 0;
+        self.for_each_cell(&ranges, |cell, coords| {
+            let r = zeta * h_a.max(self.cell_h[cell]);
+            let (s, e) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+            if s == e || self.cell_distance2(xa, coords) >= r * r {
+                return;
+            }
+            if buf.len() < n + (e - s) {
+                buf.resize(n + (e - s), (0, Vector::zeros(), 0.0));
+            }
+            let r2max = r * r;
+            for &j in &self.order[s..e] {
+                let d = self.separation(xa, &x[j as usize]);
+                let r2 = d.norm_squared();
+                buf[n] = (j, d, r2);
+                n += usize::from(r2 < r2max);
+            }
+        });
+        for &(j, d, r2) in &buf[..n] {
+            f(j as usize, d, r2);
+        }
     }
 
     /// Calls `f(j, r_aj, |r_aj|²)` for every `j` with `|r_aj| < ζ max(h_a, h_j)`, and possibly

@@ -22,6 +22,16 @@ pub fn update<const D: usize>(
     let g = terms.gravity.unwrap_or_else(Vector::zeros);
     let pr: &Particles<D> = p;
     let has_u = !pr.u.is_empty();
+    // Most wall particles of a tank see no fluid, or sit above the surface at P = 0: their
+    // state is that of a fixed pressure, computed once here rather than with two `pow`s each.
+    let tait_at = |t: &crate::physics::Tait, pw: f64| {
+        let rho = t.density(pw);
+        (pw, rho, t.pressure_and_sound_speed(rho).1)
+    };
+    let fixed = match terms.eos {
+        Eos::Tait(t) => Some((tait_at(&t, t.background_pressure.max(0.0)), tait_at(&t, 0.0))),
+        Eos::IdealGas(_) => None,
+    };
     let states: Vec<(f64, f64, f64, f64, Vector<D>)> = (n..n + nw)
         .into_par_iter()
         .map(|w| {
@@ -45,8 +55,11 @@ pub fn update<const D: usize>(
                     // the air; such wall particles would suck the surface onto the wall and
                     // through a corner (dam_break_3d leaked so at t ≈ 0.4).
                     let pw = sums.pressure(&g).unwrap_or(t.background_pressure).max(0.0);
-                    let rho = t.density(pw);
-                    let (_, c) = t.pressure_and_sound_speed(rho);
+                    let (pw, rho, c) = match fixed {
+                        Some((bg, _)) if pw == bg.0 => bg,
+                        Some((_, zero)) if pw == 0.0 => zero,
+                        _ => tait_at(&t, pw),
+                    };
                     (pw, rho, c, 0.0, v_wall)
                 }
                 Eos::IdealGas(gas) => {

@@ -21,11 +21,22 @@ impl Tait {
         self.rho0 * self.c0 * self.c0 / self.gamma
     }
 
+    /// `x^(γ−1)`; γ is an integer in practice (7), so repeated products rather than `pow`.
+    #[inline]
+    fn pow_gamma_minus_1(&self, x: f64) -> f64 {
+        let g1 = self.gamma - 1.0;
+        if g1.fract() == 0.0 && g1.abs() <= 16.0 {
+            x.powi(g1 as i32)
+        } else {
+            x.powf(g1)
+        }
+    }
+
     /// (P, c) at density ρ.
     #[inline]
     pub fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
         let r = rho / self.rho0;
-        let rg1 = r.powf(self.gamma - 1.0);
+        let rg1 = self.pow_gamma_minus_1(r);
         let p = self.b() * (rg1 * r - 1.0) + self.background_pressure;
         (p, self.c0 * rg1.max(0.0).sqrt())
     }
@@ -42,7 +53,8 @@ impl Tait {
     pub fn elastic_energy(&self, rho: f64) -> f64 {
         let (g, r0) = (self.gamma, self.rho0);
         let b = self.b();
-        b / (r0.powf(g) * (g - 1.0)) * (rho.powf(g - 1.0) - r0.powf(g - 1.0))
+        let r0g1 = self.pow_gamma_minus_1(r0);
+        b / (r0g1 * r0 * (g - 1.0)) * (self.pow_gamma_minus_1(rho) - r0g1)
             + b * (1.0 / rho - 1.0 / r0)
     }
 }
