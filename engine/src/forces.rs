@@ -17,6 +17,9 @@ use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
 use crate::physics::{PairState, Terms, WallSlip};
 
+/// Fluid particles whose rates are computed before they are stored.
+const RATES_BLOCK: usize = 16_384;
+
 /// Rates of one fluid particle.
 #[derive(Debug, Clone, Copy)]
 struct Rates<const D: usize> {
@@ -52,128 +55,139 @@ pub fn compute<const D: usize>(
             pr.p[i] / (omega * pr.rho[i] * pr.rho[i])
         })
         .collect();
-    let rates: Vec<Rates<D>> = (0..pr.n_real)
-        .into_par_iter()
-        .with_min_len(64)
-        .map_init(Vec::new, |buf, a| {
-            let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
-            let hinv_a = 1.0 / ha;
-            let fa = f[a];
-            let mut acc = Vector::<D>::zeros();
-            let mut du = 0.0;
-            let mut drho = 0.0;
-            let mut v_sig = pr.c[a];
-            let mut neighbours = 0u32;
-            let mut xsph = Vector::<D>::zeros();
-            grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
-                let hb = pr.h[b];
-                let hmax = ha.max(hb);
-                if r2 >= zeta * zeta * hmax * hmax {
-                    return;
-                }
-                if r2 < zeta * zeta * ha * ha {
-                    neighbours += 1;
-                }
-                if r2 <= 0.0 {
-                    return; // self, or a coincident particle: no direction, no force
-                }
-                let r = r2.sqrt();
-                let inv_r = 1.0 / r;
-                let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
-                // Equal smoothing lengths (fixed h): the same value, without a second kernel.
-                let dwb = if hb == ha { dwa } else { kernel.dw_dr(r, hb, D) };
-                let f_mean = 0.5 * (dwa + dwb);
-                let (rho_b, pb) = (pr.rho[b], pr.p[b]);
-                let fb = f[b];
-                let v_ab = vel[a] - vel[b];
-                let vr = v_ab.dot(&r_ab);
-                let m_b = pr.m[b];
-                let mut pi = 0.0;
-                let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
-                if needs_pair {
-                    let s = PairState {
-                        vr,
-                        r2,
-                        h_a: ha,
-                        h_b: hb,
-                        h_mean: 0.5 * (ha + hb),
-                        rho_a,
-                        rho_b,
-                        rho_mean: 0.5 * (rho_a + rho_b),
-                        c_a: pr.c[a],
-                        c_b: pr.c[b],
-                        c_mean: 0.5 * (pr.c[a] + pr.c[b]),
-                        p_a: pa,
-                        p_b: pb,
-                        u_a: if has_u { pr.u[a] } else { 0.0 },
-                        u_b: if has_u { pr.u[b] } else { 0.0 },
-                    };
-                    if let Some(visc) = &terms.viscosity {
-                        pi = visc.pi(&s);
+    // In blocks, so that the rates held at once stay small beside the particle arrays (peak
+    // memory at 1e6 particles); a block is still thousands of particles per rayon split.
+    for block in (0..n_fluid).step_by(RATES_BLOCK) {
+        let pr: &Particles<D> = p;
+        let rates: Vec<Rates<D>> = (block..(block + RATES_BLOCK).min(n_fluid))
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(Vec::new, |buf, a| {
+                let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
+                let hinv_a = 1.0 / ha;
+                let fa = f[a];
+                let mut acc = Vector::<D>::zeros();
+                let mut du = 0.0;
+                let mut drho = 0.0;
+                let mut v_sig = pr.c[a];
+                let mut neighbours = 0u32;
+                let mut xsph = Vector::<D>::zeros();
+                grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
+                    let hb = pr.h[b];
+                    let hmax = ha.max(hb);
+                    if r2 >= zeta * zeta * hmax * hmax {
+                        return;
                     }
-                    if let Some(cond) = &terms.conductivity {
-                        du += m_b * cond.du(&s, f_mean);
+                    if r2 < zeta * zeta * ha * ha {
+                        neighbours += 1;
                     }
-                }
-                let scalar = fa * dwa + fb * dwb + pi * f_mean;
-                acc -= (m_b * scalar * inv_r) * r_ab;
-                let vr_over_r = vr * inv_r;
-                if has_u {
-                    du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
-                }
-                drho += m_b * f_mean * vr_over_r;
-                let is_wall = b >= n_fluid && b < n_persistent;
-                let h_mean = 0.5 * (ha + hb);
-                if let Some(visc) = &terms.physical_viscosity {
-                    // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
-                    let v_b = if is_wall {
-                        no_slip.then(|| pr.v_wall[b - n_fluid])
+                    if r2 <= 0.0 {
+                        return; // self, or a coincident particle: no direction, no force
+                    }
+                    let r = r2.sqrt();
+                    let inv_r = 1.0 / r;
+                    let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
+                    // Equal smoothing lengths (fixed h): the same value, without a second kernel.
+                    let dwb = if hb == ha {
+                        dwa
                     } else {
-                        Some(vel[b])
+                        kernel.dw_dr(r, hb, D)
                     };
-                    if let Some(v_b) = v_b {
-                        acc +=
-                            (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
+                    let f_mean = 0.5 * (dwa + dwb);
+                    let (rho_b, pb) = (pr.rho[b], pr.p[b]);
+                    let fb = f[b];
+                    let v_ab = vel[a] - vel[b];
+                    let vr = v_ab.dot(&r_ab);
+                    let m_b = pr.m[b];
+                    let mut pi = 0.0;
+                    let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
+                    if needs_pair {
+                        let s = PairState {
+                            vr,
+                            r2,
+                            h_a: ha,
+                            h_b: hb,
+                            h_mean: 0.5 * (ha + hb),
+                            rho_a,
+                            rho_b,
+                            rho_mean: 0.5 * (rho_a + rho_b),
+                            c_a: pr.c[a],
+                            c_b: pr.c[b],
+                            c_mean: 0.5 * (pr.c[a] + pr.c[b]),
+                            p_a: pa,
+                            p_b: pb,
+                            u_a: if has_u { pr.u[a] } else { 0.0 },
+                            u_b: if has_u { pr.u[b] } else { 0.0 },
+                        };
+                        if let Some(visc) = &terms.viscosity {
+                            pi = visc.pi(&s);
+                        }
+                        if let Some(cond) = &terms.conductivity {
+                            du += m_b * cond.du(&s, f_mean);
+                        }
                     }
+                    let scalar = fa * dwa + fb * dwb + pi * f_mean;
+                    acc -= (m_b * scalar * inv_r) * r_ab;
+                    let vr_over_r = vr * inv_r;
+                    if has_u {
+                        du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+                    }
+                    drho += m_b * f_mean * vr_over_r;
+                    let is_wall = b >= n_fluid && b < n_persistent;
+                    let h_mean = 0.5 * (ha + hb);
+                    if let Some(visc) = &terms.physical_viscosity {
+                        // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
+                        let v_b = if is_wall {
+                            no_slip.then(|| pr.v_wall[b - n_fluid])
+                        } else {
+                            Some(vel[b])
+                        };
+                        if let Some(v_b) = v_b {
+                            acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean))
+                                * (vel[a] - v_b);
+                        }
+                    }
+                    if !is_wall {
+                        if let Some(delta) = &terms.delta_sph {
+                            drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
+                        }
+                        if terms.xsph.is_some() {
+                            let w = kernel.w(r, h_mean, D);
+                            xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
+                        }
+                    }
+                    let w = vr_over_r.min(0.0);
+                    v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
+                });
+                if let Some(g) = terms.gravity {
+                    acc += g;
                 }
-                if !is_wall {
-                    if let Some(delta) = &terms.delta_sph {
-                        drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
-                    }
-                    if terms.xsph.is_some() {
-                        let w = kernel.w(r, h_mean, D);
-                        xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
-                    }
+                Rates {
+                    a: acc,
+                    du,
+                    drho,
+                    v_sig,
+                    neighbours,
+                    xsph,
                 }
-                let w = vr_over_r.min(0.0);
-                v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
-            });
-            if let Some(g) = terms.gravity {
-                acc += g;
+            })
+            .collect();
+        let (has_drho, has_du, has_xsph) =
+            (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
+        for (i, r) in rates.into_iter().enumerate() {
+            let i = block + i;
+            p.a[i] = r.a;
+            if has_du {
+                p.du[i] = r.du;
             }
-            Rates {
-                a: acc,
-                du,
-                drho,
-                v_sig,
-                neighbours,
-                xsph,
+            if has_xsph {
+                p.xsph[i] = r.xsph;
             }
-        })
-        .collect();
-    let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
-    for (i, r) in rates.into_iter().enumerate() {
-        p.a[i] = r.a;
-        if has_du {
-            p.du[i] = r.du;
+            if has_drho {
+                p.drho[i] = r.drho;
+            }
+            p.v_sig[i] = r.v_sig;
+            p.neighbours[i] = r.neighbours;
         }
-        if has_xsph {
-            p.xsph[i] = r.xsph;
-        }
-        if has_drho {
-            p.drho[i] = r.drho;
-        }
-        p.v_sig[i] = r.v_sig;
-        p.neighbours[i] = r.neighbours;
     }
 }

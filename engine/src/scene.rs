@@ -368,6 +368,25 @@ impl AnySimulation {
         })
     }
 
+    /// A snapshot of the fluid particles with the state [`AnySimulation::refresh_state`] would
+    /// give (density and pressure at the frame's positions), leaving the run as it is. With the
+    /// continuity equation that is the EOS of the frame's densities, so no copy of the
+    /// simulation is made (a copy would double the peak memory at every frame).
+    pub fn refreshed_frame(&self) -> Result<Frame, EngineError> {
+        let continuity = each!(self, s => s.config().density == crate::DensityMethod::Continuity);
+        if !continuity {
+            let mut copy = self.clone();
+            copy.refresh_state()?;
+            return Ok(copy.frame());
+        }
+        let mut f = self.frame();
+        let eos = each!(self, s => s.config().terms.eos);
+        for i in 0..f.rho.len() {
+            f.p[i] = eos.pressure_and_sound_speed(f.rho[i], f.u[i]).0;
+        }
+        Ok(f)
+    }
+
     /// A snapshot of the fluid particles.
     pub fn frame(&self) -> Frame {
         each!(self, s => {

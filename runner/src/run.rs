@@ -170,9 +170,7 @@ pub fn run_steps(
 }
 
 /// A frame with densities and pressures at the frame's own positions (the integrator keeps
-/// half-step values); computed on a copy so that recording never changes the run.
+/// half-step values), computed without changing the run.
 fn output_frame(sim: &AnySimulation) -> Result<Frame, EngineError> {
-    let mut copy = sim.clone();
-    copy.refresh_state()?;
-    Ok(copy.frame())
+    sim.refreshed_frame()
 }
