@@ -2,8 +2,8 @@
 //! the only place that knows both vocabularies.
 
 use sph_engine::physics::{
-    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, Price2008, Tait,
-    TransportVelocity, Viscosity, WallSlip,
+    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, MorrisMonaghan1997,
+    Price2008, Price2008Switch, Tait, TransportVelocity, Viscosity, WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, LatticeBlock, VelocityField};
@@ -130,9 +130,32 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                 Some(Viscosity::Monaghan1997(Monaghan1997 { alpha, beta }))
             }
         },
+        viscosity_switch: match (case.physics.viscosity_switch, case.physics.viscosity) {
+            (
+                proto::ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay },
+                proto::Viscosity::Monaghan1992 { alpha, .. }
+                | proto::Viscosity::Monaghan1997 { alpha, .. },
+            ) => Some(MorrisMonaghan1997 {
+                alpha_min,
+                alpha_max: alpha,
+                decay,
+            }),
+            _ => None,
+        },
         conductivity: match case.physics.conductivity {
             proto::Conductivity::None => None,
             proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
+        },
+        conductivity_switch: match (case.physics.conductivity_switch, case.physics.conductivity) {
+            (
+                proto::ConductivitySwitch::Price2008 { alpha_u_min, decay },
+                proto::Conductivity::Price2008 { alpha_u },
+            ) => Some(Price2008Switch {
+                alpha_min: alpha_u_min,
+                alpha_max: alpha_u,
+                decay,
+            }),
+            _ => None,
         },
         gravity: case.physics.gravity.clone(),
         physical_viscosity: match case.physics.physical_viscosity {
