@@ -29,7 +29,10 @@ pub fn update<const D: usize>(
         (pw, rho, t.pressure_and_sound_speed(rho).1)
     };
     let fixed = match terms.eos {
-        Eos::Tait(t) => Some((tait_at(&t, t.background_pressure.max(0.0)), tait_at(&t, 0.0))),
+        Eos::Tait(t) => Some((
+            tait_at(&t, t.background_pressure.max(0.0)),
+            tait_at(&t, 0.0),
+        )),
         Eos::IdealGas(_) => None,
     };
     let states: Vec<(f64, f64, f64, f64, Vector<D>)> = (n..n + nw)
