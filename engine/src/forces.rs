@@ -20,6 +20,9 @@ use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
 use crate::physics::{PairState, Terms, TransportVelocity, WallSlip};
 
+/// Fluid particles whose rates are computed before they are stored.
+const RATES_BLOCK: usize = 16_384;
+
 /// Rates of one fluid particle.
 #[derive(Debug, Clone, Copy)]
 struct Rates<const D: usize> {
@@ -51,197 +54,219 @@ pub fn compute<const D: usize>(
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
     let switch = terms.viscosity_switch;
     let u_switch = terms.conductivity_switch;
-    let rates: Vec<Rates<D>> = (0..pr.n_real)
+    // P/(Ω ρ²) of every particle, once per evaluation rather than once per pair.
+    let f: Vec<f64> = (0..pr.len())
         .into_par_iter()
-        .map(|a| {
-            let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
-            let omega_a = if has_omega { pr.omega[a] } else { 1.0 };
-            let fa = pa / (omega_a * rho_a * rho_a);
-            let mut acc = Vector::<D>::zeros();
-            let mut du = 0.0;
-            let mut drho = 0.0;
-            let mut v_sig = pr.c[a];
-            let mut neighbours = 0u32;
-            let mut xsph = Vector::<D>::zeros();
-            // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
-            let mut compression = 0.0;
-            let mut laplacian_u = 0.0;
-            let mut a_transport = Vector::<D>::zeros();
-            grid.for_each_pair(&pr.x, &pr.x[a], ha, zeta, |b, r_ab, r2| {
-                let hb = pr.h[b];
-                let hmax = ha.max(hb);
-                if r2 >= zeta * zeta * hmax * hmax {
-                    return;
-                }
-                if r2 < zeta * zeta * ha * ha {
-                    neighbours += 1;
-                }
-                if r2 <= 0.0 {
-                    return; // self, or a coincident particle: no direction, no force
-                }
-                let r = r2.sqrt();
-                let dwa = kernel.dw_dr(r, ha, D);
-                let dwb = kernel.dw_dr(r, hb, D);
-                let f_mean = 0.5 * (dwa + dwb);
-                let omega_b = if has_omega { pr.omega[b] } else { 1.0 };
-                let (rho_b, pb) = (pr.rho[b], pr.p[b]);
-                let fb = pb / (omega_b * rho_b * rho_b);
-                let v_ab = vel[a] - vel[b];
-                let vr = v_ab.dot(&r_ab);
-                let m_b = pr.m[b];
-                let mut pi = 0.0;
-                let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
-                if needs_pair {
-                    let s = PairState {
-                        vr,
-                        r2,
-                        h_a: ha,
-                        h_b: hb,
-                        h_mean: 0.5 * (ha + hb),
-                        rho_a,
-                        rho_b,
-                        rho_mean: 0.5 * (rho_a + rho_b),
-                        c_a: pr.c[a],
-                        c_b: pr.c[b],
-                        c_mean: 0.5 * (pr.c[a] + pr.c[b]),
-                        p_a: pa,
-                        p_b: pb,
-                        u_a: if has_u { pr.u[a] } else { 0.0 },
-                        u_b: if has_u { pr.u[b] } else { 0.0 },
-                    };
-                    if let Some(visc) = &terms.viscosity {
-                        pi = if switch.is_some() {
-                            // A wall particle has no α of its own: the pair takes the fluid's.
-                            let alpha_b = if b >= n_fluid && b < n_persistent {
-                                pr.alpha[a]
-                            } else {
-                                pr.alpha[b]
-                            };
-                            visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
-                        } else {
-                            visc.pi(&s)
-                        };
-                    }
-                    if let Some(cond) = &terms.conductivity {
-                        du += m_b
-                            * if u_switch.is_some() {
-                                let alpha_b = if b >= n_fluid && b < n_persistent {
-                                    pr.alpha_u[a]
-                                } else {
-                                    pr.alpha_u[b]
-                                };
-                                laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
-                                cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
-                                    .du(&s, f_mean)
-                            } else {
-                                cond.du(&s, f_mean)
-                            };
-                    }
-                }
-                let scalar = fa * dwa + fb * dwb + pi * f_mean;
-                acc -= (m_b * scalar / r) * r_ab;
-                let vr_over_r = vr / r;
-                if has_u {
-                    du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
-                }
-                drho += m_b * f_mean * vr_over_r;
-                if switch.is_some() {
-                    compression += m_b * f_mean * vr_over_r;
-                }
-                let is_wall = b >= n_fluid && b < n_persistent;
-                let h_mean = 0.5 * (ha + hb);
-                if let Some(visc) = &terms.physical_viscosity {
-                    // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
-                    let v_b = if is_wall {
-                        no_slip.then(|| pr.v_wall[b - n_fluid])
-                    } else {
-                        Some(vel[b])
-                    };
-                    if let Some(v_b) = v_b {
-                        acc +=
-                            (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
-                    }
-                }
-                if !is_wall {
-                    if let Some(delta) = &terms.delta_sph {
-                        drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
-                    }
-                    if terms.xsph.is_some() {
-                        let w = kernel.w(r, h_mean, D);
-                        xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
-                    }
-                }
-                if let Some(tv) = &terms.transport {
-                    let grad = (f_mean / r) * r_ab;
-                    a_transport += tv.background(m_b, rho_a, rho_b, &grad);
-                    // Walls and ghosts do not drift: their stress is zero.
-                    let shift_b = if b < n_fluid {
-                        pr.v_shift[b]
-                    } else {
-                        Vector::zeros()
-                    };
-                    acc += TransportVelocity::stress(
-                        m_b,
-                        rho_a,
-                        rho_b,
-                        &vel[a],
-                        &vel[b],
-                        &pr.v_shift[a],
-                        &shift_b,
-                        &grad,
-                    );
-                }
-                let w = vr_over_r.min(0.0);
-                v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
-            });
-            if let Some(g) = terms.gravity {
-                acc += g;
-            }
-            let dalpha = match switch {
-                Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
-                None => 0.0,
-            };
-            let dalpha_u = match u_switch {
-                Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
-                None => 0.0,
-            };
-            Rates {
-                a: acc,
-                du,
-                drho,
-                v_sig,
-                neighbours,
-                xsph,
-                dalpha,
-                dalpha_u,
-                a_transport,
-            }
+        .with_min_len(1024)
+        .map(|i| {
+            let omega = if has_omega { pr.omega[i] } else { 1.0 };
+            pr.p[i] / (omega * pr.rho[i] * pr.rho[i])
         })
         .collect();
-    let (has_drho, has_du, has_xsph) = (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
-    let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
-    let has_transport = !p.a_transport.is_empty();
-    for (i, r) in rates.into_iter().enumerate() {
-        p.a[i] = r.a;
-        if has_du {
-            p.du[i] = r.du;
+    // In blocks, so that the rates held at once stay small beside the particle arrays (peak
+    // memory at 1e6 particles); a block is still thousands of particles per rayon split.
+    for block in (0..n_fluid).step_by(RATES_BLOCK) {
+        let pr: &Particles<D> = p;
+        let rates: Vec<Rates<D>> = (block..(block + RATES_BLOCK).min(n_fluid))
+            .into_par_iter()
+            .with_min_len(64)
+            .map_init(Vec::new, |buf, a| {
+                let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
+                let hinv_a = 1.0 / ha;
+                let fa = f[a];
+                let mut acc = Vector::<D>::zeros();
+                let mut du = 0.0;
+                let mut drho = 0.0;
+                let mut v_sig = pr.c[a];
+                let mut neighbours = 0u32;
+                let mut xsph = Vector::<D>::zeros();
+                // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
+                let mut compression = 0.0;
+                let mut laplacian_u = 0.0;
+                let mut a_transport = Vector::<D>::zeros();
+                grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
+                    let hb = pr.h[b];
+                    let hmax = ha.max(hb);
+                    if r2 >= zeta * zeta * hmax * hmax {
+                        return;
+                    }
+                    if r2 < zeta * zeta * ha * ha {
+                        neighbours += 1;
+                    }
+                    if r2 <= 0.0 {
+                        return; // self, or a coincident particle: no direction, no force
+                    }
+                    let r = r2.sqrt();
+                    let inv_r = 1.0 / r;
+                    let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
+                    // Equal smoothing lengths (fixed h): the same value, without a second kernel.
+                    let dwb = if hb == ha {
+                        dwa
+                    } else {
+                        kernel.dw_dr(r, hb, D)
+                    };
+                    let f_mean = 0.5 * (dwa + dwb);
+                    let (rho_b, pb) = (pr.rho[b], pr.p[b]);
+                    let fb = f[b];
+                    let v_ab = vel[a] - vel[b];
+                    let vr = v_ab.dot(&r_ab);
+                    let m_b = pr.m[b];
+                    let mut pi = 0.0;
+                    let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
+                    if needs_pair {
+                        let s = PairState {
+                            vr,
+                            r2,
+                            h_a: ha,
+                            h_b: hb,
+                            h_mean: 0.5 * (ha + hb),
+                            rho_a,
+                            rho_b,
+                            rho_mean: 0.5 * (rho_a + rho_b),
+                            c_a: pr.c[a],
+                            c_b: pr.c[b],
+                            c_mean: 0.5 * (pr.c[a] + pr.c[b]),
+                            p_a: pa,
+                            p_b: pb,
+                            u_a: if has_u { pr.u[a] } else { 0.0 },
+                            u_b: if has_u { pr.u[b] } else { 0.0 },
+                        };
+                        if let Some(visc) = &terms.viscosity {
+                            pi = if switch.is_some() {
+                                // A wall particle has no α of its own: the pair takes the fluid's.
+                                let alpha_b = if b >= n_fluid && b < n_persistent {
+                                    pr.alpha[a]
+                                } else {
+                                    pr.alpha[b]
+                                };
+                                visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
+                            } else {
+                                visc.pi(&s)
+                            };
+                        }
+                        if let Some(cond) = &terms.conductivity {
+                            du += m_b
+                                * if u_switch.is_some() {
+                                    let alpha_b = if b >= n_fluid && b < n_persistent {
+                                        pr.alpha_u[a]
+                                    } else {
+                                        pr.alpha_u[b]
+                                    };
+                                    laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
+                                    cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
+                                        .du(&s, f_mean)
+                                } else {
+                                    cond.du(&s, f_mean)
+                                };
+                        }
+                    }
+                    let scalar = fa * dwa + fb * dwb + pi * f_mean;
+                    acc -= (m_b * scalar * inv_r) * r_ab;
+                    let vr_over_r = vr * inv_r;
+                    if has_u {
+                        du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+                    }
+                    drho += m_b * f_mean * vr_over_r;
+                    if switch.is_some() {
+                        compression += m_b * f_mean * vr_over_r;
+                    }
+                    let is_wall = b >= n_fluid && b < n_persistent;
+                    let h_mean = 0.5 * (ha + hb);
+                    if let Some(visc) = &terms.physical_viscosity {
+                        // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
+                        let v_b = if is_wall {
+                            no_slip.then(|| pr.v_wall[b - n_fluid])
+                        } else {
+                            Some(vel[b])
+                        };
+                        if let Some(v_b) = v_b {
+                            acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean))
+                                * (vel[a] - v_b);
+                        }
+                    }
+                    if !is_wall {
+                        if let Some(delta) = &terms.delta_sph {
+                            drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
+                        }
+                        if terms.xsph.is_some() {
+                            let w = kernel.w(r, h_mean, D);
+                            xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
+                        }
+                    }
+                    if let Some(tv) = &terms.transport {
+                        let grad = (f_mean * inv_r) * r_ab;
+                        a_transport += tv.background(m_b, rho_a, rho_b, &grad);
+                        // Walls and ghosts do not drift: their stress is zero.
+                        let shift_b = if b < n_fluid {
+                            pr.v_shift[b]
+                        } else {
+                            Vector::zeros()
+                        };
+                        acc += TransportVelocity::stress(
+                            m_b,
+                            rho_a,
+                            rho_b,
+                            &vel[a],
+                            &vel[b],
+                            &pr.v_shift[a],
+                            &shift_b,
+                            &grad,
+                        );
+                    }
+                    let w = vr_over_r.min(0.0);
+                    v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
+                });
+                if let Some(g) = terms.gravity {
+                    acc += g;
+                }
+                let dalpha = match switch {
+                    Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
+                    None => 0.0,
+                };
+                let dalpha_u = match u_switch {
+                    Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
+                    None => 0.0,
+                };
+                Rates {
+                    a: acc,
+                    du,
+                    drho,
+                    v_sig,
+                    neighbours,
+                    xsph,
+                    dalpha,
+                    dalpha_u,
+                    a_transport,
+                }
+            })
+            .collect();
+        let (has_drho, has_du, has_xsph) =
+            (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
+        let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
+        let has_transport = !p.a_transport.is_empty();
+        for (i, r) in rates.into_iter().enumerate() {
+            let i = block + i;
+            p.a[i] = r.a;
+            if has_du {
+                p.du[i] = r.du;
+            }
+            if has_xsph {
+                p.xsph[i] = r.xsph;
+            }
+            if has_transport {
+                p.a_transport[i] = r.a_transport;
+            }
+            if has_drho {
+                p.drho[i] = r.drho;
+            }
+            if has_alpha {
+                p.dalpha[i] = r.dalpha;
+            }
+            if has_alpha_u {
+                p.dalpha_u[i] = r.dalpha_u;
+            }
+            p.v_sig[i] = r.v_sig;
+            p.neighbours[i] = r.neighbours;
         }
-        if has_xsph {
-            p.xsph[i] = r.xsph;
-        }
-        if has_transport {
-            p.a_transport[i] = r.a_transport;
-        }
-        if has_drho {
-            p.drho[i] = r.drho;
-        }
-        if has_alpha {
-            p.dalpha[i] = r.dalpha;
-        }
-        if has_alpha_u {
-            p.dalpha_u[i] = r.dalpha_u;
-        }
-        p.v_sig[i] = r.v_sig;
-        p.neighbours[i] = r.neighbours;
     }
 }
