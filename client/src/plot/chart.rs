@@ -374,14 +374,26 @@ pub(super) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
+/// Smallest half-width of an axis: plotters' tick placement breaks down on ranges near the
+/// f64 round-off of 1 (momenta of a periodic box, ~1e-16, spilled out of their panel), so
+/// round-off-sized data is drawn on a ±1e-13 axis, where it reads as zero.
+const MIN_HALF_WIDTH: f64 = 1e-13;
+
 /// `(lo, hi)` widened by `margin` of its span, or to a visible width if it is (nearly) a point.
 pub(super) fn padded((lo, hi): (f64, f64), margin: f64) -> (f64, f64) {
     let scale = lo.abs().max(hi.abs());
     let span = hi - lo;
+    let mid = 0.5 * (lo + hi);
     if span <= 1e-12 * scale || span == 0.0 {
-        let mid = 0.5 * (lo + hi);
         let half = if scale > 0.0 { 0.05 * scale } else { 1.0 };
+        let half = half.max(MIN_HALF_WIDTH);
         return (mid - half, mid + half);
+    }
+    let half = (0.5 + margin) * span;
+    if half < MIN_HALF_WIDTH {
+        // Centred on 0 when the data is round-off about it, so the middle tick reads 0.
+        let mid = if mid.abs() < MIN_HALF_WIDTH { 0.0 } else { mid };
+        return (mid - MIN_HALF_WIDTH, mid + MIN_HALF_WIDTH);
     }
     (lo - margin * span, hi + margin * span)
 }
