@@ -21,6 +21,13 @@ pub enum EngineError {
         quantity: &'static str,
         value: f64,
     },
+    /// A detector of `stability.rs` saw the run blow up while its numbers were still finite.
+    #[error("step {step}: unstable ({quantity}): {reason}")]
+    Unstable {
+        step: u64,
+        quantity: &'static str,
+        reason: String,
+    },
     #[error(
         "step {step}: unstable: the time step {dt:e} fell below the floor {floor:e} \
          (set by particle {particle} through the {limiter} limit)"
@@ -34,7 +41,8 @@ pub enum EngineError {
     },
     #[error(
         "step {step}: the smoothing length of particle {particle} did not converge \
-         ({iterations} Newton–Raphson iterations, h = {h})"
+         ({iterations} Newton–Raphson iterations, h = {h}); when h collapses towards 0 the \
+         kernel support reaches too few neighbours: raise sph.eta"
     )]
     SmoothingLength {
         step: u64,

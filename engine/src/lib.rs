@@ -18,6 +18,7 @@ pub mod physics;
 pub mod reference;
 pub mod scene;
 pub mod simulation;
+pub mod stability;
 pub mod timestep;
 pub mod walls;
 

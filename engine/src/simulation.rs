@@ -11,6 +11,7 @@ use crate::integrator;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector};
 use crate::physics::Eos;
+use crate::stability::{self, EnergyWatch};
 use crate::timestep::{self, StepLimit};
 use crate::walls;
 
@@ -57,6 +58,8 @@ pub struct Simulation<const D: usize> {
     pub(crate) next: StepLimit,
     /// Width of the wall ghost band of the current grid: the largest support it serves.
     pub(crate) band: f64,
+    /// The initial energy, when the scene conserves it (`stability.rs`).
+    pub(crate) energy_watch: Option<EnergyWatch>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -87,6 +90,13 @@ impl<const D: usize> Simulation<D> {
             return Err(EngineError::InvalidScene(
                 "wall arrays differ in length".into(),
             ));
+        }
+        if let Some((a, b)) = first_coincident(&init.x) {
+            return Err(EngineError::InvalidScene(format!(
+                "particles {a} and {b} coincide at {:?}: a pair at zero distance has no \
+                 direction for its pressure force, so the two would never separate",
+                init.x[a].as_slice()
+            )));
         }
         let d = D as f64;
         let mut x = init.x;
@@ -159,6 +169,7 @@ impl<const D: usize> Simulation<D> {
                 limiter: "cfl",
             },
             band: 0.0,
+            energy_watch: None,
         };
         sim.update_density()?;
         if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
@@ -173,6 +184,8 @@ impl<const D: usize> Simulation<D> {
         sim.update_forces(&vel);
         sim.check()?;
         sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
+        let e0 = sim.diagnostics().total_energy;
+        sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, e0);
         Ok(sim)
     }
 
@@ -230,6 +243,9 @@ impl<const D: usize> Simulation<D> {
                 limiter: next.limiter,
             });
         }
+        if let Some(dt) = time.fixed_dt {
+            stability::check_fixed_step(&self.p, dt, self.step + 1)?;
+        }
         let remaining = time.end - self.t;
         // Avoid a sliver of a last step: stretch or split the final two evenly.
         let dt = if next.dt >= remaining {
@@ -264,7 +280,11 @@ impl<const D: usize> Simulation<D> {
         }
         self.check()?;
         self.next = timestep::next(&self.p, &self.cfg.time, &self.cfg.terms);
-        Ok(self.diagnostics())
+        let d = self.diagnostics();
+        if let Some(watch) = &self.energy_watch {
+            watch.check(&d)?;
+        }
+        Ok(d)
     }
 
     /// Recomputes density, pressure and sound speed at the current positions, for output at the
@@ -487,4 +507,19 @@ impl<const D: usize> Simulation<D> {
         }
         Ok(())
     }
+}
+
+/// The first pair of fluid particles at identical positions, if any (sorted once: O(N log N)).
+fn first_coincident<const D: usize>(x: &[Vector<D>]) -> Option<(usize, usize)> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| {
+        (0..D)
+            .map(|k| x[a][k].total_cmp(&x[b][k]))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    order.windows(2).find_map(|w| {
+        let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+        (x[a] == x[b]).then_some((a, b))
+    })
 }
