@@ -42,6 +42,8 @@ fn liquid_3d(n: usize) -> Scene {
             velocity: vec![0.0; 3],
             kind: BlockKind::Fluid,
             hydrostatic: true,
+            energy_injection: None,
+            radial_velocity: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.3,

@@ -32,6 +32,27 @@ pub struct LatticeBlock {
     /// A liquid at rest under gravity: the density follows `p = ρ0 |g| (H − z)` through the
     /// Tait EOS, H the block's top against gravity, and each particle's mass is `ρ(z) Δx^d`.
     pub hydrostatic: bool,
+    /// Energy added near a point (a point explosion); the block's thermo must be an internal
+    /// energy.
+    pub energy_injection: Option<EnergyInjection>,
+    /// A radial initial velocity, replacing `velocity`.
+    pub radial_velocity: Option<RadialVelocity>,
+}
+
+/// `energy` shared among a block's particles within `radius` of `centre` in proportion to their
+/// mass: each gains the specific internal energy `energy / M_inside`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyInjection {
+    pub centre: Vec<f64>,
+    pub radius: f64,
+    pub energy: f64,
+}
+
+/// The initial velocity `speed (x − centre)/|x − centre|`, zero at the centre itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialVelocity {
+    pub centre: Vec<f64>,
+    pub speed: f64,
 }
 
 /// Everything needed to start a simulation, with vectors of `dimension` entries.
@@ -109,6 +130,22 @@ impl Scene {
                 }
                 _ => None,
             };
+            let radial = match &block.radial_velocity {
+                Some(r) => Some((
+                    vector::<D>(&r.centre, &format!("block {b} radial centre"))?,
+                    r.speed,
+                )),
+                None => None,
+            };
+            let injection = match &block.energy_injection {
+                Some(e) => Some((
+                    vector::<D>(&e.centre, &format!("block {b} injection centre"))?,
+                    e,
+                )),
+                None => None,
+            };
+            let first = init.x.len();
+            let mut injected: Vec<usize> = Vec::new();
             let total: usize = block.counts.iter().product();
             let mut idx = [0usize; D];
             for _ in 0..total {
@@ -122,8 +159,25 @@ impl Scene {
                     }
                     None => block.density,
                 };
+                let vel = match radial {
+                    Some((c, speed)) => {
+                        let r = x - c;
+                        let n = r.norm();
+                        if n > 0.0 {
+                            r * (speed / n)
+                        } else {
+                            Vector::zeros()
+                        }
+                    }
+                    None => vel,
+                };
                 match block.kind {
                     BlockKind::Fluid => {
+                        if let Some((c, e)) = &injection {
+                            if (x - c).norm() <= e.radius {
+                                injected.push(init.x.len());
+                            }
+                        }
                         init.x.push(x);
                         init.v.push(vel);
                         init.m.push(rho * volume);
@@ -144,6 +198,9 @@ impl Scene {
                     }
                     idx[k] = 0;
                 }
+            }
+            if let Some((_, e)) = injection {
+                inject(&mut init, b, first, &injected, e)?;
             }
         }
         self.solid_layers(&mut init)?;
@@ -263,6 +320,37 @@ impl Scene {
             shepard_every: self.shepard_every,
         })
     }
+}
+
+/// Adds `e.energy` to the particles `injected` of block `b` (whose first particle is `first`),
+/// in proportion to their mass.
+fn inject<const D: usize>(
+    init: &mut InitialParticles<D>,
+    b: usize,
+    first: usize,
+    injected: &[usize],
+    e: &EnergyInjection,
+) -> Result<(), EngineError> {
+    let mass: f64 = injected.iter().map(|&i| init.m[i]).sum();
+    if injected.is_empty() || mass <= 0.0 {
+        return Err(EngineError::InvalidScene(format!(
+            "block {b}: no particle within the energy injection radius {}",
+            e.radius
+        )));
+    }
+    let du = e.energy / mass;
+    for &i in injected {
+        match init.thermo[i] {
+            InitialThermo::InternalEnergy(u) => {
+                init.thermo[i] = InitialThermo::InternalEnergy(u + du)
+            }
+            _ => return Err(EngineError::InvalidScene(format!(
+                "block {b}: an energy injection needs the block's internal energy (particle {})",
+                i - first
+            ))),
+        }
+    }
+    Ok(())
 }
 
 /// A full snapshot of the fluid particles, vectors padded to 3 components.

@@ -272,6 +272,31 @@ pub struct Block {
     /// Start at hydrostatic equilibrium (fluid blocks only, with gravity and the tait
     /// equation of state): see [`Case::initial_density`].
     pub hydrostatic: bool,
+    /// Energy deposited near a point (ideal gas, with an initial internal energy), if any.
+    pub energy_injection: Option<EnergyInjection>,
+    /// A radial initial velocity replacing [`Block::velocity`], if any.
+    pub radial_velocity: Option<RadialVelocity>,
+}
+
+/// Energy shared, in proportion to mass, among a block's particles within `radius` of
+/// `centre`; at least one lattice point lies within it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyInjection {
+    /// The point, inside the block's box.
+    pub centre: Vec<f64>,
+    /// Radius, > 0.
+    pub radius: f64,
+    /// Total energy, > 0.
+    pub energy: f64,
+}
+
+/// The initial velocity `speed·(x − centre)/|x − centre|` (0 at the centre).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialVelocity {
+    /// The point.
+    pub centre: Vec<f64>,
+    /// Speed away from the centre (negative: towards it), finite.
+    pub speed: f64,
 }
 
 /// What the particles of a block are.
@@ -594,6 +619,24 @@ pub enum Reference {
         reynolds: f64,
         /// Lid velocity (m/s), finite and not 0.
         lid_velocity: f64,
+    },
+    /// The Sedov–Taylor point explosion (ideal gas).
+    Sedov {
+        /// Energy released, > 0.
+        energy: f64,
+        /// Undisturbed density, > 0.
+        density: f64,
+        /// The point of the explosion, inside the domain.
+        centre: Vec<f64>,
+    },
+    /// Noh's implosion (ideal gas); dimension 2 or 3.
+    Noh {
+        /// Inflow speed, > 0.
+        speed: f64,
+        /// Initial density, > 0.
+        density: f64,
+        /// The point of convergence, inside the domain.
+        centre: Vec<f64>,
     },
 }
 

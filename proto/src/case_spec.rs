@@ -120,6 +120,39 @@ pub struct BlockSpec {
     /// false.
     #[serde(default)]
     pub hydrostatic: bool,
+    /// Deposit an energy in this block's particles near a point: a point explosion
+    /// (Sedov–Taylor). Needs the ideal gas and the block's `internal_energy`. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_injection: Option<EnergyInjectionSpec>,
+    /// Start the particles moving radially from a point at a uniform speed (negative: towards
+    /// it), instead of a uniform `velocity` (Noh's implosion). A particle at the point itself
+    /// starts at rest. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_velocity: Option<RadialVelocitySpec>,
+}
+
+/// Energy added to the particles of a block that lie within `radius` of `centre`, shared in
+/// proportion to their mass: each gains the specific internal energy `energy / M`, M the mass
+/// of those particles, on top of the block's `internal_energy`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EnergyInjectionSpec {
+    /// The point, `dimension` entries, inside the block's box.
+    pub centre: Vec<f64>,
+    /// Radius of the region (> 0); at least one lattice point of the block must lie within it.
+    pub radius: f64,
+    /// Total energy added (> 0).
+    pub energy: f64,
+}
+
+/// A radial initial velocity `speed·(x − centre)/|x − centre|`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RadialVelocitySpec {
+    /// The point, `dimension` entries.
+    pub centre: Vec<f64>,
+    /// Speed away from the centre (negative: towards it); finite.
+    pub speed: f64,
 }
 
 /// What the particles of a block are.
@@ -259,6 +292,29 @@ pub enum ReferenceSpec {
         reynolds: f64,
         /// Velocity of the lid along the x axis (m/s, not 0).
         lid_velocity: f64,
+    },
+    /// The Sedov–Taylor point explosion in a cold uniform gas: the shock at
+    /// `R = ξ0·(E·t²/ρ0)^(1/(d+2))`, ξ0 computed for the gas's gamma from the similarity
+    /// solution, and the self-similar density profile behind it. Needs the ideal gas.
+    Sedov {
+        /// The energy E released (> 0), as given in the block's `energy_injection`.
+        energy: f64,
+        /// Density ρ0 of the undisturbed gas (> 0).
+        density: f64,
+        /// The point of the explosion, `dimension` entries, inside the domain.
+        centre: Vec<f64>,
+    },
+    /// Noh's implosion (Noh 1987, J. Comput. Phys. 72, 78): cold gas streaming radially into
+    /// `centre` at `speed` stagnates behind a shock moving out at `(γ−1)·speed/2`, with the
+    /// density `ρ0·((γ+1)/(γ−1))^d` behind it (16 in 2D for γ = 5/3). Needs the ideal gas
+    /// and `dimension` 2 or 3.
+    Noh {
+        /// Inflow speed (> 0), as given (negative) in the block's `radial_velocity`.
+        speed: f64,
+        /// Initial density ρ0 (> 0).
+        density: f64,
+        /// The point the gas converges on, `dimension` entries, inside the domain.
+        centre: Vec<f64>,
     },
 }
 

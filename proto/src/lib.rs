@@ -56,15 +56,15 @@ mod stream;
 mod validate;
 
 pub use case::{
-    Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, Eos, Integrator, Kernel,
-    Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState, Shifting, Sph, Thermo,
-    Time, Viscosity, WallSlip,
+    Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, EnergyInjection, Eos,
+    Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, RadialVelocity, Reference,
+    RiemannState, Shifting, Sph, Thermo, Time, Viscosity, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec,
-    DomainSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec,
-    PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    ViscositySpec, WallSlipSpec, WallSpec,
+    DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec,
+    PhysicalViscositySpec, PhysicsSpec, RadialVelocitySpec, ReferenceSpec, RiemannStateSpec,
+    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

@@ -5,6 +5,7 @@
 //! so one pass lists everything to fix.
 
 mod check;
+mod initial_state;
 mod particles;
 mod reference;
 

@@ -3,7 +3,7 @@
 
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
-use sph_engine::reference::Hydrostatic;
+use sph_engine::reference::{Hydrostatic, Noh, Sedov, SedovSolution};
 use sph_engine::Frame;
 use sph_proto as proto;
 
@@ -158,6 +158,72 @@ pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceRe
                 errors,
             })
         }
+        proto::Reference::Sedov {
+            energy,
+            density,
+            centre,
+        } => {
+            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+                return None;
+            };
+            let sedov = Sedov {
+                solution: SedovSolution::new(gamma, case.dimension).ok()?,
+                energy: *energy,
+                rho0: *density,
+                centre: padded(centre),
+            };
+            // Shells half the finest spacing wide: the peak is located to ±¼ spacing.
+            let e = sedov.errors(frame, 0.5 * finest_spacing(case)?);
+            Some(ReferenceReport {
+                reference: "sedov",
+                errors: vec![
+                    ("shock_radius_relative_error", e.shock_radius_error),
+                    ("l1_density", e.l1_density),
+                    ("shock_radius", e.shock_radius),
+                    ("exact_shock_radius", e.exact_shock_radius),
+                ],
+            })
+        }
+        proto::Reference::Noh {
+            speed,
+            density,
+            centre,
+        } => {
+            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+                return None;
+            };
+            let e = Noh {
+                gamma,
+                dimension: case.dimension,
+                speed: *speed,
+                rho0: *density,
+                centre: padded(centre),
+            }
+            .errors(frame);
+            Some(ReferenceReport {
+                reference: "noh",
+                errors: vec![
+                    ("plateau_relative_error", e.plateau_error),
+                    ("l1_density", e.l1_density),
+                    ("plateau_density", e.plateau_density),
+                    ("central_density_deficit", e.central_deficit),
+                ],
+            })
+        }
         _ => None,
     }
+}
+
+fn padded(x: &[f64]) -> [f64; 3] {
+    let mut p = [0.0; 3];
+    p[..x.len()].copy_from_slice(x);
+    p
+}
+
+fn finest_spacing(case: &proto::Case) -> Option<f64> {
+    case.blocks
+        .iter()
+        .filter(|b| b.kind == proto::BlockKind::Fluid)
+        .map(|b| b.spacing)
+        .min_by(f64::total_cmp)
 }

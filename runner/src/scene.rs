@@ -6,7 +6,7 @@ use sph_engine::physics::{
     WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
-use sph_engine::scene::{BlockKind, LatticeBlock};
+use sph_engine::scene::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity};
 use sph_engine::{
     Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
 };
@@ -33,6 +33,15 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                 proto::BlockKind::Wall => BlockKind::Wall,
             },
             hydrostatic: b.hydrostatic,
+            energy_injection: b.energy_injection.as_ref().map(|e| EnergyInjection {
+                centre: e.centre.clone(),
+                radius: e.radius,
+                energy: e.energy,
+            }),
+            radial_velocity: b.radial_velocity.as_ref().map(|r| RadialVelocity {
+                centre: r.centre.clone(),
+                speed: r.speed,
+            }),
         })
         .collect();
     let eos = match case.physics.eos {

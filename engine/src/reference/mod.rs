@@ -3,9 +3,13 @@
 pub mod channel_flow;
 pub mod dam_break;
 pub mod hydrostatic;
+pub mod noh;
 pub mod riemann;
+pub mod sedov;
 pub mod shock_tube;
 
 pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
+pub use noh::{Noh, NohErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
+pub use sedov::{Sedov, SedovErrors, SedovSolution};
 pub use shock_tube::{ShockTube, ShockTubeErrors};

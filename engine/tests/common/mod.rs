@@ -23,6 +23,8 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             velocity: vec![0.0; d],
             kind: BlockKind::Fluid,
             hydrostatic: false,
+            energy_injection: None,
+            radial_velocity: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,

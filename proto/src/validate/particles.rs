@@ -6,6 +6,7 @@
 //! out-of-memory abort.
 
 use super::check::{short, Checker};
+use super::initial_state::{energy_injection, radial_velocity};
 use crate::case::{Block, BlockKind, Domain, Limits, Thermo};
 use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec, PhysicsSpec};
 
@@ -59,6 +60,18 @@ pub(crate) fn blocks(
             (Some(l), Some(s)) => counts(c, &p, l, s, limits, &mut total, &mut budget_ok),
             _ => None,
         };
+        let injection = energy_injection(
+            c,
+            &p,
+            spec,
+            &physics.eos,
+            dimension,
+            match (&region, spacing, &counts) {
+                (Some(l), Some(s), Some(n)) => Some((l.min.as_slice(), s, n.as_slice())),
+                _ => None,
+            },
+        );
+        let radial = radial_velocity(c, &p, spec, dimension);
         if let (Some(l), Some(domain)) = (&region, domain) {
             inside(c, &p, l, domain);
             overlaps(c, &p, l, &lattices, domain);
@@ -71,6 +84,8 @@ pub(crate) fn blocks(
             Some(initial),
             Some(v),
             Some(hydrostatic),
+            Some(energy_injection),
+            Some(radial_velocity),
         ) = (
             &region,
             spacing,
@@ -79,6 +94,8 @@ pub(crate) fn blocks(
             initial,
             velocity,
             hydrostatic,
+            injection,
+            radial,
         ) {
             blocks.push(Block {
                 kind: match spec.kind {
@@ -93,6 +110,8 @@ pub(crate) fn blocks(
                 initial,
                 velocity: v,
                 hydrostatic,
+                energy_injection,
+                radial_velocity,
             });
         }
         lattices.push(region);

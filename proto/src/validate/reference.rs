@@ -176,7 +176,63 @@ pub(crate) fn reference(
                 lid_velocity: lid_velocity?,
             })
         }
+        ReferenceSpec::Sedov {
+            energy,
+            density,
+            centre,
+        } => {
+            let p = "/reference/sedov";
+            let energy = c.positive(&format!("{p}/energy"), *energy);
+            let density = c.positive(&format!("{p}/density"), *density);
+            let centre = point_inside(c, &format!("{p}/centre"), centre, dimension, domain);
+            Some(Reference::Sedov {
+                energy: energy?,
+                density: density?,
+                centre: centre?,
+            })
+        }
+        ReferenceSpec::Noh {
+            speed,
+            density,
+            centre,
+        } => {
+            let p = "/reference/noh";
+            let dim = needs_dimension(c, p, "the Noh implosion", dimension, 2..=3);
+            let speed = c.positive(&format!("{p}/speed"), *speed);
+            let density = c.positive(&format!("{p}/density"), *density);
+            let centre = point_inside(c, &format!("{p}/centre"), centre, dimension, domain);
+            dim?;
+            Some(Reference::Noh {
+                speed: speed?,
+                density: density?,
+                centre: centre?,
+            })
+        }
     }
+}
+
+/// A point of `dimension` finite entries inside the domain (up to 1e-9 of its extent).
+fn point_inside(
+    c: &mut Checker,
+    pointer: &str,
+    point: &[f64],
+    dimension: Option<usize>,
+    domain: Option<&Domain>,
+) -> Option<Vec<f64>> {
+    let point = c.vector(pointer, point, dimension)?;
+    let domain = domain?;
+    for (k, &x) in point.iter().enumerate() {
+        let (lo, hi) = (domain.min[k], domain.max[k]);
+        let tol = 1e-9 * (hi - lo);
+        if x < lo - tol || x > hi + tol {
+            c.push(
+                pointer,
+                format!("must lie inside the domain: axis {k} is {x}, outside [{lo}, {hi}]"),
+            );
+            return None;
+        }
+    }
+    Some(point)
 }
 
 /// `axis` (at `{p}/axis`) is less than the dimension.

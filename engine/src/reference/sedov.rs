@@ -1,0 +1,267 @@
+//! The Sedov–Taylor point explosion (Sedov 1959, *Similarity and Dimensional Methods in
+//! Mechanics*, ch. IV; Taylor 1950): an energy `E` released at a point of a cold uniform gas of
+//! density `ρ0` drives a strong shock to
+//!
+//! `R(t) = ξ0 (E t² / ρ0)^{1/(d+2)}`.
+//!
+//! Behind it the flow is self-similar in `λ = r/R`: with `α = 2/(d+2)`,
+//! `v = (r/t) V(λ)`, `ρ = ρ0 G(λ)`, `c² = (r/t)² Z(λ)`. The Euler equations in `x = ln λ`
+//! become three linear equations for `(ln G)', V', Z'` (′ = d/dx):
+//!
+//! ```text
+//! (V−α) (ln G)' + V'                    = −d V                  (mass)
+//! (Z/γ) (ln G)' + (V−α) V' + Z'/γ       = V − V² − 2Z/γ         (momentum)
+//! (V−α)(1−γ) (ln G)' + (V−α) Z'/Z       = 2 − 2V                (entropy)
+//! ```
+//!
+//! integrated inwards from the strong-shock (Rankine–Hugoniot) values at `λ = 1`:
+//! `G = (γ+1)/(γ−1)`, `V = 2α/(γ+1)`, `Z = 2γ(γ−1)α²/(γ+1)²`. The energy integral then fixes
+//! `ξ0 = (S_d I)^{−1/(d+2)}`, `I = ∫₀¹ G λ^{d+1} (V²/2 + Z/(γ(γ−1))) dλ`, `S_d` the area of the
+//! unit sphere (2, 2π, 4π). This reproduces the tabulated ξ0 (Kamm & Timmes 2007, LA-UR-07-2849):
+//! 1.15167 (3D, γ = 5/3), 1.03278 (3D, 1.4), 1.15379 (2D, 5/3), 1.00402 (2D, 1.4).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Steps of the classical Runge–Kutta integration per unit of `ln λ`, and how far in it goes:
+/// `λ ≥ e^{−14}` ≈ 8e-7, where the integrand of the energy integral is negligible.
+const STEPS_PER_UNIT: usize = 1500;
+const LN_LAMBDA_MIN: f64 = -14.0;
+
+/// The self-similar solution for one adiabatic index and dimension.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SedovSolution {
+    pub gamma: f64,
+    pub dimension: usize,
+    /// The similarity constant of the shock radius.
+    pub xi0: f64,
+    /// `(λ, G, V, Z)` from the centre outwards, ending at the shock `λ = 1`.
+    profile: Vec<[f64; 4]>,
+}
+
+/// Why a Sedov solution could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SedovError {
+    #[error("the Sedov–Taylor solution needs dimension 1, 2 or 3, got {0}")]
+    Dimension(usize),
+    #[error("the Sedov–Taylor solution needs gamma > 1, got {0}")]
+    Gamma(f64),
+    #[error("the Sedov–Taylor similarity equations are singular at λ = {0} for this gamma")]
+    Singular(f64),
+}
+
+fn rates(y: &Vector3<f64>, gamma: f64, d: f64) -> Option<Vector3<f64>> {
+    let alpha = 2.0 / (d + 2.0);
+    let (v, z) = (y[1], y[2]);
+    let w = v - alpha;
+    let m = Matrix3::new(
+        w,
+        1.0,
+        0.0,
+        z / gamma,
+        w,
+        1.0 / gamma,
+        w * (1.0 - gamma),
+        0.0,
+        w / z,
+    );
+    let b = Vector3::new(-d * v, v - v * v - 2.0 * z / gamma, 2.0 - 2.0 * v);
+    m.lu().solve(&b).filter(|s| s.iter().all(|x| x.is_finite()))
+}
+
+impl SedovSolution {
+    /// Integrates the similarity equations for `gamma` in `dimension` dimensions.
+    pub fn new(gamma: f64, dimension: usize) -> Result<Self, SedovError> {
+        if !(1..=3).contains(&dimension) {
+            return Err(SedovError::Dimension(dimension));
+        }
+        if !(gamma.is_finite() && gamma > 1.0) {
+            return Err(SedovError::Gamma(gamma));
+        }
+        let d = dimension as f64;
+        let alpha = 2.0 / (d + 2.0);
+        // y = (ln G, V, Z) at the shock.
+        let mut y = Vector3::new(
+            ((gamma + 1.0) / (gamma - 1.0)).ln(),
+            2.0 * alpha / (gamma + 1.0),
+            2.0 * gamma * (gamma - 1.0) * alpha * alpha / ((gamma + 1.0) * (gamma + 1.0)),
+        );
+        let n = (-LN_LAMBDA_MIN * STEPS_PER_UNIT as f64) as usize;
+        let h = LN_LAMBDA_MIN / n as f64;
+        // Energy integrand in x = ln λ: G λ^{d+2} (V²/2 + Z/(γ(γ−1))).
+        let integrand = |x: f64, y: &Vector3<f64>| {
+            y[0].exp()
+                * (x * (d + 2.0)).exp()
+                * (0.5 * y[1] * y[1] + y[2] / (gamma * (gamma - 1.0)))
+        };
+        let mut profile = Vec::with_capacity(n + 1);
+        profile.push([1.0, y[0].exp(), y[1], y[2]]);
+        let mut integral = 0.0;
+        let mut x = 0.0;
+        let mut f_prev = integrand(x, &y);
+        for _ in 0..n {
+            let singular = || SedovError::Singular(x.exp());
+            let k1 = rates(&y, gamma, d).ok_or_else(singular)?;
+            let k2 = rates(&(y + 0.5 * h * k1), gamma, d).ok_or_else(singular)?;
+            let k3 = rates(&(y + 0.5 * h * k2), gamma, d).ok_or_else(singular)?;
+            let k4 = rates(&(y + h * k3), gamma, d).ok_or_else(singular)?;
+            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            x += h;
+            let f = integrand(x, &y);
+            integral += -h * 0.5 * (f_prev + f);
+            f_prev = f;
+            profile.push([x.exp(), y[0].exp(), y[1], y[2]]);
+        }
+        profile.reverse();
+        let sphere = match dimension {
+            1 => 2.0,
+            2 => 2.0 * std::f64::consts::PI,
+            _ => 4.0 * std::f64::consts::PI,
+        };
+        Ok(SedovSolution {
+            gamma,
+            dimension,
+            xi0: (sphere * integral).powf(-1.0 / (d + 2.0)),
+            profile,
+        })
+    }
+
+    /// `G(λ) = ρ/ρ0` behind the shock (λ ≤ 1), 1 ahead of it.
+    pub fn density_ratio(&self, lambda: f64) -> f64 {
+        if lambda > 1.0 {
+            return 1.0;
+        }
+        let k = self.profile.partition_point(|p| p[0] < lambda);
+        if k == 0 {
+            return self.profile[0][1];
+        }
+        let (a, b) = (
+            self.profile[k - 1],
+            self.profile[k.min(self.profile.len() - 1)],
+        );
+        if b[0] == a[0] {
+            return b[1];
+        }
+        a[1] + (lambda - a[0]) / (b[0] - a[0]) * (b[1] - a[1])
+    }
+}
+
+/// A point explosion of energy `energy` at `centre` in gas of density `rho0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sedov {
+    pub solution: SedovSolution,
+    pub energy: f64,
+    pub rho0: f64,
+    /// Padded to 3 components, like frame positions.
+    pub centre: [f64; 3],
+}
+
+/// A run against the Sedov–Taylor solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SedovErrors {
+    /// The radius of the peak of the radially binned density.
+    pub shock_radius: f64,
+    pub exact_shock_radius: f64,
+    /// `(measured − exact) / exact`.
+    pub shock_radius_error: f64,
+    /// Particle mean of `|ρ − ρ_exact(r)| / ρ0` over the particles within 1.5 R.
+    pub l1_density: f64,
+}
+
+impl Sedov {
+    /// The exact shock radius at time `t`.
+    pub fn shock_radius(&self, t: f64) -> f64 {
+        let d = self.solution.dimension as f64;
+        self.solution.xi0 * (self.energy * t * t / self.rho0).powf(1.0 / (d + 2.0))
+    }
+
+    /// The exact density at distance `r` from the centre at time `t` (> 0).
+    pub fn density(&self, r: f64, t: f64) -> f64 {
+        self.rho0 * self.solution.density_ratio(r / self.shock_radius(t))
+    }
+
+    fn radius(&self, x: &[f64; 3]) -> f64 {
+        (0..3)
+            .map(|k| (x[k] - self.centre[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Errors of `frame` (at t > 0); the density is binned in shells `bin` wide.
+    pub fn errors(&self, frame: &crate::scene::Frame, bin: f64) -> SedovErrors {
+        let t = frame.t;
+        let exact = self.shock_radius(t);
+        let reach = 1.5 * exact;
+        let shells = ((reach / bin).ceil() as usize).max(1);
+        let mut sum = vec![0.0; shells];
+        let mut count = vec![0usize; shells];
+        let (mut l1, mut n) = (0.0, 0usize);
+        for (x, rho) in frame.x.iter().zip(&frame.rho) {
+            let r = self.radius(x);
+            if r >= reach {
+                continue;
+            }
+            let k = ((r / bin) as usize).min(shells - 1);
+            sum[k] += rho;
+            count[k] += 1;
+            l1 += (rho - self.density(r, t)).abs() / self.rho0;
+            n += 1;
+        }
+        let peak = (0..shells)
+            .filter(|&k| count[k] > 0)
+            .max_by(|&a, &b| (sum[a] / count[a] as f64).total_cmp(&(sum[b] / count[b] as f64)))
+            .unwrap_or(0);
+        let shock_radius = (peak as f64 + 0.5) * bin;
+        SedovErrors {
+            shock_radius,
+            exact_shock_radius: exact,
+            shock_radius_error: (shock_radius - exact) / exact,
+            l1_density: l1 / n.max(1) as f64,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xi0_matches_the_tabulated_values() {
+        // Kamm & Timmes (2007), to the 5 digits they print.
+        for (gamma, d, xi0) in [
+            (5.0 / 3.0, 3, 1.15167),
+            (1.4, 3, 1.03278),
+            (5.0 / 3.0, 2, 1.15379),
+            (1.4, 2, 1.00402),
+        ] {
+            let s = SedovSolution::new(gamma, d).unwrap();
+            assert!((s.xi0 - xi0).abs() < 1e-5, "γ {gamma} d {d}: {}", s.xi0);
+        }
+    }
+
+    #[test]
+    fn the_profile_has_the_strong_shock_jump_and_an_empty_centre() {
+        let s = SedovSolution::new(5.0 / 3.0, 2).unwrap();
+        assert!((s.density_ratio(1.0) - 4.0).abs() < 1e-9);
+        assert_eq!(s.density_ratio(1.01), 1.0);
+        assert!(s.density_ratio(0.1) < 2e-3);
+        // Monotone behind the shock.
+        let mut last = 0.0;
+        for k in 1..=100 {
+            let g = s.density_ratio(k as f64 / 100.0);
+            assert!(g >= last);
+            last = g;
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_errors() {
+        assert_eq!(
+            SedovSolution::new(1.0, 2).unwrap_err(),
+            SedovError::Gamma(1.0)
+        );
+        assert_eq!(
+            SedovSolution::new(1.4, 4).unwrap_err(),
+            SedovError::Dimension(4)
+        );
+    }
+}
