@@ -152,3 +152,31 @@ fn coincident_particles_are_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn a_density_ratio_of_1e3_runs_to_the_end_positive_and_conservative() {
+    // `cases/extreme/density_ratio_1e3.json`: a shock tube (1, 0, 1 | 1e-3, 0, 1e-3) on one
+    // lattice spacing, so the particle masses differ 1000-fold across the contact. It must run
+    // to its end with positive, finite density and pressure and conserve energy; its accuracy
+    // is reported (the contact with a 1000-fold mass jump is where standard SPH is weakest).
+    let path = format!(
+        "{}/../cases/extreme/density_ratio_1e3.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let case: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let s = run(&case).unwrap();
+    let f = &s.final_frame;
+    assert!(f.rho.iter().all(|r| r.is_finite() && *r > 0.0));
+    assert!(f.p.iter().all(|p| p.is_finite() && *p > 0.0));
+    assert!(s.energy_drift().abs() < 1e-3, "{}", s.energy_drift());
+    let e = s.shock_tube.unwrap();
+    println!(
+        "density ratio 1e3: L1 ρ {:.5}, P {:.5}; shock at {:.4} (exact {:.4}); energy drift \
+         {:+.2e}",
+        e.l1_density,
+        e.l1_pressure,
+        e.shock_position.unwrap_or(f64::NAN),
+        e.exact_shock_position.unwrap_or(f64::NAN),
+        s.energy_drift()
+    );
+}
