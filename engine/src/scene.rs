@@ -344,10 +344,12 @@ fn inject<const D: usize>(
             InitialThermo::InternalEnergy(u) => {
                 init.thermo[i] = InitialThermo::InternalEnergy(u + du)
             }
-            _ => return Err(EngineError::InvalidScene(format!(
-                "block {b}: an energy injection needs the block's internal energy (particle {})",
-                i - first
-            ))),
+            _ => {
+                return Err(EngineError::InvalidScene(format!(
+                    "block {b}: an energy injection needs an internal energy (particle {})",
+                    i - first
+                )))
+            }
         }
     }
     Ok(())
