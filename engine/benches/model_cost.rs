@@ -44,6 +44,7 @@ fn liquid_3d(n: usize) -> Scene {
             hydrostatic: true,
             energy_injection: None,
             radial_velocity: None,
+            velocity_field: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.3,
@@ -76,6 +77,7 @@ fn liquid_3d(n: usize) -> Scene {
         wall_slip: WallSlip::NoSlip,
         xsph: None,
         shepard_every: None,
+        transport: None,
     }
 }
 

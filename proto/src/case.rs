@@ -89,7 +89,8 @@ impl Case {
     ///   H the largest height of a fluid block's top above the lowest point along −g of any
     ///   block (fluid or wall) and, when gravity has a component along an axis whose boundary
     ///   is not `"none"`, of the domain (whose faces hold the fluid there); 0 without gravity;
-    /// - the largest |velocity| of any block, fluid or wall (a moving lid);
+    /// - the largest |velocity| of any block, fluid or wall (a moving lid), or the amplitude
+    ///   of its velocity field;
     /// - `physics.expected_max_speed`, if given.
     pub fn expected_max_speed(&self) -> f64 {
         let fall = match self.physics.gravity.as_deref() {
@@ -99,7 +100,10 @@ impl Case {
         let moving = self
             .blocks
             .iter()
-            .map(|b| norm(&b.velocity))
+            .map(|b| match b.velocity_field {
+                Some(VelocityField::TaylorGreen { amplitude }) => amplitude,
+                None => norm(&b.velocity),
+            })
             .fold(0.0, f64::max);
         let hint = self.physics.expected_max_speed.unwrap_or(0.0);
         fall.max(moving).max(hint)
@@ -276,6 +280,8 @@ pub struct Block {
     pub energy_injection: Option<EnergyInjection>,
     /// A radial initial velocity replacing [`Block::velocity`], if any.
     pub radial_velocity: Option<RadialVelocity>,
+    /// A velocity field replacing `velocity` (fluid blocks only).
+    pub velocity_field: Option<VelocityField>,
 }
 
 /// Energy shared, in proportion to mass, among a block's particles within `radius` of
@@ -297,6 +303,13 @@ pub struct RadialVelocity {
     pub centre: Vec<f64>,
     /// Speed away from the centre (negative: towards it), finite.
     pub speed: f64,
+}
+
+/// An initial velocity field over a block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VelocityField {
+    /// The Taylor–Green vortex filling a square 2D block, amplitude > 0.
+    TaylorGreen { amplitude: f64 },
 }
 
 /// What the particles of a block are.

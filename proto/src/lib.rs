@@ -58,13 +58,14 @@ mod validate;
 pub use case::{
     Block, BlockKind, Boundary, Case, Conductivity, DensityMethod, Domain, EnergyInjection, Eos,
     Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, RadialVelocity, Reference,
-    RiemannState, Shifting, Sph, Thermo, Time, Viscosity, WallSlip,
+    RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec, DensitySpec,
     DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec, KernelSpec, OutputSpec,
     PhysicalViscositySpec, PhysicsSpec, RadialVelocitySpec, ReferenceSpec, RiemannStateSpec,
-    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, WallSlipSpec, WallSpec,
+    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, WallSlipSpec,
+    WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

@@ -7,9 +7,11 @@ pub mod noh;
 pub mod riemann;
 pub mod sedov;
 pub mod shock_tube;
+pub mod taylor_green;
 
 pub use hydrostatic::{Hydrostatic, HydrostaticErrors};
 pub use noh::{Noh, NohErrors};
 pub use riemann::{ExactRiemann, PrimitiveState, RiemannError, Wave};
 pub use sedov::{Sedov, SedovErrors, SedovSolution};
 pub use shock_tube::{ShockTube, ShockTubeErrors};
+pub use taylor_green::{TaylorGreen, TaylorGreenErrors};

@@ -25,6 +25,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             hydrostatic: false,
             energy_injection: None,
             radial_velocity: None,
+            velocity_field: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,
@@ -51,6 +52,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
         wall_slip: WallSlip::NoSlip,
         xsph: None,
         shepard_every: None,
+        transport: None,
     }
 }
 

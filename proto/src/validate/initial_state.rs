@@ -103,6 +103,10 @@ pub(crate) fn radial_velocity(
         c.push(&p, "give either velocity or radial_velocity, got both");
         ok = false;
     }
+    if spec.velocity_field.is_some() {
+        c.push(&p, "give either velocity_field or radial_velocity, got both");
+        ok = false;
+    }
     let centre = c.vector(&format!("{p}/centre"), &rv.centre, dimension);
     let speed = c.finite(&format!("{p}/speed"), rv.speed);
     let (centre, speed) = (centre?, speed?);
