@@ -104,7 +104,10 @@ pub(crate) fn radial_velocity(
         ok = false;
     }
     if spec.velocity_field.is_some() {
-        c.push(&p, "give either velocity_field or radial_velocity, got both");
+        c.push(
+            &p,
+            "give either velocity_field or radial_velocity, got both",
+        );
         ok = false;
     }
     let centre = c.vector(&format!("{p}/centre"), &rv.centre, dimension);
