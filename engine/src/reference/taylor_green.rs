@@ -68,19 +68,22 @@ impl TaylorGreen {
     /// The errors of `frame`.
     pub fn errors(&self, frame: &Frame) -> TaylorGreenErrors {
         let exact = self.max_speed(frame.t);
-        let mut vmax: f64 = 0.0;
         let mut l1 = 0.0;
         for (x, v) in frame.x.iter().zip(&frame.v) {
-            vmax = vmax.max(v[0].hypot(v[1]));
             let e = self.velocity([x[0], x[1]], frame.t);
             l1 += (v[0] - e[0]).hypot(v[1] - e[1]);
         }
         let n = frame.x.len().max(1) as f64;
         TaylorGreenErrors {
-            max_speed: (vmax - exact) / exact,
+            max_speed: (largest_speed(frame) - exact) / exact,
             l1_velocity: l1 / (n * exact),
         }
     }
+}
+
+/// The largest particle speed of `frame`, in the x–y plane.
+pub fn largest_speed(frame: &Frame) -> f64 {
+    frame.v.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
 }
 
 #[cfg(test)]
