@@ -36,6 +36,11 @@ fn every_option_stays_accurate() {
         ("/physics/viscosity", json!({"monaghan1992": {}})),
         ("/physics/viscosity", json!({"cleary1998": {}})),
         ("/physics/conductivity", json!("none")),
+        (
+            "/physics/viscosity_switch",
+            json!({"morris_monaghan1997": {}}),
+        ),
+        ("/physics/conductivity_switch", json!({"price2008": {}})),
         ("/sph/integrator", json!("leapfrog_kdk")),
         ("/sph/density", json!("continuity")),
         ("/sph/shepard", json!(true)),
@@ -86,4 +91,28 @@ fn fixed_h_converges_on_a_weak_tube() {
         fine <= 1.5 * adaptive,
         "fixed {fine} vs adaptive {adaptive}"
     );
+}
+
+#[test]
+fn pinned_switches_reproduce_the_constant_coefficient_run() {
+    // With each floor equal to its ceiling (the viscosity's α, the conductivity's α_u), the
+    // switches' coefficients never move (no decay above the floor, no room below the ceiling),
+    // so the per-pair means are the constants and the run must match the one without switches
+    // to the last bit: the switches' state is threaded through both integrators and the ghosts
+    // without perturbing anything else.
+    for integrator in ["verlet_dkd", "leapfrog_kdk"] {
+        let mut plain = sod();
+        plain["sph"]["integrator"] = json!(integrator);
+        let mut pinned = plain.clone();
+        pinned["physics"]["viscosity_switch"] = json!({"morris_monaghan1997": {"alpha_min": 1.0}});
+        let run = |c: &Value| {
+            let c = sph_proto::parse_case(&c.to_string(), &Default::default()).unwrap();
+            runner::run(&c, &mut Quiet).unwrap()
+        };
+        let (a, b) = (run(&plain), run(&pinned));
+        assert_eq!(a.steps, b.steps, "{integrator}");
+        assert_eq!(a.final_frame.x, b.final_frame.x, "{integrator}");
+        assert_eq!(a.final_frame.rho, b.final_frame.rho, "{integrator}");
+        assert_eq!(a.final_frame.u, b.final_frame.u, "{integrator}");
+    }
 }

@@ -5,6 +5,8 @@
 //! density evaluation. Fields that the case's physics does not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
 //! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
+//! `alpha`/`dalpha` only with a viscosity switch, `alpha_u`/`dalpha_u` only with a conductivity
+//! switch.
 //! `a_transport`/`v_shift` only with the transport velocity.
 
 use nalgebra::SVector;
@@ -47,6 +49,16 @@ pub struct Particles<const D: usize> {
     pub v_wall: Vec<Vector<D>>,
     /// The XSPH velocity correction of each fluid particle.
     pub xsph: Vec<Vector<D>>,
+    /// Per-particle artificial-viscosity coefficient α (viscosity switch only; fluid, walls and
+    /// ghosts, so pairs can average it).
+    pub alpha: Vec<f64>,
+    /// dα/dt (viscosity switch only; fluid particles).
+    pub dalpha: Vec<f64>,
+    /// Per-particle conductivity coefficient α_u (conductivity switch only; fluid, walls and
+    /// ghosts).
+    pub alpha_u: Vec<f64>,
+    /// dα_u/dt (conductivity switch only; fluid particles).
+    pub dalpha_u: Vec<f64>,
     /// The background-pressure acceleration â of each fluid particle (transport velocity).
     pub a_transport: Vec<Vector<D>>,
     /// ṽ − v of each fluid particle in its last drift (transport velocity).
@@ -84,6 +96,12 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.truncate(n);
         }
+        if !self.alpha.is_empty() {
+            self.alpha.truncate(n);
+        }
+        if !self.alpha_u.is_empty() {
+            self.alpha_u.truncate(n);
+        }
         self.ghost_of.clear();
     }
 
@@ -102,6 +120,12 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.push(self.omega[of]);
         }
+        if !self.alpha.is_empty() {
+            self.alpha.push(self.alpha[of]);
+        }
+        if !self.alpha_u.is_empty() {
+            self.alpha_u.push(self.alpha_u[of]);
+        }
         self.ghost_of.push(of as u32);
     }
 
@@ -118,6 +142,12 @@ impl<const D: usize> Particles<D> {
             self.h[g] = self.h[of];
             if !self.omega.is_empty() {
                 self.omega[g] = self.omega[of];
+            }
+            if !self.alpha.is_empty() {
+                self.alpha[g] = self.alpha[of];
+            }
+            if !self.alpha_u.is_empty() {
+                self.alpha_u[g] = self.alpha_u[of];
             }
         }
     }
@@ -136,7 +166,11 @@ impl<const D: usize> Particles<D> {
                 + self.h.capacity()
                 + self.omega.capacity()
                 + self.drho.capacity()
-                + self.v_sig.capacity())
+                + self.v_sig.capacity()
+                + self.alpha.capacity()
+                + self.dalpha.capacity()
+                + self.alpha_u.capacity()
+                + self.dalpha_u.capacity())
                 * f
             + (self.v_wall.capacity()
                 + self.xsph.capacity()
