@@ -20,6 +20,7 @@ pub mod scene;
 pub mod simulation;
 pub mod stability;
 pub mod timestep;
+pub mod timing;
 pub mod walls;
 
 pub use boundary::{Boundary, Domain};
@@ -30,3 +31,4 @@ pub use kernel::Kernel;
 pub use particles::{Particles, Vector};
 pub use scene::{AnySimulation, Frame, Scene};
 pub use simulation::{InitialParticles, InitialThermo, Simulation};
+pub use timing::PhaseTimes;
