@@ -254,8 +254,33 @@ pub struct Block {
     /// equation of state): the density follows the depth through the Tait EOS (in the
     /// engine's scene, tested in `runner/tests/hydrostatic_init.rs`).
     pub hydrostatic: bool,
+    /// Energy deposited near a point (ideal gas, with an initial internal energy), if any.
+    pub energy_injection: Option<EnergyInjection>,
+    /// A radial initial velocity replacing [`Block::velocity`], if any.
+    pub radial_velocity: Option<RadialVelocity>,
     /// A velocity field replacing `velocity` (fluid blocks only).
     pub velocity_field: Option<VelocityField>,
+}
+
+/// Energy shared, in proportion to mass, among a block's particles within `radius` of
+/// `centre`; at least one lattice point lies within it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyInjection {
+    /// The point, inside the block's box.
+    pub centre: Vec<f64>,
+    /// Radius, > 0.
+    pub radius: f64,
+    /// Total energy, > 0.
+    pub energy: f64,
+}
+
+/// The initial velocity `speed·(x − centre)/|x − centre|` (0 at the centre).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialVelocity {
+    /// The point.
+    pub centre: Vec<f64>,
+    /// Speed away from the centre (negative: towards it), finite.
+    pub speed: f64,
 }
 
 /// An initial velocity field over a block.
@@ -615,6 +640,24 @@ pub enum Reference {
         reynolds: f64,
         /// Lid velocity (m/s), finite and not 0.
         lid_velocity: f64,
+    },
+    /// The Sedov–Taylor point explosion (ideal gas).
+    Sedov {
+        /// Energy released, > 0.
+        energy: f64,
+        /// Undisturbed density, > 0.
+        density: f64,
+        /// The point of the explosion, inside the domain.
+        centre: Vec<f64>,
+    },
+    /// Noh's implosion (ideal gas); dimension 2 or 3.
+    Noh {
+        /// Inflow speed, > 0.
+        speed: f64,
+        /// Initial density, > 0.
+        density: f64,
+        /// The point of convergence, inside the domain.
+        centre: Vec<f64>,
     },
 }
 

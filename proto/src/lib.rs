@@ -56,16 +56,17 @@ mod stream;
 mod validate;
 
 pub use case::{
-    Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos,
-    Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Reference, RiemannState,
-    Shifting, Sph, Thermo, Time, VelocityField, Viscosity, ViscositySwitch, WallSlip,
+    Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain,
+    EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics,
+    RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
+    ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
-    ConductivitySwitchSpec, DensitySpec, DomainSpec, EosSpec, IntegratorSpec, KernelSpec,
-    OutputSpec, PhysicalViscositySpec, PhysicsSpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec,
-    SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
-    WallSlipSpec, WallSpec,
+    ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,
+    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, RadialVelocitySpec, ReferenceSpec,
+    RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec,
+    ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

@@ -5,7 +5,7 @@
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
 use sph_engine::reference::ghia::LidDrivenCavity;
-use sph_engine::reference::{Hydrostatic, ShockTube, TaylorGreen};
+use sph_engine::reference::{Hydrostatic, Noh, Sedov, SedovSolution, ShockTube, TaylorGreen};
 use sph_engine::Frame;
 use sph_proto as proto;
 
@@ -39,6 +39,12 @@ pub enum CaseReference {
     DamBreak(DamBreak),
     TaylorGreen(TaylorGreen),
     LidDrivenCavity(LidDrivenCavity),
+    /// The explosion, and the width of the shells the density is binned in.
+    Sedov {
+        blast: Sedov,
+        shell: f64,
+    },
+    Noh(Noh),
 }
 
 fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
@@ -150,7 +156,56 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
                 spacing: fluid_spacing(case)?,
             }))
         }
+        proto::Reference::Sedov {
+            energy,
+            density,
+            centre,
+        } => {
+            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+                return None;
+            };
+            Some(CaseReference::Sedov {
+                blast: Sedov {
+                    solution: SedovSolution::new(gamma, case.dimension).ok()?,
+                    energy: *energy,
+                    rho0: *density,
+                    centre: padded(centre),
+                },
+                // Half the finest spacing: the peak is located to ±¼ spacing.
+                shell: 0.5 * finest_spacing(case)?,
+            })
+        }
+        proto::Reference::Noh {
+            speed,
+            density,
+            centre,
+        } => {
+            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+                return None;
+            };
+            Some(CaseReference::Noh(Noh {
+                gamma,
+                dimension: case.dimension,
+                speed: *speed,
+                rho0: *density,
+                centre: padded(centre),
+            }))
+        }
     }
+}
+
+fn padded(x: &[f64]) -> [f64; 3] {
+    let mut p = [0.0; 3];
+    p[..x.len()].copy_from_slice(x);
+    p
+}
+
+fn finest_spacing(case: &proto::Case) -> Option<f64> {
+    case.blocks
+        .iter()
+        .filter(|b| b.kind == proto::BlockKind::Fluid)
+        .map(|b| b.spacing)
+        .min_by(f64::total_cmp)
 }
 
 fn channel(
@@ -189,6 +244,8 @@ impl CaseReference {
             Self::DamBreak(_) => "dam_break",
             Self::TaylorGreen(_) => "taylor_green",
             Self::LidDrivenCavity(_) => "lid_driven_cavity",
+            Self::Sedov { .. } => "sedov",
+            Self::Noh(_) => "noh",
         }
     }
 
@@ -241,6 +298,24 @@ impl CaseReference {
             }
             Self::LidDrivenCavity(cavity) => {
                 vec![("centre_line_u_max_error", cavity.max_error(frame)?)]
+            }
+            Self::Sedov { blast, shell } => {
+                let e = blast.errors(frame, *shell);
+                vec![
+                    ("shock_radius_relative_error", e.shock_radius_error),
+                    ("l1_density", e.l1_density),
+                    ("shock_radius", e.shock_radius),
+                    ("exact_shock_radius", e.exact_shock_radius),
+                ]
+            }
+            Self::Noh(noh) => {
+                let e = noh.errors(frame);
+                vec![
+                    ("plateau_relative_error", e.plateau_error),
+                    ("l1_density", e.l1_density),
+                    ("plateau_density", e.plateau_density),
+                    ("central_density_deficit", e.central_deficit),
+                ]
             }
         };
         Some(ReferenceReport {

@@ -23,6 +23,7 @@ mod chart;
 mod dam_break;
 mod diagnostics;
 mod hydrostatic;
+mod radial;
 mod shock_tube;
 mod taylor_green;
 
@@ -147,6 +148,7 @@ fn comparison_height(reference: &CaseReference) -> u32 {
         CaseReference::DamBreak(_) => dam_break::HEIGHT,
         CaseReference::TaylorGreen(_) => taylor_green::HEIGHT,
         CaseReference::LidDrivenCavity(_) => cavity::HEIGHT,
+        CaseReference::Sedov { .. } | CaseReference::Noh(_) => radial::HEIGHT,
     }
 }
 
@@ -189,6 +191,8 @@ fn draw<DB: DrawingBackend>(
         CaseReference::DamBreak(dam) => dam_break::draw(&bottom, dam, frames),
         CaseReference::TaylorGreen(tg) => taylor_green::draw(&bottom, tg, frames),
         CaseReference::LidDrivenCavity(cavity) => cavity::draw(&bottom, cavity, last),
+        CaseReference::Sedov { blast, .. } => radial::draw(&bottom, blast, last),
+        CaseReference::Noh(noh) => radial::draw(&bottom, noh, last),
     }
 }
 
