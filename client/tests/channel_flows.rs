@@ -15,6 +15,10 @@
 //! below 0.1 % of the peak), and the liquid stays weakly compressible (ρ within 0.1 % of ρ0;
 //! c0 = 0.01 m/s gives (v/c0)² ~ 1e-5). Each test prints its figures.
 
+mod common;
+
+use common::preset_json;
+
 use std::time::Instant;
 
 use serde_json::Value;
@@ -22,11 +26,6 @@ use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow, ChannelProf
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
 use sph_runner::{self as runner, Observer, ObserverError, RunSummary};
-
-fn preset(name: &str) -> Value {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
 
 fn parse(case: &Value) -> sph_proto::Case {
     sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap()
@@ -226,14 +225,14 @@ fn check(o: &Outcome) {
 
 #[test]
 fn poiseuille_profile_matches_the_series() {
-    let o = run(preset("poiseuille_2d"), 0.1, 0.01);
+    let o = run(preset_json("poiseuille_2d"), 0.1, 0.01);
     report("poiseuille_2d", &o);
     check(&o);
 }
 
 #[test]
 fn couette_profile_matches_the_series() {
-    let o = run(preset("couette_2d"), 0.12, 0.01);
+    let o = run(preset_json("couette_2d"), 0.12, 0.01);
     report("couette_2d", &o);
     check(&o);
 }

@@ -1,17 +1,16 @@
 //! The dam break (issue #4): the surge front of the 2D preset against Martin & Moyce (1952), and
 //! the 3D preset running without leaks.
 
+mod common;
+
+use common::preset_json;
+
 use std::time::Instant;
 
 use serde_json::Value;
 use sph_engine::reference::dam_break::{DamBreak, FrontSample};
 use sph_engine::Frame;
 use sph_runner::{self as runner, Observer, ObserverError, RunSummary};
-
-fn preset(name: &str) -> Value {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
 
 fn parse(case: &Value) -> sph_proto::Case {
     sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap()
@@ -102,7 +101,7 @@ fn run(case: &sph_proto::Case) -> (RunSummary, Fronts, f64) {
 
 #[test]
 fn dam_break_2d_front_follows_martin_and_moyce() {
-    let case = parse(&preset("dam_break_2d"));
+    let case = parse(&preset_json("dam_break_2d"));
     let (s, fronts, _) = run(&case);
     assert!((s.last.t - 0.6).abs() < 1e-12);
     assert_eq!(s.particles, 33 * 66);
@@ -137,7 +136,7 @@ fn dam_break_2d_front_follows_martin_and_moyce() {
 
 #[test]
 fn dam_break_3d_runs_without_leaks() {
-    let mut case = preset("dam_break_3d");
+    let mut case = preset_json("dam_break_3d");
     // The preset runs to t = 0.6; the test stops at t = 0.3 (T = 1.33), past the first
     // comparison with the measurements, to stay within the CI time budget.
     case["time"]["end"] = 0.3.into();

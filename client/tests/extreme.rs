@@ -3,16 +3,14 @@
 //! errors are reported, and where a shock runs right its position is within 3 h of the exact
 //! one (issue #6).
 
+mod common;
+
+use common::preset_case;
+
 use sph_runner::{self as runner, Quiet};
 
 fn run(name: &str) -> runner::RunSummary {
-    let path = format!(
-        "{}/../cases/extreme/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let case = sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default())
-        .unwrap();
-    runner::run(&case, &mut Quiet).unwrap()
+    runner::run(&preset_case(&format!("extreme/{name}")), &mut Quiet).unwrap()
 }
 
 fn positive(s: &runner::RunSummary) {

@@ -2,16 +2,14 @@
 //! similarity solution (ξ0 computed for γ in `engine/src/reference/sedov.rs`), and Noh's
 //! implosion in 2D.
 
+mod common;
+
+use common::preset_case;
+
 use sph_runner::{self as runner, Quiet};
 
 fn run(name: &str) -> runner::RunSummary {
-    let path = format!(
-        "{}/../cases/extreme/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let case = sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default())
-        .unwrap();
-    runner::run(&case, &mut Quiet).unwrap()
+    runner::run(&preset_case(&format!("extreme/{name}")), &mut Quiet).unwrap()
 }
 
 fn error(s: &runner::RunSummary, name: &str) -> f64 {

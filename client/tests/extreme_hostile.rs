@@ -2,17 +2,16 @@
 //! a clear engine error naming the step and the cause, or (where the input is legitimate
 //! physics) a correct run. Never a panic, never a hang.
 
+mod common;
+
+use common::preset_json;
+
 use serde_json::{json, Value};
 use sph_engine::{EngineError, InitialParticles, Simulation};
 use sph_runner::{self as runner, Quiet, RunError};
 
-fn preset(path: &str) -> Value {
-    let path = format!("{}/../cases/{path}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 fn sod(edit: impl FnOnce(&mut Value)) -> Value {
-    let mut c = preset("sod_1d");
+    let mut c = preset_json("sod_1d");
     edit(&mut c);
     c
 }
@@ -141,7 +140,7 @@ fn coincident_particles_are_refused() {
     assert_eq!(e[0].0, "/particles/1/box", "{e:?}");
     assert!(e[0].1.contains("overlaps"), "{e:?}");
     // Given to the engine directly: refused at set-up, naming both particles.
-    let scene = sph_runner::scene::scene_from_case(&validate(&preset("sod_1d")).unwrap());
+    let scene = sph_runner::scene::scene_from_case(&validate(&preset_json("sod_1d")).unwrap());
     let mut init: InitialParticles<1> = scene.particles().unwrap();
     init.x[7] = init.x[3];
     let Err(e) = Simulation::new(scene.config::<1>().unwrap(), init) else {

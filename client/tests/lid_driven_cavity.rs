@@ -1,14 +1,13 @@
 //! The lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982) (issue #4).
 
+mod common;
+
+use common::preset_case;
+
 use sph_engine::reference::ghia::LidDrivenCavity;
 use sph_engine::Frame;
 use sph_runner::reference::{case_reference, CaseReference};
 use sph_runner::{self as runner, Observer, ObserverError};
-
-fn preset(name: &str) -> sph_proto::Case {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default()).unwrap()
-}
 
 /// Sums the centre-line velocity at Ghia's points over the frames from `from` on.
 struct SteadyAverage {
@@ -52,7 +51,7 @@ impl Observer for SteadyAverage {
 /// 0.05 U.
 #[test]
 fn the_centre_line_matches_ghia_at_steady_state() {
-    let case = preset("lid_driven_cavity_2d");
+    let case = preset_case("lid_driven_cavity_2d");
     let Some(CaseReference::LidDrivenCavity(cavity)) = case_reference(&case) else {
         panic!("the preset declares the cavity reference");
     };

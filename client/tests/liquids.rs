@@ -1,16 +1,15 @@
 //! Weakly compressible liquids against their references (issue #4).
 
+mod common;
+
+use common::preset_case;
+
 use sph_engine::reference::Hydrostatic;
 use sph_runner::{self as runner, Quiet};
 
-fn preset(name: &str) -> sph_proto::Case {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default()).unwrap()
-}
-
 #[test]
 fn hydrostatic_tank_stays_at_rest_with_the_hydrostatic_pressure() {
-    let case = preset("hydrostatic_tank_2d");
+    let case = preset_case("hydrostatic_tank_2d");
     let s = runner::run(&case, &mut Quiet).unwrap();
     assert!((s.last.t - 2.0).abs() < 1e-12);
     let f = &s.final_frame;

@@ -3,6 +3,10 @@
 //! comparison's panels and series by their labels (present with the reference, absent
 //! without it), and the figures it shows against the engine's reference modules.
 
+mod common;
+
+use common::preset_json;
+
 use std::path::Path;
 
 use sph_client::plot::{self, PlotInput};
@@ -254,11 +258,6 @@ fn sph(args: &[&str]) -> std::process::Output {
     o
 }
 
-fn preset(name: &str) -> serde_json::Value {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 /// Writes `case` into `dir` as `NAME.json`.
 fn write_case(dir: &Path, name: &str, case: &serde_json::Value) -> std::path::PathBuf {
     let path = dir.join(format!("{name}.json"));
@@ -319,7 +318,7 @@ fn plot_with_and_without_reference(
 #[test]
 fn the_hydrostatic_tank_plots_its_pressure_against_depth() {
     // 20 × 20 particles to t = 0.2: a few hundred steps.
-    let mut case = preset("hydrostatic_tank_2d");
+    let mut case = preset_json("hydrostatic_tank_2d");
     case["particles"][0]["spacing"] = 0.05.into();
     case["time"]["end"] = 0.2.into();
     case["output"]["frame_interval"] = 0.05.into();
@@ -341,7 +340,7 @@ fn the_hydrostatic_tank_plots_its_pressure_against_depth() {
 /// drawn from the recording, shows the profiles at the recorded times with each one's largest
 /// slab error as the reference module measures it on the recorded frame.
 fn channel_flow_plot(name: &str, flow: &str) {
-    let mut case = preset(name);
+    let mut case = preset_json(name);
     case["time"]["end"] = 0.1.into();
     case["output"]["frame_interval"] = 0.025.into();
     let dir = tempfile::tempdir().unwrap();
@@ -391,7 +390,7 @@ fn couette_plots_its_profiles_against_the_series() {
 #[test]
 fn the_dam_break_plots_its_front_against_martin_and_moyce() {
     // 10 × 20 particles to t = 0.25, T = 1.1: past the first measurement (T = 0.832).
-    let mut case = preset("dam_break_2d");
+    let mut case = preset_json("dam_break_2d");
     case["particles"][0]["spacing"] = 0.1.into();
     case["time"]["end"] = 0.25.into();
     case["output"]["frame_interval"] = 0.05.into();
@@ -415,7 +414,7 @@ fn the_dam_break_plots_its_front_against_martin_and_moyce() {
 fn the_cavity_plots_its_centre_line_against_ghia() {
     // The preset's 50 × 50 to t = 0.1 (about 200 steps): far from steady, but the comparison
     // is drawn all the same.
-    let mut case = preset("lid_driven_cavity_2d");
+    let mut case = preset_json("lid_driven_cavity_2d");
     case["time"]["end"] = 0.1.into();
     case["output"]["frame_interval"] = 0.05.into();
     let svg = plot_with_and_without_reference(
@@ -448,7 +447,7 @@ fn the_cavity_plots_its_centre_line_against_ghia() {
 #[test]
 fn the_taylor_green_vortex_plots_its_decay_against_the_exact_one() {
     // 20 × 20 particles to t = 0.1, frames every 0.02: about a hundred steps.
-    let mut case = preset("taylor_green_2d");
+    let mut case = preset_json("taylor_green_2d");
     case["particles"][0]["spacing"] = 0.05.into();
     case["time"]["end"] = 0.1.into();
     case["output"]["frame_interval"] = 0.02.into();
@@ -505,7 +504,7 @@ fn sph_plot_of_a_missing_recording_or_an_invalid_case_fails_in_one_line() {
         err.contains("missing.mcap") && err.trim_end().lines().count() == 1,
         "{err}"
     );
-    let mut bad = preset("dam_break_2d");
+    let mut bad = preset_json("dam_break_2d");
     bad["particles"][0]["spacing"] = (-0.1).into();
     let invalid = run(&write_case(dir.path(), "bad", &bad));
     assert_eq!(invalid.status.code(), Some(2));

@@ -1,14 +1,13 @@
 //! The Sod shock tube (Sod 1978) against the exact Riemann solution, through the same path as
 //! `sph run`: case JSON → validation → runner → engine.
 
+mod common;
+
+use common::preset_json;
+
 use serde_json::Value;
 use sph_engine::reference::ShockTube;
 use sph_runner::{self as runner, Quiet, RunSummary};
-
-fn preset(name: &str) -> Value {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
 
 fn run(case: &Value) -> (RunSummary, ShockTube) {
     let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
@@ -28,7 +27,7 @@ fn respace(mut case: Value, factor: f64) -> Value {
 
 /// The 1D tube with the spacings of `case` (a 2D or 3D tube).
 fn as_1d(case: &Value) -> Value {
-    let mut one = preset("sod_1d");
+    let mut one = preset_json("sod_1d");
     for (b1, b) in one["particles"]
         .as_array_mut()
         .unwrap()
@@ -42,7 +41,7 @@ fn as_1d(case: &Value) -> Value {
 
 #[test]
 fn sod_1d_preset_meets_the_l1_bar_and_places_the_shock() {
-    let (s, tube) = run(&preset("sod_1d"));
+    let (s, tube) = run(&preset_json("sod_1d"));
     let e = s.shock_tube.unwrap();
     println!(
         "sod_1d: L1 ρ {:.5} v {:.5} P {:.5} u {:.5}",
@@ -81,8 +80,8 @@ fn sod_1d_preset_meets_the_l1_bar_and_places_the_shock() {
 
 #[test]
 fn sod_1d_converges_when_the_spacing_is_halved() {
-    let (coarse, _) = run(&preset("sod_1d"));
-    let (fine, _) = run(&respace(preset("sod_1d"), 0.5));
+    let (coarse, _) = run(&preset_json("sod_1d"));
+    let (fine, _) = run(&respace(preset_json("sod_1d"), 0.5));
     let (c, f) = (
         coarse.shock_tube.unwrap().l1_density,
         fine.shock_tube.unwrap().l1_density,
@@ -95,7 +94,7 @@ fn sod_1d_converges_when_the_spacing_is_halved() {
 }
 
 fn multi_d_matches_1d(name: &str) {
-    let case = preset(name);
+    let case = preset_json(name);
     let bin = case["particles"][1]["spacing"].as_f64().unwrap();
     let (s, tube) = run(&case);
     let l1 = tube.cross_section_l1_density(&s.final_frame, bin);
@@ -132,7 +131,7 @@ fn sod_1d_pysph_preset_meets_the_peer_figure() {
     // PySPH's best schemes there; the bar is the upper end of that range, measured as our
     // particle mean over −0.4 ≤ x ≤ 0.4 (stricter than a mean over the whole tube, which also
     // counts the undisturbed particles near the walls).
-    let case = preset("sod_1d_pysph");
+    let case = preset_json("sod_1d_pysph");
     let (s, _) = run(&case);
     let e = s.shock_tube.unwrap();
     println!(

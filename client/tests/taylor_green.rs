@@ -1,13 +1,12 @@
 //! The Taylor–Green vortex (issue #4): the preset's start against the exact solution, with the
 //! transport-velocity formulation (Adami et al. 2013).
 
+mod common;
+
+use common::preset_case;
+
 use sph_engine::reference::TaylorGreen;
 use sph_runner::{self as runner, Quiet};
-
-fn preset(name: &str) -> sph_proto::Case {
-    let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    sph_proto::parse_case(&std::fs::read_to_string(path).unwrap(), &Default::default()).unwrap()
-}
 
 const VORTEX: TaylorGreen = TaylorGreen {
     u0: 1.0,
@@ -24,7 +23,7 @@ const VORTEX: TaylorGreen = TaylorGreen {
 /// the bar is 1 %, twice that.
 #[test]
 fn the_vortex_starts_on_the_exact_decay() {
-    let mut case = preset("taylor_green_2d");
+    let mut case = preset_case("taylor_green_2d");
     case.time.end = 0.05;
     let s = runner::run(&case, &mut Quiet).unwrap();
     let e = VORTEX.errors(&s.final_frame);

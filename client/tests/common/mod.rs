@@ -1,0 +1,21 @@
+//! Loading the presets in `cases/`, shared by the client's tests.
+#![allow(dead_code)]
+
+/// The path of preset `name` (e.g. `"sod_1d"` or `"extreme/toro_3"`).
+pub fn preset_path(name: &str) -> String {
+    format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Preset `name` as JSON, for tests that edit it.
+pub fn preset_json(name: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(preset_path(name)).unwrap()).unwrap()
+}
+
+/// Preset `name`, validated.
+pub fn preset_case(name: &str) -> sph_proto::Case {
+    sph_proto::parse_case(
+        &std::fs::read_to_string(preset_path(name)).unwrap(),
+        &Default::default(),
+    )
+    .unwrap()
+}
