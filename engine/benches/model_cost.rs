@@ -80,6 +80,7 @@ fn liquid_3d(n: usize) -> Scene {
         xsph: None,
         shepard_every: None,
         transport: None,
+        edac: None,
     }
 }
 

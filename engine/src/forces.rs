@@ -35,6 +35,7 @@ struct Rates<const D: usize> {
     dalpha: f64,
     dalpha_u: f64,
     a_transport: Vector<D>,
+    dp: f64,
 }
 
 /// Computes `a`, `du`, `drho`, `dalpha` (when allocated), `v_sig` and the neighbour counts of the fluid
@@ -54,7 +55,21 @@ pub fn compute<const D: usize>(
     let no_slip = terms.wall_slip == WallSlip::NoSlip;
     let switch = terms.viscosity_switch;
     let u_switch = terms.conductivity_switch;
-    // P/(Ω ρ²) of every particle, once per evaluation rather than once per pair.
+    let edac = terms.edac;
+    // 1/(Ω ρ²) of every particle (EDAC only) and P/(Ω ρ²), once per evaluation rather than once
+    // per pair.
+    let unit: Vec<f64> = if edac.is_some() {
+        (0..pr.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|i| {
+                let omega = if has_omega { pr.omega[i] } else { 1.0 };
+                1.0 / (omega * pr.rho[i] * pr.rho[i])
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let f: Vec<f64> = (0..pr.len())
         .into_par_iter()
         .with_min_len(1024)
@@ -84,6 +99,11 @@ pub fn compute<const D: usize>(
                 let mut compression = 0.0;
                 let mut laplacian_u = 0.0;
                 let mut a_transport = Vector::<D>::zeros();
+                // EDAC: dp/dt, the neighbourhood's pressure sum and count, and the gradient of
+                // a unit pressure Σ_b m_b (g_a ∇W_a + g_b ∇W_b), g = 1/(Ω ρ²), that p̄_a scales.
+                let mut dp = 0.0;
+                let (mut p_sum, mut p_count) = (0.0, 0u32);
+                let mut unit_gradient = Vector::<D>::zeros();
                 grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
                     let hb = pr.h[b];
                     let hmax = ha.max(hb);
@@ -92,6 +112,10 @@ pub fn compute<const D: usize>(
                     }
                     if r2 < zeta * zeta * ha * ha {
                         neighbours += 1;
+                        if edac.is_some() {
+                            p_sum += pr.p[b];
+                            p_count += 1;
+                        }
                     }
                     if r2 <= 0.0 {
                         return; // self, or a coincident particle: no direction, no force
@@ -163,6 +187,11 @@ pub fn compute<const D: usize>(
                     let scalar = fa * dwa + fb * dwb + pi * f_mean;
                     acc -= (m_b * scalar * inv_r) * r_ab;
                     let vr_over_r = vr * inv_r;
+                    if let Some(e) = &edac {
+                        unit_gradient += (m_b * (unit[a] * dwa + unit[b] * dwb) * inv_r) * r_ab;
+                        let h_mean = 0.5 * (ha + hb);
+                        dp += e.dp(m_b, rho_a, rho_b, pa, pb, f_mean * vr_over_r, r2, f_mean, h_mean);
+                    }
                     if has_u {
                         du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
                     }
@@ -216,6 +245,10 @@ pub fn compute<const D: usize>(
                     let w = vr_over_r.min(0.0);
                     v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
                 });
+                if p_count > 0 {
+                    // p − p̄_a in place of p on both sides of the pressure gradient.
+                    acc += (p_sum / f64::from(p_count)) * unit_gradient;
+                }
                 if let Some(g) = terms.gravity {
                     acc += g;
                 }
@@ -237,6 +270,7 @@ pub fn compute<const D: usize>(
                     dalpha,
                     dalpha_u,
                     a_transport,
+                    dp,
                 }
             })
             .collect();
@@ -244,6 +278,7 @@ pub fn compute<const D: usize>(
             (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
         let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
         let has_transport = !p.a_transport.is_empty();
+        let has_dp = !p.dp.is_empty();
         for (i, r) in rates.into_iter().enumerate() {
             let i = block + i;
             p.a[i] = r.a;
@@ -258,6 +293,9 @@ pub fn compute<const D: usize>(
             }
             if has_drho {
                 p.drho[i] = r.drho;
+            }
+            if has_dp {
+                p.dp[i] = r.dp;
             }
             if has_alpha {
                 p.dalpha[i] = r.dalpha;

@@ -9,12 +9,13 @@
 //! the predictors `v¹* = v½ + Δt/2 a⁰`, `u¹* = u½ + Δt/2 u̇⁰`; `v¹ = v½ + Δt/2 a¹`,
 //! `u¹ = u½ + Δt/2 u̇¹`.
 //!
-//! The switches' α and α_u are advanced like u, and kept within their bounds after each update.
+//! EDAC's pressure is advanced like u and ρ; the switches' α and α_u are advanced like u, and
+//! kept within their bounds after each update.
 //! Particles drift with `v`, or with XSPH's or the transport velocity's correction of it.
 
 use crate::config::Integrator;
 use crate::error::EngineError;
-use crate::particles::Vector;
+use crate::particles::{Particles, Vector};
 use crate::simulation::Simulation;
 
 /// Advances `sim` by `dt` with its configured integrator.
@@ -80,20 +81,38 @@ fn advance_switches<const D: usize>(
     }
 }
 
+/// The scalar states advanced by their rates like the velocity: u by du/dt (energy equation),
+/// ρ by dρ/dt (continuity density), p by dp/dt (EDAC); empty for those a scene lacks.
+fn rated_scalars<const D: usize>(p: &mut Particles<D>) -> [(&mut [f64], &[f64]); 3] {
+    let (nu, nr, np) = (p.du.len(), p.drho.len(), p.dp.len());
+    [
+        (&mut p.u[..nu], &p.du),
+        (&mut p.rho[..nr], &p.drho),
+        (&mut p.p[..np], &p.dp),
+    ]
+}
+
+fn snapshot_scalars<const D: usize>(p: &mut Particles<D>) -> [Vec<f64>; 3] {
+    rated_scalars(p).map(|(s, _)| s.to_vec())
+}
+
+/// `s += dt · ds/dt` for every rated scalar, from `base` (the current values when `None`).
+fn kick_scalars<const D: usize>(p: &mut Particles<D>, base: Option<&[Vec<f64>; 3]>, dt: f64) {
+    for (k, (s, rate)) in rated_scalars(p).into_iter().enumerate() {
+        for i in 0..s.len() {
+            let from = base.map_or(s[i], |b| b[k][i]);
+            s[i] = from + dt * rate[i];
+        }
+    }
+}
+
 fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
     let n = sim.p.n_real;
     let half = 0.5 * dt;
     drift(sim, half, dt);
     let p = &mut sim.p;
-    let nu = p.du.len(); // 0 without an energy equation
-    let u0: Vec<f64> = p.u[..nu].to_vec();
-    let rho0: Vec<f64> = p.rho[..p.drho.len()].to_vec();
-    for i in 0..nu {
-        p.u[i] += half * p.du[i];
-    }
-    for (i, dr) in p.drho.iter().enumerate() {
-        p.rho[i] += half * dr;
-    }
+    let scalars0 = snapshot_scalars(p);
+    kick_scalars(p, None, half);
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
     let switches0 = switch_state(sim);
     advance_switches(sim, None, half);
@@ -105,12 +124,7 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     for i in 0..n {
         p.v[i] += dt * p.a[i];
     }
-    for i in 0..nu {
-        p.u[i] = u0[i] + dt * p.du[i];
-    }
-    for (i, r0) in rho0.iter().enumerate() {
-        p.rho[i] = r0 + dt * p.drho[i];
-    }
+    kick_scalars(p, Some(&scalars0), dt);
     drift(sim, half, dt);
     Ok(())
 }
@@ -119,28 +133,17 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     let n = sim.p.n_real;
     let half = 0.5 * dt;
     let p = &mut sim.p;
-    let nu = p.du.len();
     for i in 0..n {
         p.v[i] += half * p.a[i];
     }
-    for i in 0..nu {
-        p.u[i] += half * p.du[i];
-    }
-    for (i, dr) in p.drho.iter().enumerate() {
-        p.rho[i] += half * dr;
-    }
+    kick_scalars(p, None, half);
     advance_switches(sim, None, half);
     drift(sim, dt, dt);
     let p = &mut sim.p;
-    let u_half: Vec<f64> = p.u[..nu].to_vec();
-    let rho_half: Vec<f64> = p.rho[..p.drho.len()].to_vec();
-    for (i, dr) in p.drho.iter().enumerate() {
-        p.rho[i] += half * dr;
-    }
+    let scalars_half = snapshot_scalars(p);
+    // Predictors at the end of the step for the force evaluation.
+    kick_scalars(p, None, half);
     let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
-    for i in 0..nu {
-        p.u[i] += half * p.du[i];
-    }
     let switches_half = switch_state(sim);
     advance_switches(sim, None, half);
     sim.update_density()?;
@@ -151,11 +154,6 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     for i in 0..n {
         p.v[i] += half * p.a[i];
     }
-    for i in 0..nu {
-        p.u[i] = u_half[i] + half * p.du[i];
-    }
-    for (i, r) in rho_half.iter().enumerate() {
-        p.rho[i] = r + half * p.drho[i];
-    }
+    kick_scalars(p, Some(&scalars_half), half);
     Ok(())
 }

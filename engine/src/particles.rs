@@ -7,7 +7,7 @@
 //! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
 //! `alpha`/`dalpha` only with a viscosity switch, `alpha_u`/`dalpha_u` only with a conductivity
 //! switch.
-//! `a_transport`/`v_shift` only with the transport velocity.
+//! `a_transport`/`v_shift` only with the transport velocity, `dp` only with EDAC.
 
 use nalgebra::SVector;
 
@@ -63,6 +63,8 @@ pub struct Particles<const D: usize> {
     pub a_transport: Vec<Vector<D>>,
     /// ṽ − v of each fluid particle in its last drift (transport velocity).
     pub v_shift: Vec<Vector<D>>,
+    /// dp/dt of each fluid particle (EDAC only: its pressure is then a state of its own).
+    pub dp: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -170,7 +172,8 @@ impl<const D: usize> Particles<D> {
                 + self.alpha.capacity()
                 + self.dalpha.capacity()
                 + self.alpha_u.capacity()
-                + self.dalpha_u.capacity())
+                + self.dalpha_u.capacity()
+                + self.dp.capacity())
                 * f
             + (self.v_wall.capacity()
                 + self.xsph.capacity()

@@ -8,7 +8,7 @@ use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::particles::Vector;
 use crate::physics::{
-    DeltaSph, Eos, Morris1997, MorrisMonaghan1997, Price2008, Price2008Switch, Terms,
+    DeltaSph, Edac, Eos, Morris1997, MorrisMonaghan1997, Price2008, Price2008Switch, Terms,
     TransportVelocity, Viscosity, WallSlip,
 };
 use crate::reference::TaylorGreen;
@@ -152,6 +152,8 @@ pub struct Scene {
     pub shepard_every: Option<u32>,
     /// Transport-velocity formulation; its background pressure is not in the EOS.
     pub transport: Option<TransportVelocity>,
+    /// EDAC's damping coefficient α: the pressure is evolved by its own equation (tait EOS only).
+    pub edac: Option<f64>,
 }
 
 fn vector<const D: usize>(v: &[f64], what: &str) -> Result<Vector<D>, EngineError> {
@@ -227,9 +229,15 @@ impl Scene {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
                 }
                 let side = block.counts[0] as f64 * block.spacing;
+                let mut thermo = block.thermo;
                 let rho = match (hydro, &block.velocity_field, self.eos) {
                     (Some((t, up, top, g)), _, _) => {
                         t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure)
+                    }
+                    // EDAC carries the field's pressure itself; the liquid stays at its density.
+                    (None, Some(field), Eos::Tait(t)) if self.edac.is_some() => {
+                        thermo = InitialThermo::Pressure(field.pressure(&x, &min, side, t.rho0)?);
+                        block.density
                     }
                     (None, Some(field), Eos::Tait(t)) => {
                         t.density(field.pressure(&x, &min, side, t.rho0)? + t.background_pressure)
@@ -262,7 +270,7 @@ impl Scene {
                         });
                         init.m.push(rho * volume);
                         init.rho.push(rho);
-                        init.thermo.push(block.thermo);
+                        init.thermo.push(thermo);
                     }
                     BlockKind::Wall => {
                         init.wall_x.push(x);
@@ -415,6 +423,13 @@ impl Scene {
                 wall_slip: self.wall_slip,
                 xsph: self.xsph,
                 transport: self.transport,
+                edac: match (self.edac, self.eos) {
+                    (Some(alpha), Eos::Tait(t)) => Some(Edac { alpha, c0: t.c0 }),
+                    (Some(_), _) => {
+                        return Err(EngineError::InvalidScene("EDAC needs the tait EOS".into()))
+                    }
+                    (None, _) => None,
+                },
             },
             integrator: self.integrator,
             time: self.time,

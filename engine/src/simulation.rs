@@ -177,7 +177,21 @@ impl<const D: usize> Simulation<D> {
             } else {
                 Vec::new()
             },
+            dp: if cfg.terms.edac.is_some() {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
         };
+        // EDAC's pressure is a state: from the initial pressure, or the EOS at the nominal density.
+        if cfg.terms.edac.is_some() {
+            for (i, th) in init.thermo.iter().enumerate() {
+                p.p[i] = match *th {
+                    InitialThermo::Pressure(p0) => p0,
+                    _ => cfg.terms.eos.pressure_and_sound_speed(p.rho[i], 0.0).0,
+                };
+            }
+        }
         for i in 0..n {
             let (mut x, mut v) = (p.x[i], p.v[i]);
             cfg.domain.confine(&mut x, &mut v);
@@ -464,9 +478,15 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    /// Pressure and sound speed of the fluid particles from their density and energy.
+    /// Pressure and sound speed of the fluid particles from their density and energy. With EDAC
+    /// the pressure is a state of its own and the sound speed is c0.
     pub(crate) fn apply_eos(&mut self) {
         let started = Instant::now();
+        if let Some(edac) = self.cfg.terms.edac {
+            self.p.c[..self.p.n_real].fill(edac.c0);
+            add_since(&mut self.timing.density, started);
+            return;
+        }
         let eos = self.cfg.terms.eos;
         let has_u = !self.p.u.is_empty();
         for i in 0..self.p.n_real {

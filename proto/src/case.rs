@@ -499,6 +499,17 @@ pub struct Sph {
     pub xsph: Option<f64>,
     /// Particle shifting.
     pub shifting: Shifting,
+    /// How a liquid's pressure is found.
+    pub pressure: Pressure,
+}
+
+/// How a liquid's pressure is found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pressure {
+    /// From the density, by the equation of state.
+    EquationOfState,
+    /// Evolved by the EDAC equation with damping coefficient α (tait equation of state only).
+    Edac { alpha: f64 },
 }
 
 /// Particle shifting against the tensile instability.

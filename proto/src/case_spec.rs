@@ -14,7 +14,9 @@ pub use physics::{
     ConductivitySpec, ConductivitySwitchSpec, EosSpec, PhysicalViscositySpec, PhysicsSpec,
     ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };
-pub use sph::{DensitySpec, IntegratorSpec, KernelSpec, ShiftingSpec, SmoothingSpec, SphSpec};
+pub use sph::{
+    DensitySpec, IntegratorSpec, KernelSpec, PressureSpec, ShiftingSpec, SmoothingSpec, SphSpec,
+};
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

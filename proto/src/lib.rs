@@ -58,13 +58,13 @@ mod validate;
 pub use case::{
     Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain,
     EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics,
-    RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
+    Pressure, RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
     ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,
-    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, RadialVelocitySpec, ReferenceSpec,
+    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec, ReferenceSpec,
     RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec,
     ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };

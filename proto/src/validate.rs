@@ -14,12 +14,12 @@ use check::Checker;
 
 use crate::case::{
     Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos, Integrator,
-    Kernel, Limits, Output, PhysicalViscosity, Physics, Shifting, Sph, Time, Viscosity,
+    Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure, Shifting, Sph, Time, Viscosity,
     ViscositySwitch, WallSlip,
 };
 use crate::case_spec::{
     BoundarySpec, CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, EosSpec,
-    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, ShiftingSpec,
+    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, ShiftingSpec,
     SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
 };
 use crate::error::ValidationErrors;
@@ -432,6 +432,21 @@ fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
             }
         },
     };
+    let pressure = match spec.pressure {
+        PressureSpec::EquationOfState => Some(Pressure::EquationOfState),
+        PressureSpec::Edac { alpha } => {
+            let alpha = c.within("/sph/pressure/edac/alpha", alpha, (0.0, 10.0), false);
+            if !matches!(eos, EosSpec::Tait { .. }) {
+                c.push(
+                    "/sph/pressure",
+                    "edac evolves a liquid's pressure: it needs the tait equation of state",
+                );
+                None
+            } else {
+                alpha.map(|alpha| Pressure::Edac { alpha })
+            }
+        }
+    };
     Some(Sph {
         kernel,
         eta: eta?,
@@ -450,6 +465,7 @@ fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
         shepard_every: shepard_every?,
         xsph: xsph?,
         shifting: shifting?,
+        pressure: pressure?,
     })
 }
 

@@ -8,7 +8,7 @@ use common::{errors, malformed, refused, sod_1d, sod_2d};
 use serde_json::{json, Value};
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, BlockKind, Boundary, Case, CaseSpec, Conductivity,
-    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Reference, Shifting, Thermo,
+    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Pressure, Reference, Shifting, Thermo,
     WallSlip,
 };
 
@@ -394,6 +394,25 @@ fn shifting() {
         "/sph/shifting",
         "transport_velocity needs the tait equation of state",
     );
+}
+
+#[test]
+fn edac_pressure() {
+    let mut c = tank();
+    assert_eq!(valid(&c).sph.pressure, Pressure::EquationOfState);
+    c["sph"]["pressure"] = json!({ "edac": {} });
+    assert_eq!(valid(&c).sph.pressure, Pressure::Edac { alpha: 0.5 });
+    c["sph"]["pressure"] = json!({ "edac": { "alpha": 0.0 } });
+    refused(
+        c.clone(),
+        "/sph/pressure/edac/alpha",
+        "must be in (0, 10], got 0",
+    );
+    c["sph"]["pressure"] = json!("edac_tvf");
+    malformed(&c.to_string(), "/sph/pressure", "unknown variant `edac_tvf`");
+    let mut c = sod_1d();
+    c["sph"]["pressure"] = json!({ "edac": { "alpha": 0.5 } });
+    refused(c, "/sph/pressure", "it needs the tait equation of state");
 }
 
 #[test]

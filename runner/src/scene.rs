@@ -178,6 +178,10 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
         },
         xsph: sph.xsph,
         shepard_every: sph.shepard_every,
+        edac: match sph.pressure {
+            proto::Pressure::EquationOfState => None,
+            proto::Pressure::Edac { alpha } => Some(alpha),
+        },
         transport: match (transport_velocity, case.physics.eos) {
             (
                 true,

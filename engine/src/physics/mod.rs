@@ -14,6 +14,7 @@ pub mod morris1997_viscosity;
 pub mod morris_monaghan1997_switch;
 pub mod price2008_conductivity;
 pub mod price2008_conductivity_switch;
+pub mod ramachandran2019_edac;
 pub mod tait;
 
 pub use adami2012_wall::WallSlip;
@@ -27,6 +28,7 @@ pub use morris1997_viscosity::Morris1997;
 pub use morris_monaghan1997_switch::MorrisMonaghan1997;
 pub use price2008_conductivity::Price2008;
 pub use price2008_conductivity_switch::Price2008Switch;
+pub use ramachandran2019_edac::Edac;
 pub use tait::Tait;
 
 /// The equation of state.
@@ -135,4 +137,8 @@ pub struct Terms<const D: usize> {
     /// Transport-velocity formulation (Adami et al. 2013): particles drift with
     /// `v_a + Δt/2 â_a`, and the momentum equation gains the stress of that correction.
     pub transport: Option<TransportVelocity>,
+    /// EDAC (Ramachandran & Puri 2019): the pressure is evolved by its own equation instead of
+    /// following the density through the EOS (which then gives only ρ0 and c0), and the
+    /// pressure gradient takes out each particle's neighbourhood mean.
+    pub edac: Option<Edac>,
 }

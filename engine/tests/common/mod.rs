@@ -55,6 +55,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
         xsph: None,
         shepard_every: None,
         transport: None,
+        edac: None,
     }
 }
 

@@ -41,6 +41,8 @@ pub struct SphSpec {
     pub xsph: Option<f64>,
     /// Particle shifting against the tensile instability of internal flows. Default: `"none"`.
     pub shifting: ShiftingSpec,
+    /// How a liquid's pressure is found. Default: `"equation_of_state"`.
+    pub pressure: PressureSpec,
 }
 
 impl Default for SphSpec {
@@ -57,6 +59,7 @@ impl Default for SphSpec {
             shepard_every: None,
             xsph: None,
             shifting: ShiftingSpec::default(),
+            pressure: PressureSpec::default(),
         }
     }
 }
@@ -123,6 +126,30 @@ pub enum ShiftingSpec {
     /// 292: particles are advected with a velocity corrected by a background pressure, taken
     /// from the tait `background_pressure` (which must then be > 0).
     TransportVelocity,
+}
+
+/// How the pressure of a liquid is found.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum PressureSpec {
+    /// From the density, by the equation of state.
+    #[default]
+    EquationOfState,
+    /// The entropically damped artificial compressibility scheme of Ramachandran & Puri
+    /// (2019): the pressure is a particle variable evolved by `dp/dt = −ρ c0² ∇·v + ν_e ∇²p`,
+    /// `ν_e = α c0 h / 8`, and each particle's pressure gradient takes out its neighbourhood's
+    /// mean pressure. The tait equation of state then gives only ρ0 and c0. It keeps internal
+    /// flows accurate where a density error on a distorted lattice would become a spurious
+    /// pressure (the Taylor–Green vortex). Only with the tait equation of state.
+    Edac {
+        /// Damping coefficient α (dimensionless, in (0, 10]). Default: 0.5.
+        #[serde(default = "default_edac_alpha")]
+        alpha: f64,
+    },
+}
+
+fn default_edac_alpha() -> f64 {
+    0.5
 }
 
 fn default_h_tolerance() -> f64 {
