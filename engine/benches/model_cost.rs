@@ -45,6 +45,7 @@ fn liquid_3d(n: usize) -> Scene {
             energy_injection: None,
             radial_velocity: None,
             velocity_field: None,
+            jitter: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.3,

@@ -13,6 +13,8 @@ use crate::physics::{
 };
 use crate::reference::TaylorGreen;
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// What a block's particles are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,6 +45,9 @@ pub struct LatticeBlock {
     pub radial_velocity: Option<RadialVelocity>,
     /// A velocity field replacing `velocity` (fluid blocks).
     pub velocity_field: Option<VelocityField>,
+    /// Each particle displaced from its site by a uniform random offset in `[−a/2, a/2]·spacing`
+    /// per axis, seeded by the block's index (reproducible).
+    pub jitter: Option<f64>,
 }
 
 /// `energy` shared among a block's particles within `radius` of `centre` in proportion to their
@@ -220,6 +225,9 @@ impl Scene {
                 None => None,
             };
             let first = init.x.len();
+            let mut jitter = block
+                .jitter
+                .map(|a| (a * block.spacing, ChaCha8Rng::seed_from_u64(b as u64)));
             let mut injected: Vec<usize> = Vec::new();
             let total: usize = block.counts.iter().product();
             let mut idx = [0usize; D];
@@ -227,6 +235,11 @@ impl Scene {
                 let mut x = min;
                 for k in 0..D {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
+                }
+                if let Some((amplitude, rng)) = &mut jitter {
+                    for k in 0..D {
+                        x[k] += *amplitude * (rng.gen::<f64>() - 0.5);
+                    }
                 }
                 let side = block.counts[0] as f64 * block.spacing;
                 let mut thermo = block.thermo;

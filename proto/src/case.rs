@@ -260,6 +260,8 @@ pub struct Block {
     pub radial_velocity: Option<RadialVelocity>,
     /// A velocity field replacing `velocity` (fluid blocks only).
     pub velocity_field: Option<VelocityField>,
+    /// Random displacement of the particles from their sites, as a fraction of the spacing.
+    pub jitter: Option<f64>,
 }
 
 /// Energy shared, in proportion to mass, among a block's particles within `radius` of

@@ -135,6 +135,14 @@ pub struct BlockSpec {
     /// Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_field: Option<VelocityFieldSpec>,
+    /// Displace every particle from its lattice site by a random offset, uniform in
+    /// `[−a/2, a/2]·spacing` on each axis, with `a` in [0, 0.5]. The offsets come from a fixed
+    /// seed (the block's index), so runs stay reproducible. A perfect lattice is a symmetric
+    /// state that a straining flow can deform without the transport velocity noticing (its
+    /// correction vanishes on any uniformly strained lattice); a jittered start lets it act
+    /// from the first step (the Taylor–Green vortex; PySPH's `--perturb`). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<f64>,
 }
 
 /// Energy added to the particles of a block that lie within `radius` of `centre`, shared in

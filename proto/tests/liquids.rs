@@ -694,3 +694,13 @@ fn a_velocity_field_is_refused_where_it_cannot_apply() {
         "{errors:#?}"
     );
 }
+
+#[test]
+fn a_block_may_be_jittered_by_up_to_half_a_spacing() {
+    let mut c = vortex();
+    assert_eq!(valid(&c).blocks[0].jitter, None);
+    c["particles"][0]["jitter"] = json!(0.1);
+    assert_eq!(valid(&c).blocks[0].jitter, Some(0.1));
+    c["particles"][0]["jitter"] = json!(0.7);
+    refused(c, "/particles/0/jitter", "must be in [0, 0.5], got 0.7");
+}

@@ -47,6 +47,7 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                     VelocityField::TaylorGreen { amplitude }
                 }
             }),
+            jitter: b.jitter,
         })
         .collect();
     let sph = &case.sph;

@@ -26,6 +26,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
             energy_injection: None,
             radial_velocity: None,
             velocity_field: None,
+            jitter: None,
         }],
         kernel: Kernel::CubicSpline,
         eta: 1.2,

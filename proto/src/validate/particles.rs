@@ -73,6 +73,10 @@ pub(crate) fn blocks(
             },
         );
         let radial = radial_velocity(c, &p, spec, dimension);
+        let jitter = match spec.jitter {
+            None => Some(None),
+            Some(a) => c.within(&format!("{p}/jitter"), a, (0.0, 0.5), true).map(Some),
+        };
         if let (Some(l), Some(domain)) = (&region, domain) {
             inside(c, &p, l, domain);
             overlaps(c, &p, l, &lattices, domain);
@@ -88,6 +92,7 @@ pub(crate) fn blocks(
             Some(energy_injection),
             Some(radial_velocity),
             Some(velocity_field),
+            Some(jitter),
         ) = (
             &region,
             spacing,
@@ -99,6 +104,7 @@ pub(crate) fn blocks(
             injection,
             radial,
             velocity_field,
+            jitter,
         ) {
             blocks.push(Block {
                 kind: match spec.kind {
@@ -116,6 +122,7 @@ pub(crate) fn blocks(
                 energy_injection,
                 radial_velocity,
                 velocity_field,
+                jitter,
             });
         }
         lattices.push(region);
