@@ -15,6 +15,8 @@
 //! of its pressure gradient (`p_a − p̄_a`, `p_b − p̄_a`), which removes the gradient's error on an
 //! irregular lattice where the pressure level is large against its variation.
 
+use super::morris1997_viscosity::LAPLACIAN_EPSILON;
+
 /// EDAC with damping coefficient α (Ramachandran & Puri recommend 0.5) and sound speed c0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Edac {
@@ -49,7 +51,7 @@ impl Edac {
         // Morris's laplacian with the pair's harmonic mean of ν_e ρ, as for the viscosity.
         let nu = self.diffusivity(h_mean);
         let diffusion = m_b * nu * (rho_a + rho_b) * r2.sqrt() * f_mean
-            / (rho_a * rho_b * (r2 + 0.01 * h_mean * h_mean))
+            / (rho_a * rho_b * (r2 + LAPLACIAN_EPSILON * h_mean * h_mean))
             * (p_a - p_b);
         compression + diffusion
     }
