@@ -300,10 +300,15 @@ impl CaseReference {
                 vec![("centre_line_u_max_error", cavity.max_error(frame)?)]
             }
             Self::Sedov { blast, shell } => {
+                // L1(ρ) first: a norm of the whole profile, unlike the shock radius, which is
+                // quantised to ±¼ spacing by the shells and so cannot show a convergence order.
                 let e = blast.errors(frame, *shell);
                 vec![
-                    ("shock_radius_relative_error", e.shock_radius_error),
                     ("l1_density", e.l1_density),
+                    ("shock_radius_relative_error", e.shock_radius_error),
+                    ("l1_velocity", e.l1_velocity),
+                    ("l1_pressure", e.l1_pressure),
+                    ("linf_density", e.linf_density),
                     ("shock_radius", e.shock_radius),
                     ("exact_shock_radius", e.exact_shock_radius),
                 ]
@@ -328,4 +333,60 @@ impl CaseReference {
 /// The errors of `frame` (the final one) against `case`'s reference, if it declares one.
 pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceReport> {
     case_reference(case)?.errors(frame)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn preset(name: &str) -> proto::Case {
+        let path = format!("{}/../cases/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let json = std::fs::read_to_string(&path).expect("preset");
+        proto::parse_case(&json, &Default::default()).expect("valid preset")
+    }
+
+    #[test]
+    fn sedov_reports_the_profile_norms_with_l1_density_first() {
+        let case = preset("extreme/sedov_2d");
+        let Some(CaseReference::Sedov { blast, shell }) = case_reference(&case) else {
+            panic!("sedov_2d declares a sedov reference");
+        };
+        assert_eq!(shell, 0.005, "half the preset's spacing");
+        // The preset's lattice at t = 0.1 carrying the exact profile: every norm vanishes.
+        let t = 0.1;
+        let mut frame = Frame {
+            t,
+            ..Frame::default()
+        };
+        for i in 0..100 {
+            for j in 0..100 {
+                let x = [-0.495 + 0.01 * i as f64, -0.495 + 0.01 * j as f64, 0.0];
+                let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
+                let vr = blast.radial_speed(r, t);
+                frame.x.push(x);
+                frame.v.push([vr * x[0] / r, vr * x[1] / r, 0.0]);
+                frame.rho.push(blast.density(r, t));
+                frame.p.push(blast.pressure(r, t));
+            }
+        }
+        let report = reference_errors(&case, &frame).expect("measurable");
+        let names: Vec<&str> = report.errors.iter().map(|e| e.0).collect();
+        assert_eq!(
+            names,
+            [
+                "l1_density",
+                "shock_radius_relative_error",
+                "l1_velocity",
+                "l1_pressure",
+                "linf_density",
+                "shock_radius",
+                "exact_shock_radius"
+            ]
+        );
+        for (name, e) in &report.errors[..5] {
+            // The radius is read off shells half a spacing wide: ±¼ spacing of 0.365.
+            let bar = if *name == "shock_radius_relative_error" { 0.0025 / 0.36 } else { 1e-12 };
+            assert!(e.abs() <= bar, "{name} = {e}");
+        }
+    }
 }

@@ -125,23 +125,45 @@ impl SedovSolution {
         })
     }
 
+    /// Column `k` of the profile (1 G, 2 V, 3 Z) at `λ ≤ 1`, linearly interpolated.
+    fn interpolate(&self, lambda: f64, k: usize) -> f64 {
+        let i = self.profile.partition_point(|p| p[0] < lambda);
+        if i == 0 {
+            return self.profile[0][k];
+        }
+        let (a, b) = (
+            self.profile[i - 1],
+            self.profile[i.min(self.profile.len() - 1)],
+        );
+        if b[0] == a[0] {
+            return b[k];
+        }
+        a[k] + (lambda - a[0]) / (b[0] - a[0]) * (b[k] - a[k])
+    }
+
     /// `G(λ) = ρ/ρ0` behind the shock (λ ≤ 1), 1 ahead of it.
     pub fn density_ratio(&self, lambda: f64) -> f64 {
         if lambda > 1.0 {
             return 1.0;
         }
-        let k = self.profile.partition_point(|p| p[0] < lambda);
-        if k == 0 {
-            return self.profile[0][1];
+        self.interpolate(lambda, 1)
+    }
+
+    /// `V(λ)`, the radial speed over `r/t`, behind the shock; 0 ahead of it (gas at rest).
+    pub fn speed_ratio(&self, lambda: f64) -> f64 {
+        if lambda > 1.0 {
+            return 0.0;
         }
-        let (a, b) = (
-            self.profile[k - 1],
-            self.profile[k.min(self.profile.len() - 1)],
-        );
-        if b[0] == a[0] {
-            return b[1];
+        self.interpolate(lambda, 2)
+    }
+
+    /// `Z(λ)`, the squared sound speed over `(r/t)²`, behind the shock; 0 ahead of it (the
+    /// strong-shock limit: cold gas).
+    pub fn sound_speed_ratio(&self, lambda: f64) -> f64 {
+        if lambda > 1.0 {
+            return 0.0;
         }
-        a[1] + (lambda - a[0]) / (b[0] - a[0]) * (b[1] - a[1])
+        self.interpolate(lambda, 3)
     }
 }
 
@@ -165,6 +187,12 @@ pub struct SedovErrors {
     pub shock_radius_error: f64,
     /// Particle mean of `|ρ − ρ_exact(r)| / ρ0` over the particles within 1.5 R.
     pub l1_density: f64,
+    /// Largest `|ρ − ρ_exact(r)| / ρ0` over the same particles.
+    pub linf_density: f64,
+    /// Particle mean of `|v − v_exact(r) r̂|` over the post-shock speed `2Ṙ/(γ+1)`.
+    pub l1_velocity: f64,
+    /// Particle mean of `|p − p_exact(r)|` over the post-shock pressure `2ρ0Ṙ²/(γ+1)`.
+    pub l1_pressure: f64,
 }
 
 impl Sedov {
@@ -177,6 +205,26 @@ impl Sedov {
     /// The exact density at distance `r` from the centre at time `t` (> 0).
     pub fn density(&self, r: f64, t: f64) -> f64 {
         self.rho0 * self.solution.density_ratio(r / self.shock_radius(t))
+    }
+
+    /// The exact radial speed `(r/t) V(λ)` at distance `r` at time `t` (> 0).
+    pub fn radial_speed(&self, r: f64, t: f64) -> f64 {
+        r / t * self.solution.speed_ratio(r / self.shock_radius(t))
+    }
+
+    /// The exact pressure `ρ c²/γ = ρ0 G (r/t)² Z/γ` at distance `r` at time `t` (> 0).
+    pub fn pressure(&self, r: f64, t: f64) -> f64 {
+        let lambda = r / self.shock_radius(t);
+        self.rho0
+            * self.solution.density_ratio(lambda)
+            * (r / t).powi(2)
+            * self.solution.sound_speed_ratio(lambda)
+            / self.solution.gamma
+    }
+
+    /// The shock speed `Ṙ = 2R/((d+2) t)`.
+    fn shock_speed(&self, t: f64) -> f64 {
+        2.0 * self.shock_radius(t) / ((self.solution.dimension as f64 + 2.0) * t)
     }
 
     fn radius(&self, x: &[f64; 3]) -> f64 {
@@ -194,8 +242,13 @@ impl Sedov {
         let shells = ((reach / bin).ceil() as usize).max(1);
         let mut sum = vec![0.0; shells];
         let mut count = vec![0usize; shells];
-        let (mut l1, mut n) = (0.0, 0usize);
-        for (x, rho) in frame.x.iter().zip(&frame.rho) {
+        // Post-shock speed and pressure (Rankine–Hugoniot, strong shock): the scales of the
+        // velocity and pressure norms, as ρ0 is the density's.
+        let gamma = self.solution.gamma;
+        let speed_scale = 2.0 * self.shock_speed(t) / (gamma + 1.0);
+        let pressure_scale = 2.0 * self.rho0 * self.shock_speed(t).powi(2) / (gamma + 1.0);
+        let (mut l1, mut linf, mut l1_v, mut l1_p, mut n) = (0.0, 0.0f64, 0.0, 0.0, 0usize);
+        for (((x, v), rho), p) in frame.x.iter().zip(&frame.v).zip(&frame.rho).zip(&frame.p) {
             let r = self.radius(x);
             if r >= reach {
                 continue;
@@ -203,7 +256,19 @@ impl Sedov {
             let k = ((r / bin) as usize).min(shells - 1);
             sum[k] += rho;
             count[k] += 1;
-            l1 += (rho - self.density(r, t)).abs() / self.rho0;
+            let e = (rho - self.density(r, t)).abs() / self.rho0;
+            l1 += e;
+            linf = linf.max(e);
+            let vr = self.radial_speed(r, t);
+            let dv: f64 = (0..3)
+                .map(|k| {
+                    let exact = if r > 0.0 { vr * (x[k] - self.centre[k]) / r } else { 0.0 };
+                    (v[k] - exact).powi(2)
+                })
+                .sum::<f64>()
+                .sqrt();
+            l1_v += dv / speed_scale;
+            l1_p += (p - self.pressure(r, t)).abs() / pressure_scale;
             n += 1;
         }
         let peak = (0..shells)
@@ -216,6 +281,9 @@ impl Sedov {
             exact_shock_radius: exact,
             shock_radius_error: (shock_radius - exact) / exact,
             l1_density: l1 / n.max(1) as f64,
+            linf_density: linf,
+            l1_velocity: l1_v / n.max(1) as f64,
+            l1_pressure: l1_p / n.max(1) as f64,
         }
     }
 }
@@ -223,6 +291,7 @@ impl Sedov {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Frame;
 
     #[test]
     fn xi0_matches_the_tabulated_values() {
@@ -251,6 +320,67 @@ mod tests {
             assert!(g >= last);
             last = g;
         }
+    }
+
+    fn blast() -> Sedov {
+        Sedov {
+            solution: SedovSolution::new(5.0 / 3.0, 2).unwrap(),
+            energy: 1.0,
+            rho0: 1.0,
+            centre: [0.1, -0.2, 0.0],
+        }
+    }
+
+    #[test]
+    fn behind_the_shock_the_speed_and_pressure_are_the_strong_shock_values() {
+        let (b, t) = (blast(), 0.1);
+        let r = b.shock_radius(t);
+        let rdot = 2.0 * r / (4.0 * t);
+        let gamma = 5.0 / 3.0;
+        let inside = r * (1.0 - 1e-12);
+        assert!((b.radial_speed(inside, t) / (2.0 * rdot / (gamma + 1.0)) - 1.0).abs() < 1e-9);
+        assert!((b.pressure(inside, t) / (2.0 * rdot * rdot / (gamma + 1.0)) - 1.0).abs() < 1e-9);
+        // Ahead of it the gas is cold and at rest.
+        assert_eq!((b.radial_speed(1.01 * r, t), b.pressure(1.01 * r, t)), (0.0, 0.0));
+    }
+
+    /// A lattice around the centre carrying the exact fields, plus `dv` (over the post-shock
+    /// speed, tangential) and `dp` (over the post-shock pressure).
+    fn exact_frame(b: &Sedov, t: f64, dv: f64, dp: f64) -> Frame {
+        let gamma = b.solution.gamma;
+        let rdot = 0.5 * b.shock_radius(t) / t;
+        let (us, ps) = (2.0 * rdot / (gamma + 1.0), 2.0 * rdot * rdot / (gamma + 1.0));
+        let mut f = Frame {
+            t,
+            ..Frame::default()
+        };
+        for i in 0..200 {
+            for j in 0..200 {
+                let (dx, dy) = (-0.5 + (i as f64 + 0.5) / 200.0, -0.5 + (j as f64 + 0.5) / 200.0);
+                let r = (dx * dx + dy * dy).sqrt();
+                let vr = b.radial_speed(r, t);
+                f.x.push([b.centre[0] + dx, b.centre[1] + dy, 0.0]);
+                f.v.push([vr * dx / r - dv * us * dy / r, vr * dy / r + dv * us * dx / r, 0.0]);
+                f.rho.push(b.density(r, t));
+                f.p.push(b.pressure(r, t) + dp * ps);
+            }
+        }
+        f
+    }
+
+    #[test]
+    fn the_exact_fields_have_no_error_and_the_norms_are_scaled_by_the_post_shock_state() {
+        let (b, t) = (blast(), 0.1);
+        let e = b.errors(&exact_frame(&b, t, 0.0, 0.0), 0.0025);
+        assert!(e.l1_density < 1e-12 && e.linf_density < 1e-12, "{e:?}");
+        assert!(e.l1_velocity < 1e-12 && e.l1_pressure < 1e-12, "{e:?}");
+        // The binned peak is the shell just inside the exact radius.
+        assert!(e.shock_radius_error.abs() < 0.0025 / e.exact_shock_radius, "{e:?}");
+        // A tangential 10 % of the post-shock speed and a 20 % pressure offset everywhere.
+        let e = b.errors(&exact_frame(&b, t, 0.1, 0.2), 0.0025);
+        assert!((e.l1_velocity - 0.1).abs() < 1e-12, "{e:?}");
+        assert!((e.l1_pressure - 0.2).abs() < 1e-12, "{e:?}");
+        assert!(e.l1_density < 1e-12, "{e:?}");
     }
 
     #[test]
