@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::report::{fit_order, StudyRow};
+use super::report::{fit_order, magnitude_label, StudyRow};
 
 fn log_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
@@ -29,10 +29,11 @@ pub fn draw(
     groups: &[(String, Vec<(f64, f64)>)],
 ) -> anyhow::Result<Vec<PathBuf>> {
     crate::plot::register_font()?;
+    let primary = &magnitude_label(primary, rows);
     let mut out = vec![];
     let pts: Vec<(f64, f64, bool)> = rows
         .iter()
-        .filter_map(|r| Some((r.wall_seconds?, r.primary()?, r.pareto)))
+        .filter_map(|r| Some((r.wall_seconds?, r.primary_magnitude()?, r.pareto)))
         .collect();
     let (Some(tr), Some(er)) = (
         log_range(pts.iter().map(|p| p.0)),

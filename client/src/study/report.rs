@@ -36,6 +36,13 @@ impl StudyRow {
             .and_then(|k| self.errors.get(k))
             .copied()
     }
+
+    /// `|primary|`: what the Pareto front, the convergence fit and the charts compare, since
+    /// some primary errors are signed (a shock radius or a decay rate too small is as wrong as
+    /// one too large).
+    pub fn primary_magnitude(&self) -> Option<f64> {
+        self.primary().map(f64::abs)
+    }
 }
 
 fn compact(v: &Value) -> String {
@@ -45,13 +52,23 @@ fn compact(v: &Value) -> String {
     }
 }
 
+/// How the charts and the convergence fit name what they compare: `|name|` when some primary
+/// error is signed negative, the bare name otherwise.
+pub fn magnitude_label(primary: &str, rows: &[StudyRow]) -> String {
+    if rows.iter().any(|r| r.primary().is_some_and(|e| e < 0.0)) {
+        format!("|{primary}|")
+    } else {
+        primary.to_string()
+    }
+}
+
 /// Marks the rows not dominated in (wall time, error): no other row is both faster and more
 /// accurate.
 pub fn pareto_front(rows: &mut [StudyRow]) {
     let points: Vec<(usize, f64, f64)> = rows
         .iter()
         .enumerate()
-        .filter_map(|(i, r)| Some((i, r.wall_seconds?, r.primary()?)))
+        .filter_map(|(i, r)| Some((i, r.wall_seconds?, r.primary_magnitude()?)))
         .collect();
     for &(i, t, e) in &points {
         let dominated = points
@@ -81,7 +98,7 @@ pub fn fit_order(points: &[(f64, f64)]) -> Option<f64> {
     (sxx > 0.0).then(|| -sxy / sxx)
 }
 
-/// Groups rows by every varied key but `resolution`, with `(resolution, primary error)` points.
+/// Groups rows by every varied key but `resolution`, with `(resolution, |primary error|)` points.
 pub fn convergence_groups(rows: &[StudyRow]) -> Vec<(String, Vec<(f64, f64)>)> {
     let mut groups: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for r in rows {
@@ -93,7 +110,7 @@ pub fn convergence_groups(rows: &[StudyRow]) -> Vec<(String, Vec<(f64, f64)>)> {
         else {
             continue;
         };
-        let Some(e) = r.primary() else { continue };
+        let Some(e) = r.primary_magnitude() else { continue };
         let others: Vec<String> = r
             .params
             .iter()
@@ -208,7 +225,8 @@ pub fn write_reports(
     let groups = convergence_groups(rows);
     if !groups.is_empty() {
         md.push_str(&format!(
-            "\nConvergence order of {primary} (least squares, error ∝ resolution^−p):\n\n"
+            "\nConvergence order of {} (least squares, error ∝ resolution^−p):\n\n",
+            magnitude_label(&primary, rows)
         ));
         for (g, pts) in &groups {
             let p = fit_order(pts)
@@ -261,6 +279,30 @@ mod tests {
             rows.iter().map(|r| r.pareto).collect::<Vec<_>>(),
             vec![true, true, false, true]
         );
+    }
+
+    #[test]
+    fn signed_errors_are_ranked_and_fitted_by_their_magnitude() {
+        // −0.2 is a worse error than 0.1, not a better one.
+        let mut rows = vec![row(0, 1.0, -0.2), row(1, 2.0, 0.1), row(2, 3.0, -0.05)];
+        pareto_front(&mut rows);
+        assert_eq!(
+            rows.iter().map(|r| r.pareto).collect::<Vec<_>>(),
+            vec![true, true, true]
+        );
+        rows[1].errors.insert("e".into(), -0.1);
+        rows[2].errors.insert("e".into(), -0.3);
+        pareto_front(&mut rows);
+        assert_eq!(
+            rows.iter().map(|r| r.pareto).collect::<Vec<_>>(),
+            vec![true, true, false]
+        );
+        for (r, res) in rows.iter_mut().zip([1.0, 2.0, 4.0]) {
+            r.params = vec![("resolution".into(), Value::from(res))];
+            r.errors.insert("e".into(), -0.4 / res);
+        }
+        let groups = convergence_groups(&rows);
+        assert!((fit_order(&groups[0].1).unwrap() - 1.0).abs() < 1e-12);
     }
 
     #[test]
