@@ -385,7 +385,11 @@ mod tests {
         );
         for (name, e) in &report.errors[..5] {
             // The radius is read off shells half a spacing wide: ±¼ spacing of 0.365.
-            let bar = if *name == "shock_radius_relative_error" { 0.0025 / 0.36 } else { 1e-12 };
+            let bar = if *name == "shock_radius_relative_error" {
+                0.0025 / 0.36
+            } else {
+                1e-12
+            };
             assert!(e.abs() <= bar, "{name} = {e}");
         }
     }

@@ -110,7 +110,9 @@ pub fn convergence_groups(rows: &[StudyRow]) -> Vec<(String, Vec<(f64, f64)>)> {
         else {
             continue;
         };
-        let Some(e) = r.primary_magnitude() else { continue };
+        let Some(e) = r.primary_magnitude() else {
+            continue;
+        };
         let others: Vec<String> = r
             .params
             .iter()

@@ -262,7 +262,11 @@ impl Sedov {
             let vr = self.radial_speed(r, t);
             let dv: f64 = (0..3)
                 .map(|k| {
-                    let exact = if r > 0.0 { vr * (x[k] - self.centre[k]) / r } else { 0.0 };
+                    let exact = if r > 0.0 {
+                        vr * (x[k] - self.centre[k]) / r
+                    } else {
+                        0.0
+                    };
                     (v[k] - exact).powi(2)
                 })
                 .sum::<f64>()
@@ -341,7 +345,10 @@ mod tests {
         assert!((b.radial_speed(inside, t) / (2.0 * rdot / (gamma + 1.0)) - 1.0).abs() < 1e-9);
         assert!((b.pressure(inside, t) / (2.0 * rdot * rdot / (gamma + 1.0)) - 1.0).abs() < 1e-9);
         // Ahead of it the gas is cold and at rest.
-        assert_eq!((b.radial_speed(1.01 * r, t), b.pressure(1.01 * r, t)), (0.0, 0.0));
+        assert_eq!(
+            (b.radial_speed(1.01 * r, t), b.pressure(1.01 * r, t)),
+            (0.0, 0.0)
+        );
     }
 
     /// A lattice around the centre carrying the exact fields, plus `dv` (over the post-shock
@@ -349,18 +356,28 @@ mod tests {
     fn exact_frame(b: &Sedov, t: f64, dv: f64, dp: f64) -> Frame {
         let gamma = b.solution.gamma;
         let rdot = 0.5 * b.shock_radius(t) / t;
-        let (us, ps) = (2.0 * rdot / (gamma + 1.0), 2.0 * rdot * rdot / (gamma + 1.0));
+        let (us, ps) = (
+            2.0 * rdot / (gamma + 1.0),
+            2.0 * rdot * rdot / (gamma + 1.0),
+        );
         let mut f = Frame {
             t,
             ..Frame::default()
         };
         for i in 0..200 {
             for j in 0..200 {
-                let (dx, dy) = (-0.5 + (i as f64 + 0.5) / 200.0, -0.5 + (j as f64 + 0.5) / 200.0);
+                let (dx, dy) = (
+                    -0.5 + (i as f64 + 0.5) / 200.0,
+                    -0.5 + (j as f64 + 0.5) / 200.0,
+                );
                 let r = (dx * dx + dy * dy).sqrt();
                 let vr = b.radial_speed(r, t);
                 f.x.push([b.centre[0] + dx, b.centre[1] + dy, 0.0]);
-                f.v.push([vr * dx / r - dv * us * dy / r, vr * dy / r + dv * us * dx / r, 0.0]);
+                f.v.push([
+                    vr * dx / r - dv * us * dy / r,
+                    vr * dy / r + dv * us * dx / r,
+                    0.0,
+                ]);
                 f.rho.push(b.density(r, t));
                 f.p.push(b.pressure(r, t) + dp * ps);
             }
@@ -375,7 +392,10 @@ mod tests {
         assert!(e.l1_density < 1e-12 && e.linf_density < 1e-12, "{e:?}");
         assert!(e.l1_velocity < 1e-12 && e.l1_pressure < 1e-12, "{e:?}");
         // The binned peak is the shell just inside the exact radius.
-        assert!(e.shock_radius_error.abs() < 0.0025 / e.exact_shock_radius, "{e:?}");
+        assert!(
+            e.shock_radius_error.abs() < 0.0025 / e.exact_shock_radius,
+            "{e:?}"
+        );
         // A tangential 10 % of the post-shock speed and a 20 % pressure offset everywhere.
         let e = b.errors(&exact_frame(&b, t, 0.1, 0.2), 0.0025);
         assert!((e.l1_velocity - 0.1).abs() < 1e-12, "{e:?}");
