@@ -11,7 +11,7 @@ use crate::physics::{
     DeltaSph, Eos, Morris1997, MorrisMonaghan1997, Price2008, Price2008Switch, Terms,
     TransportVelocity, Viscosity, WallSlip,
 };
-use crate::reference::TaylorGreen;
+use crate::reference::{ShearLayers, TaylorGreen};
 use crate::simulation::{InitialParticles, InitialThermo, Simulation};
 
 /// What a block's particles are.
@@ -69,6 +69,14 @@ pub enum VelocityField {
     /// starts with the vortex's pressure too (through the Tait density), so that no acoustic
     /// wave is launched at t = 0.
     TaylorGreen { amplitude: f64 },
+    /// Two shear layers across a 2D block, seeded with one sinusoidal v_y mode (Kelvin–Helmholtz);
+    /// see [`crate::reference::kelvin_helmholtz::ShearLayers`]. The pressure is the block's.
+    ShearLayers {
+        speed_difference: f64,
+        thickness: f64,
+        seed_amplitude: f64,
+        seed_modes: u32,
+    },
 }
 
 impl VelocityField {
@@ -91,22 +99,56 @@ impl VelocityField {
         })
     }
 
-    /// The velocity at `x` in a block with lower corner `min` and side `side`.
+    /// The velocity at `x` in a block with lower corner `min` and extent `size`.
     fn velocity<const D: usize>(
         &self,
         x: &Vector<D>,
         min: &Vector<D>,
-        side: f64,
+        size: &Vector<D>,
     ) -> Result<Vector<D>, EngineError> {
-        match *self {
+        let v = match *self {
             VelocityField::TaylorGreen { amplitude } => {
-                let v = Self::vortex(amplitude, min, side)?.velocity([x[0], x[1]], 0.0);
-                Ok(Vector::<D>::from_iterator(v))
+                Self::vortex(amplitude, min, size[0])?.velocity([x[0], x[1]], 0.0)
             }
-        }
+            VelocityField::ShearLayers { .. } => {
+                self.shear_layers(min, size)?.velocity([x[0], x[1]])
+            }
+        };
+        Ok(Vector::<D>::from_iterator(v))
     }
 
-    /// The pressure at `x` that goes with the field in a fluid of density `rho`.
+    /// The shear layers of a 2D block with lower corner `min` and extent `size`.
+    fn shear_layers<const D: usize>(
+        &self,
+        min: &Vector<D>,
+        size: &Vector<D>,
+    ) -> Result<ShearLayers, EngineError> {
+        let VelocityField::ShearLayers {
+            speed_difference,
+            thickness,
+            seed_amplitude,
+            seed_modes,
+        } = *self
+        else {
+            unreachable!("shear_layers of another field")
+        };
+        if D != 2 {
+            return Err(EngineError::InvalidScene(
+                "the shear layers need 2 dimensions".into(),
+            ));
+        }
+        Ok(ShearLayers {
+            speed_difference,
+            thickness,
+            seed_amplitude,
+            seed_modes,
+            origin: [min[0], min[1]],
+            size: [size[0], size[1]],
+        })
+    }
+
+    /// The pressure at `x` that goes with the field in a fluid of density `rho`, relative to
+    /// the block's.
     fn pressure<const D: usize>(
         &self,
         x: &Vector<D>,
@@ -118,6 +160,8 @@ impl VelocityField {
             VelocityField::TaylorGreen { amplitude } => {
                 Ok(Self::vortex(amplitude, min, side)?.pressure(rho, [x[0], x[1]], 0.0))
             }
+            // Parallel streams are in equilibrium at uniform pressure.
+            VelocityField::ShearLayers { .. } => Ok(0.0),
         }
     }
 }
@@ -226,7 +270,8 @@ impl Scene {
                 for k in 0..D {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
                 }
-                let side = block.counts[0] as f64 * block.spacing;
+                let size = Vector::<D>::from_fn(|k, _| block.counts[k] as f64 * block.spacing);
+                let side = size[0];
                 let rho = match (hydro, &block.velocity_field, self.eos) {
                     (Some((t, up, top, g)), _, _) => {
                         t.density(t.rho0 * g * (top - up.dot(&x)) + t.background_pressure)
@@ -257,7 +302,7 @@ impl Scene {
                         }
                         init.x.push(x);
                         init.v.push(match &block.velocity_field {
-                            Some(field) => field.velocity(&x, &min, side)?,
+                            Some(field) => field.velocity(&x, &min, &size)?,
                             None => vel,
                         });
                         init.m.push(rho * volume);

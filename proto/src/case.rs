@@ -102,6 +102,11 @@ impl Case {
             .iter()
             .map(|b| match b.velocity_field {
                 Some(VelocityField::TaylorGreen { amplitude }) => amplitude,
+                Some(VelocityField::ShearLayers {
+                    speed_difference,
+                    seed_amplitude,
+                    ..
+                }) => 0.5 * speed_difference + seed_amplitude,
                 None => norm(&b.velocity),
             })
             .fold(0.0, f64::max);
@@ -288,6 +293,14 @@ pub struct RadialVelocity {
 pub enum VelocityField {
     /// The Taylor–Green vortex filling a square 2D block, amplitude > 0.
     TaylorGreen { amplitude: f64 },
+    /// Two shear layers with a seeded v_y mode: Δv > 0, thickness ≥ 0, seed amplitude > 0,
+    /// seed modes ≥ 1, on a 2D block.
+    ShearLayers {
+        speed_difference: f64,
+        thickness: f64,
+        seed_amplitude: f64,
+        seed_modes: u32,
+    },
 }
 
 /// What the particles of a block are.
@@ -658,6 +671,12 @@ pub enum Reference {
         density: f64,
         /// The point of convergence, inside the domain.
         centre: Vec<f64>,
+    },
+    /// Growth of the seeded Kelvin–Helmholtz mode of a `shear_layers` block; dimension 2,
+    /// ideal gas.
+    KelvinHelmholtz {
+        /// The linear phase, 0 ≤ t0 < t1 ≤ time.end.
+        linear_phase: [f64; 2],
     },
 }
 

@@ -171,6 +171,27 @@ pub enum VelocityFieldSpec {
         /// Velocity amplitude U (m/s, > 0).
         amplitude: f64,
     },
+    /// Two shear layers for the Kelvin–Helmholtz instability (Robertson et al. 2010, McNally
+    /// et al. 2012, with tanh layers): the middle half of the block (in y) moves at +Δv/2 along
+    /// x, the rest at −Δv/2, `v_x = (Δv/2)[tanh((y − y1)/a) − tanh((y − y2)/a) − 1]` with y1, y2
+    /// at a quarter and three quarters of the block's height; one mode is seeded everywhere,
+    /// `v_y = A sin(2πn(x − x0)/L)`, L the block's width. Needs `dimension` 2; the block's
+    /// density and pressure are uniform.
+    ShearLayers {
+        /// Δv between the streams (m/s, > 0).
+        speed_difference: f64,
+        /// Half-thickness a of each tanh layer (m, ≥ 0; 0 is a sharp interface).
+        thickness: f64,
+        /// Amplitude A of the seeded v_y (m/s, > 0).
+        seed_amplitude: f64,
+        /// Number n of wavelengths of the seed across the block (≥ 1). Default 1.
+        #[serde(default = "one")]
+        seed_modes: u32,
+    },
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// What the particles of a block are.
@@ -333,6 +354,16 @@ pub enum ReferenceSpec {
         density: f64,
         /// The point the gas converges on, `dimension` entries, inside the domain.
         centre: Vec<f64>,
+    },
+    /// The Kelvin–Helmholtz instability of a block's `shear_layers`: the growth rate of the
+    /// seeded mode, fitted to `ln M(t)` over the linear phase (M the mode amplitude of McNally
+    /// et al. 2012, measured on every output frame), against the linear rate of the tanh layer
+    /// at the gas's sound speed (see `engine/src/reference/kelvin_helmholtz.rs`). Needs
+    /// `dimension` 2, the ideal gas and a fluid block with a `shear_layers` velocity field.
+    KelvinHelmholtz {
+        /// The linear phase `[t0, t1]` (s), 0 ≤ t0 < t1 ≤ `time.end`: after the start-up
+        /// transient, before saturation.
+        linear_phase: [f64; 2],
     },
 }
 

@@ -81,6 +81,7 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
                 reference,
             };
             derived_sound_speed(&mut c, &case);
+            reference::kelvin_helmholtz_needs(&mut c, &case);
             if c.errors.is_empty() {
                 Ok(case)
             } else {

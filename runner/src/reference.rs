@@ -5,7 +5,9 @@
 use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
 use sph_engine::reference::dam_break::DamBreak;
 use sph_engine::reference::ghia::LidDrivenCavity;
-use sph_engine::reference::{Hydrostatic, Noh, Sedov, SedovSolution, ShockTube, TaylorGreen};
+use sph_engine::reference::{
+    Hydrostatic, KelvinHelmholtz, Noh, Sedov, SedovSolution, ShearLayers, ShockTube, TaylorGreen,
+};
 use sph_engine::Frame;
 use sph_proto as proto;
 
@@ -45,6 +47,8 @@ pub enum CaseReference {
         shell: f64,
     },
     Noh(Noh),
+    /// Judged on the history of the seeded mode's amplitude, not on the final frame alone.
+    KelvinHelmholtz(KelvinHelmholtz),
 }
 
 fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
@@ -191,6 +195,42 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
                 centre: padded(centre),
             }))
         }
+        &proto::Reference::KelvinHelmholtz { linear_phase } => {
+            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+                return None;
+            };
+            let (block, field) = case.blocks.iter().find_map(|b| match b.velocity_field {
+                Some(f @ proto::VelocityField::ShearLayers { .. }) => Some((b, f)),
+                _ => None,
+            })?;
+            let proto::VelocityField::ShearLayers {
+                speed_difference,
+                thickness,
+                seed_amplitude,
+                seed_modes,
+            } = field
+            else {
+                return None;
+            };
+            // The streams share one density and pressure (the block's), so one sound speed.
+            let p = match block.initial {
+                proto::Thermo::Pressure(p) => p,
+                proto::Thermo::InternalEnergy(u) => (gamma - 1.0) * block.density * u,
+                proto::Thermo::FromDensity => return None,
+            };
+            Some(CaseReference::KelvinHelmholtz(KelvinHelmholtz {
+                layers: ShearLayers {
+                    speed_difference,
+                    thickness,
+                    seed_amplitude,
+                    seed_modes,
+                    origin: [block.min[0], block.min[1]],
+                    size: [block.max[0] - block.min[0], block.max[1] - block.min[1]],
+                },
+                sound_speed: (gamma * p / block.density).sqrt(),
+                linear_phase,
+            }))
+        }
     }
 }
 
@@ -246,12 +286,42 @@ impl CaseReference {
             Self::LidDrivenCavity(_) => "lid_driven_cavity",
             Self::Sedov { .. } => "sedov",
             Self::Noh(_) => "noh",
+            Self::KelvinHelmholtz(_) => "kelvin_helmholtz",
+        }
+    }
+
+    /// What this reference measures on every output frame when it judges a run by its history
+    /// (the Kelvin–Helmholtz mode amplitude); `None` for references judged on the final frame.
+    pub fn sample(&self, frame: &Frame) -> Option<f64> {
+        match self {
+            Self::KelvinHelmholtz(kh) => Some(kh.mode_amplitude(frame)),
+            _ => None,
+        }
+    }
+
+    /// The errors of a run from its final frame and the `(t, sample)` history of its output
+    /// frames ([`CaseReference::sample`]); `None` when it cannot be measured.
+    pub fn errors_of_run(&self, frame: &Frame, history: &[(f64, f64)]) -> Option<ReferenceReport> {
+        match self {
+            Self::KelvinHelmholtz(kh) => {
+                let e = kh.errors(history)?;
+                Some(ReferenceReport {
+                    reference: self.name(),
+                    errors: vec![
+                        ("growth_rate_relative_error", e.growth_rate_error),
+                        ("measured_growth_rate", e.measured_rate),
+                        ("linear_growth_rate", e.linear_rate),
+                        ("final_mode_amplitude", kh.mode_amplitude(frame)),
+                    ],
+                })
+            }
+            _ => self.errors(frame),
         }
     }
 
     /// The errors of `frame` (the final one) against the reference; `None` when the frame
     /// cannot be measured (a dam break without fluid on the floor, a cavity without a table at
-    /// its Reynolds number).
+    /// its Reynolds number, a reference judged on the history: [`CaseReference::errors_of_run`]).
     pub fn errors(&self, frame: &Frame) -> Option<ReferenceReport> {
         let errors = match self {
             Self::ShockTube(tube) => {
@@ -308,6 +378,7 @@ impl CaseReference {
                     ("exact_shock_radius", e.exact_shock_radius),
                 ]
             }
+            Self::KelvinHelmholtz(_) => return None,
             Self::Noh(noh) => {
                 let e = noh.errors(frame);
                 vec![
@@ -328,4 +399,44 @@ impl CaseReference {
 /// The errors of `frame` (the final one) against `case`'s reference, if it declares one.
 pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceReport> {
     case_reference(case)?.errors(frame)
+}
+
+/// The errors of a run's output `frames` (in time order) against `case`'s reference.
+pub fn reference_errors_over(case: &proto::Case, frames: &[Frame]) -> Option<ReferenceReport> {
+    let mut run = RunReference::new(case);
+    frames.iter().for_each(|f| run.observe(f));
+    run.report(frames.last()?)
+}
+
+/// A case's reference following a run: samples every output frame, reports at the end.
+#[derive(Debug, Clone)]
+pub struct RunReference {
+    reference: Option<CaseReference>,
+    history: Vec<(f64, f64)>,
+}
+
+impl RunReference {
+    pub fn new(case: &proto::Case) -> Self {
+        Self {
+            reference: case_reference(case),
+            history: Vec::new(),
+        }
+    }
+
+    /// Takes an output frame.
+    pub fn observe(&mut self, frame: &Frame) {
+        if let Some(s) = self.reference.as_ref().and_then(|r| r.sample(frame)) {
+            self.history.push((frame.t, s));
+        }
+    }
+
+    /// The `(t, sample)` history so far.
+    pub fn history(&self) -> &[(f64, f64)] {
+        &self.history
+    }
+
+    /// The errors of the run whose final frame is `frame`.
+    pub fn report(&self, frame: &Frame) -> Option<ReferenceReport> {
+        self.reference.as_ref()?.errors_of_run(frame, &self.history)
+    }
 }

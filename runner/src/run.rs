@@ -115,10 +115,11 @@ pub fn run_steps(
         .on_diagnostics(&diagnostics_record(&first))
         .map_err(RunError::Output)?;
     let mut recording = Duration::ZERO;
+    let mut case_reference = crate::reference::RunReference::new(case);
     let t = Instant::now();
-    observer
-        .on_frame(&output_frame(&sim)?)
-        .map_err(RunError::Output)?;
+    let frame = output_frame(&sim)?;
+    case_reference.observe(&frame);
+    observer.on_frame(&frame).map_err(RunError::Output)?;
     recording += t.elapsed();
     let interval = case.output.frame_interval;
     let mut next_frame = interval;
@@ -139,9 +140,9 @@ pub fn run_steps(
         }
         if sim.time() >= next_frame * (1.0 - 1e-12) {
             let t = Instant::now();
-            observer
-                .on_frame(&output_frame(&sim)?)
-                .map_err(RunError::Output)?;
+            let frame = output_frame(&sim)?;
+            case_reference.observe(&frame);
+            observer.on_frame(&frame).map_err(RunError::Output)?;
             recording += t.elapsed();
             while next_frame <= sim.time() * (1.0 + 1e-12) {
                 next_frame += interval;
@@ -150,6 +151,7 @@ pub fn run_steps(
     }
     let t = Instant::now();
     let final_frame = output_frame(&sim)?;
+    case_reference.observe(&final_frame);
     observer.on_frame(&final_frame).map_err(RunError::Output)?;
     recording += t.elapsed();
     let wall = started.elapsed();
@@ -164,7 +166,7 @@ pub fn run_steps(
         first,
         last,
         shock_tube: reference.map(|r| r.errors(&final_frame)),
-        reference: crate::reference::reference_errors(case, &final_frame),
+        reference: case_reference.report(&final_frame),
         final_frame,
     })
 }

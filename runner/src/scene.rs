@@ -46,6 +46,17 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
                 proto::VelocityField::TaylorGreen { amplitude } => {
                     VelocityField::TaylorGreen { amplitude }
                 }
+                proto::VelocityField::ShearLayers {
+                    speed_difference,
+                    thickness,
+                    seed_amplitude,
+                    seed_modes,
+                } => VelocityField::ShearLayers {
+                    speed_difference,
+                    thickness,
+                    seed_amplitude,
+                    seed_modes,
+                },
             }),
         })
         .collect();

@@ -226,12 +226,12 @@ fn run_remote(v: &Variant, dir: &Path, api: &Api) -> StudyRow {
         row.energy_drift = Some(last.energy_drift_since(first));
         row.momentum_change = Some(last.momentum_change_since(first));
     }
-    // The same norms `sph run` reports, from the recording's final frame.
+    // The same norms `sph run` reports, from the recording's frames (the final one, and the
+    // history for references judged on it).
     let case = sph_proto::parse_case(&v.case.to_string(), &Default::default()).ok();
     let report = case
         .as_ref()
-        .zip(rec.frames.last())
-        .and_then(|(c, f)| sph_runner::reference::reference_errors(c, f));
+        .and_then(|c| sph_runner::reference::reference_errors_over(c, &rec.frames));
     if let Some(r) = report {
         row.primary_error = Some(r.errors[0].0.to_string());
         row.errors = r.errors.iter().map(|(k, e)| (k.to_string(), *e)).collect();

@@ -23,6 +23,7 @@ mod chart;
 mod dam_break;
 mod diagnostics;
 mod hydrostatic;
+mod kelvin_helmholtz;
 mod radial;
 mod shock_tube;
 mod taylor_green;
@@ -149,6 +150,7 @@ fn comparison_height(reference: &CaseReference) -> u32 {
         CaseReference::TaylorGreen(_) => taylor_green::HEIGHT,
         CaseReference::LidDrivenCavity(_) => cavity::HEIGHT,
         CaseReference::Sedov { .. } | CaseReference::Noh(_) => radial::HEIGHT,
+        CaseReference::KelvinHelmholtz(_) => kelvin_helmholtz::HEIGHT,
     }
 }
 
@@ -193,6 +195,7 @@ fn draw<DB: DrawingBackend>(
         CaseReference::LidDrivenCavity(cavity) => cavity::draw(&bottom, cavity, last),
         CaseReference::Sedov { blast, .. } => radial::draw(&bottom, blast, last),
         CaseReference::Noh(noh) => radial::draw(&bottom, noh, last),
+        CaseReference::KelvinHelmholtz(kh) => kelvin_helmholtz::draw(&bottom, kh, frames),
     }
 }
 

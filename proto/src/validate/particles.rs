@@ -241,6 +241,33 @@ fn velocity_field(
             let amplitude = amplitude?;
             ok.then_some(Some(VelocityField::TaylorGreen { amplitude }))
         }
+        VelocityFieldSpec::ShearLayers {
+            speed_difference,
+            thickness,
+            seed_amplitude,
+            seed_modes,
+        } => {
+            let q = format!("{pointer}/shear_layers");
+            let speed_difference = c.positive(&format!("{q}/speed_difference"), *speed_difference);
+            let thickness = c.non_negative(&format!("{q}/thickness"), *thickness);
+            let seed_amplitude = c.positive(&format!("{q}/seed_amplitude"), *seed_amplitude);
+            if *seed_modes == 0 {
+                c.push(format!("{q}/seed_modes"), "must be at least 1, got 0");
+                ok = false;
+            }
+            if dimension.is_some_and(|d| d != 2) {
+                c.push(&pointer, "the shear_layers need dimension 2");
+                ok = false;
+            }
+            let (speed_difference, thickness, seed_amplitude) =
+                (speed_difference?, thickness?, seed_amplitude?);
+            ok.then_some(Some(VelocityField::ShearLayers {
+                speed_difference,
+                thickness,
+                seed_amplitude,
+                seed_modes: *seed_modes,
+            }))
+        }
     }
 }
 

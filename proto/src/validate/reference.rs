@@ -1,7 +1,7 @@
 //! Validation of the reference (exact) solution a run is compared with.
 
 use super::check::Checker;
-use crate::case::{Domain, Reference, RiemannState};
+use crate::case::{BlockKind, Case, Domain, Eos, Reference, RiemannState, VelocityField};
 use crate::case_spec::{ReferenceSpec, RiemannStateSpec};
 
 /// Checks the reference against the dimension and the domain; resolves the default region.
@@ -208,6 +208,54 @@ pub(crate) fn reference(
                 centre: centre?,
             })
         }
+        ReferenceSpec::KelvinHelmholtz {
+            linear_phase: [t0, t1],
+        } => {
+            let p = "/reference/kelvin_helmholtz";
+            let dim = needs_dimension(c, p, "the Kelvin–Helmholtz instability", dimension, 2..=2);
+            let t0 = c.non_negative(&format!("{p}/linear_phase/0"), *t0);
+            let t1 = c.finite(&format!("{p}/linear_phase/1"), *t1);
+            dim?;
+            let (t0, t1) = (t0?, t1?);
+            if t0 >= t1 {
+                c.push(
+                    format!("{p}/linear_phase"),
+                    format!("must have t0 < t1, got [{t0}, {t1}]"),
+                );
+                return None;
+            }
+            Some(Reference::KelvinHelmholtz {
+                linear_phase: [t0, t1],
+            })
+        }
+    }
+}
+
+/// What the Kelvin–Helmholtz reference needs from the rest of the case: the ideal gas, a fluid
+/// block with `shear_layers`, and a linear phase that ends by `time.end`.
+pub(crate) fn kelvin_helmholtz_needs(c: &mut Checker, case: &Case) {
+    let Some(Reference::KelvinHelmholtz { linear_phase }) = &case.reference else {
+        return;
+    };
+    let p = "/reference/kelvin_helmholtz";
+    if !matches!(case.physics.eos, Eos::IdealGas { .. }) {
+        c.push(p, "needs the ideal_gas equation of state");
+    }
+    let seeded = case.blocks.iter().any(|b| {
+        b.kind == BlockKind::Fluid
+            && matches!(b.velocity_field, Some(VelocityField::ShearLayers { .. }))
+    });
+    if !seeded {
+        c.push(p, "needs a fluid block with a shear_layers velocity_field");
+    }
+    if linear_phase[1] > case.time.end * (1.0 + 1e-12) {
+        c.push(
+            format!("{p}/linear_phase/1"),
+            format!(
+                "must be at most time.end = {}, got {}",
+                case.time.end, linear_phase[1]
+            ),
+        );
     }
 }
 
