@@ -42,10 +42,12 @@ fn the_vortex_starts_on_the_exact_decay() {
     // M U, is 0.003 % of the vortex's momentum content Σ m|v| ≈ 0.64 M U, and would catch any
     // force of the pair loop that stopped being antisymmetric (those are O(M U) here).
     assert!(s.momentum_change() < 1e-5, "{}", s.momentum_change());
-    // The runner reports the same norms, the max-speed error first.
+    // The runner reports the same norms of the final frame, after the worst over the frames.
     let report = s.reference.expect("the preset declares its reference");
     assert_eq!(report.reference, "taylor_green");
-    assert_eq!(report.errors[0], ("max_speed_relative_error", e.max_speed));
+    assert_eq!(report.errors[0].0, "worst_max_speed_relative_error");
+    assert!(report.errors[0].1.abs() >= e.max_speed.abs());
+    assert_eq!(report.errors[1], ("max_speed_relative_error", e.max_speed));
 }
 
 /// The largest relative error of the largest speed, and of L1(v), over the frames.
@@ -81,11 +83,17 @@ fn the_vortex_decays_at_the_exact_rate_to_t_2() {
     let case = preset_case("taylor_green_2d");
     assert_eq!(case.time.end, 2.0);
     let mut worst = WorstFrame::default();
-    runner::run(&case, &mut worst).unwrap();
+    let s = runner::run(&case, &mut worst).unwrap();
     println!(
         "taylor_green_2d to t = 2: worst max-speed error {:+.4}, worst L1(v) {:.4} over {} frames",
         worst.max_speed, worst.l1_velocity, worst.frames
     );
     assert_eq!(worst.frames, 21, "t = 0, 0.1, …, 2");
     assert!(worst.max_speed.abs() < 0.02, "{}", worst.max_speed);
+    // `sph run` and `sph study` report the same worst frame, first.
+    let report = s.reference.expect("the preset declares its reference");
+    assert_eq!(
+        report.errors[0],
+        ("worst_max_speed_relative_error", worst.max_speed)
+    );
 }

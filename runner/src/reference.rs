@@ -291,10 +291,12 @@ impl CaseReference {
     }
 
     /// What this reference measures on every output frame when it judges a run by its history
-    /// (the Kelvin–Helmholtz mode amplitude); `None` for references judged on the final frame.
+    /// (the Kelvin–Helmholtz mode amplitude; the Taylor–Green largest-speed error, whose bar
+    /// holds over the whole run); `None` for references judged on the final frame alone.
     pub fn sample(&self, frame: &Frame) -> Option<f64> {
         match self {
             Self::KelvinHelmholtz(kh) => Some(kh.mode_amplitude(frame)),
+            Self::TaylorGreen(tg) => Some(tg.errors(frame).max_speed),
             _ => None,
         }
     }
@@ -314,6 +316,19 @@ impl CaseReference {
                         ("final_mode_amplitude", kh.mode_amplitude(frame)),
                     ],
                 })
+            }
+            Self::TaylorGreen(_) => {
+                // The signed error of largest magnitude over the output frames, then the final
+                // frame's norms.
+                let worst = history
+                    .iter()
+                    .map(|&(_, e)| e)
+                    .fold(0.0, |w: f64, e| if e.abs() > w.abs() { e } else { w });
+                let mut report = self.errors(frame)?;
+                report
+                    .errors
+                    .insert(0, ("worst_max_speed_relative_error", worst));
+                Some(report)
             }
             _ => self.errors(frame),
         }
