@@ -16,7 +16,7 @@
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::CellGrid;
+use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::{Particles, Vector};
 use crate::physics::{PairState, Terms, TransportVelocity, WallSlip};
 
@@ -47,18 +47,11 @@ pub fn compute<const D: usize>(
     kernel: Kernel,
     terms: &Terms<D>,
 ) {
-    let zeta = kernel.support();
     let pr: &Particles<D> = p;
     let has_omega = !pr.omega.is_empty();
-    let has_u = !pr.u.is_empty();
-    let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
-    let no_slip = terms.wall_slip == WallSlip::NoSlip;
-    let switch = terms.viscosity_switch;
-    let u_switch = terms.conductivity_switch;
-    let edac = terms.edac;
     // 1/(Ω ρ²) of every particle (EDAC only) and P/(Ω ρ²), once per evaluation rather than once
     // per pair.
-    let unit: Vec<f64> = if edac.is_some() {
+    let unit: Vec<f64> = if terms.edac.is_some() {
         (0..pr.len())
             .into_par_iter()
             .with_min_len(1024)
@@ -78,202 +71,40 @@ pub fn compute<const D: usize>(
             pr.p[i] / (omega * pr.rho[i] * pr.rho[i])
         })
         .collect();
+    // The loop is compiled once per combination of the optional term groups (energy equation,
+    // EDAC, and the rarer rest), chosen here once per evaluation, so that a scene pays nothing
+    // per pair for the groups it does not enable.
+    let extra = terms.viscosity_switch.is_some()
+        || terms.conductivity.is_some()
+        || terms.conductivity_switch.is_some()
+        || terms.physical_viscosity.is_some()
+        || terms.delta_sph.is_some()
+        || terms.xsph.is_some()
+        || terms.transport.is_some();
+    let rates_of: BlockRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra) {
+        (false, false, false) => block_rates::<D, false, false, false>,
+        (false, false, true) => block_rates::<D, false, false, true>,
+        (false, true, false) => block_rates::<D, false, true, false>,
+        (false, true, true) => block_rates::<D, false, true, true>,
+        (true, false, false) => block_rates::<D, true, false, false>,
+        (true, false, true) => block_rates::<D, true, false, true>,
+        (true, true, false) => block_rates::<D, true, true, false>,
+        (true, true, true) => block_rates::<D, true, true, true>,
+    };
+    let n_fluid = pr.n_real;
     // In blocks, so that the rates held at once stay small beside the particle arrays (peak
     // memory at 1e6 particles); a block is still thousands of particles per rayon split.
     for block in (0..n_fluid).step_by(RATES_BLOCK) {
-        let pr: &Particles<D> = p;
-        let rates: Vec<Rates<D>> = (block..(block + RATES_BLOCK).min(n_fluid))
-            .into_par_iter()
-            .with_min_len(64)
-            .map_init(Vec::new, |buf, a| {
-                let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
-                let hinv_a = 1.0 / ha;
-                let fa = f[a];
-                let mut acc = Vector::<D>::zeros();
-                let mut du = 0.0;
-                let mut drho = 0.0;
-                let mut v_sig = pr.c[a];
-                let mut neighbours = 0u32;
-                let mut xsph = Vector::<D>::zeros();
-                // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
-                let mut compression = 0.0;
-                let mut laplacian_u = 0.0;
-                let mut a_transport = Vector::<D>::zeros();
-                // EDAC: dp/dt, the neighbourhood's pressure sum and count, and the gradient of
-                // a unit pressure Σ_b m_b (g_a ∇W_a + g_b ∇W_b), g = 1/(Ω ρ²), that p̄_a scales.
-                let mut dp = 0.0;
-                let (mut p_sum, mut p_count) = (0.0, 0u32);
-                let mut unit_gradient = Vector::<D>::zeros();
-                grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
-                    let hb = pr.h[b];
-                    let hmax = ha.max(hb);
-                    if r2 >= zeta * zeta * hmax * hmax {
-                        return;
-                    }
-                    if r2 < zeta * zeta * ha * ha {
-                        neighbours += 1;
-                        if edac.is_some() {
-                            p_sum += pr.p[b];
-                            p_count += 1;
-                        }
-                    }
-                    if r2 <= 0.0 {
-                        return; // self, or a coincident particle: no direction, no force
-                    }
-                    let r = r2.sqrt();
-                    let inv_r = 1.0 / r;
-                    let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
-                    // Equal smoothing lengths (fixed h): the same value, without a second kernel.
-                    let dwb = if hb == ha {
-                        dwa
-                    } else {
-                        kernel.dw_dr(r, hb, D)
-                    };
-                    let f_mean = 0.5 * (dwa + dwb);
-                    let (rho_b, pb) = (pr.rho[b], pr.p[b]);
-                    let fb = f[b];
-                    let v_ab = vel[a] - vel[b];
-                    let vr = v_ab.dot(&r_ab);
-                    let m_b = pr.m[b];
-                    let mut pi = 0.0;
-                    let needs_pair = terms.viscosity.is_some() || terms.conductivity.is_some();
-                    if needs_pair {
-                        let s = PairState {
-                            vr,
-                            r2,
-                            h_a: ha,
-                            h_b: hb,
-                            h_mean: 0.5 * (ha + hb),
-                            rho_a,
-                            rho_b,
-                            rho_mean: 0.5 * (rho_a + rho_b),
-                            c_a: pr.c[a],
-                            c_b: pr.c[b],
-                            c_mean: 0.5 * (pr.c[a] + pr.c[b]),
-                            p_a: pa,
-                            p_b: pb,
-                            u_a: if has_u { pr.u[a] } else { 0.0 },
-                            u_b: if has_u { pr.u[b] } else { 0.0 },
-                        };
-                        if let Some(visc) = &terms.viscosity {
-                            pi = if switch.is_some() {
-                                // A wall particle has no α of its own: the pair takes the fluid's.
-                                let alpha_b = if b >= n_fluid && b < n_persistent {
-                                    pr.alpha[a]
-                                } else {
-                                    pr.alpha[b]
-                                };
-                                visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
-                            } else {
-                                visc.pi(&s)
-                            };
-                        }
-                        if let Some(cond) = &terms.conductivity {
-                            du += m_b
-                                * if u_switch.is_some() {
-                                    let alpha_b = if b >= n_fluid && b < n_persistent {
-                                        pr.alpha_u[a]
-                                    } else {
-                                        pr.alpha_u[b]
-                                    };
-                                    laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
-                                    cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
-                                        .du(&s, f_mean)
-                                } else {
-                                    cond.du(&s, f_mean)
-                                };
-                        }
-                    }
-                    let scalar = fa * dwa + fb * dwb + pi * f_mean;
-                    acc -= (m_b * scalar * inv_r) * r_ab;
-                    let vr_over_r = vr * inv_r;
-                    if let Some(e) = &edac {
-                        unit_gradient += (m_b * (unit[a] * dwa + unit[b] * dwb) * inv_r) * r_ab;
-                        let h_mean = 0.5 * (ha + hb);
-                        dp += e.dp(m_b, rho_a, rho_b, pa, pb, f_mean * vr_over_r, r2, f_mean, h_mean);
-                    }
-                    if has_u {
-                        du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
-                    }
-                    drho += m_b * f_mean * vr_over_r;
-                    if switch.is_some() {
-                        compression += m_b * f_mean * vr_over_r;
-                    }
-                    let is_wall = b >= n_fluid && b < n_persistent;
-                    let h_mean = 0.5 * (ha + hb);
-                    if let Some(visc) = &terms.physical_viscosity {
-                        // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
-                        let v_b = if is_wall {
-                            no_slip.then(|| pr.v_wall[b - n_fluid])
-                        } else {
-                            Some(vel[b])
-                        };
-                        if let Some(v_b) = v_b {
-                            acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean))
-                                * (vel[a] - v_b);
-                        }
-                    }
-                    if !is_wall {
-                        if let Some(delta) = &terms.delta_sph {
-                            drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
-                        }
-                        if terms.xsph.is_some() {
-                            let w = kernel.w(r, h_mean, D);
-                            xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
-                        }
-                    }
-                    if let Some(tv) = &terms.transport {
-                        let grad = (f_mean * inv_r) * r_ab;
-                        a_transport += tv.background(m_b, rho_a, rho_b, &grad);
-                        // Walls and ghosts do not drift: their stress is zero.
-                        let shift_b = if b < n_fluid {
-                            pr.v_shift[b]
-                        } else {
-                            Vector::zeros()
-                        };
-                        acc += TransportVelocity::stress(
-                            m_b,
-                            rho_a,
-                            rho_b,
-                            &vel[a],
-                            &vel[b],
-                            &pr.v_shift[a],
-                            &shift_b,
-                            &grad,
-                        );
-                    }
-                    let w = vr_over_r.min(0.0);
-                    v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
-                });
-                if p_count > 0 {
-                    // p − p̄_a in place of p on both sides of the pressure gradient.
-                    acc += (p_sum / f64::from(p_count)) * unit_gradient;
-                }
-                if let Some(g) = terms.gravity {
-                    acc += g;
-                }
-                let dalpha = match switch {
-                    Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
-                    None => 0.0,
-                };
-                let dalpha_u = match u_switch {
-                    Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
-                    None => 0.0,
-                };
-                Rates {
-                    a: acc,
-                    du,
-                    drho,
-                    v_sig,
-                    neighbours,
-                    xsph,
-                    dalpha,
-                    dalpha_u,
-                    a_transport,
-                    dp,
-                }
-            })
-            .collect();
+        let ctx = PairLoop {
+            pr: p,
+            vel,
+            grid,
+            kernel,
+            terms,
+            f: &f,
+            unit: &unit,
+        };
+        let rates = rates_of(&ctx, block..(block + RATES_BLOCK).min(n_fluid));
         let (has_drho, has_du, has_xsph) =
             (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
         let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
@@ -305,6 +136,257 @@ pub fn compute<const D: usize>(
             }
             p.v_sig[i] = r.v_sig;
             p.neighbours[i] = r.neighbours;
+        }
+    }
+}
+
+/// One monomorphised [`block_rates`], picked once per evaluation.
+type BlockRates<const D: usize> = fn(&PairLoop<'_, D>, std::ops::Range<usize>) -> Vec<Rates<D>>;
+
+/// The rates of the fluid particles in `range`. `ENERGY`: the energy equation (and the
+/// conductivity reads `u`); `EDAC`: EDAC's pressure equation and mean pressure; `EXTRA`: the
+/// switches, conductivity, physical viscosity, δ-SPH, XSPH and transport velocity. A term
+/// whose group is off is compiled out; one that is on still checks its own `Option`.
+fn block_rates<const D: usize, const ENERGY: bool, const EDAC: bool, const EXTRA: bool>(
+    ctx: &PairLoop<'_, D>,
+    range: std::ops::Range<usize>,
+) -> Vec<Rates<D>> {
+    range
+        .into_par_iter()
+        .with_min_len(64)
+        .map_init(Vec::new, |buf, a| ctx.rates::<ENERGY, EDAC, EXTRA>(buf, a))
+        .collect()
+}
+
+/// What the pair loop reads, for one evaluation.
+struct PairLoop<'a, const D: usize> {
+    pr: &'a Particles<D>,
+    vel: &'a [Vector<D>],
+    grid: &'a CellGrid<D>,
+    kernel: Kernel,
+    terms: &'a Terms<D>,
+    /// P/(Ω ρ²) of every particle.
+    f: &'a [f64],
+    /// 1/(Ω ρ²) of every particle (EDAC only).
+    unit: &'a [f64],
+}
+
+impl<const D: usize> PairLoop<'_, D> {
+    #[inline(always)]
+    fn rates<const ENERGY: bool, const EDAC: bool, const EXTRA: bool>(
+        &self,
+        buf: &mut Vec<Candidate<D>>,
+        a: usize,
+    ) -> Rates<D> {
+        let PairLoop {
+            pr,
+            vel,
+            grid,
+            kernel,
+            terms,
+            f,
+            unit,
+        } = *self;
+        let zeta = kernel.support();
+        let (n_fluid, n_persistent) = (pr.n_real, pr.n_persistent());
+        let no_slip = terms.wall_slip == WallSlip::NoSlip;
+        let switch = terms.viscosity_switch;
+        let u_switch = terms.conductivity_switch;
+        let edac = terms.edac;
+        let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
+        let hinv_a = 1.0 / ha;
+        let fa = f[a];
+        let mut acc = Vector::<D>::zeros();
+        let mut du = 0.0;
+        let mut drho = 0.0;
+        let mut v_sig = pr.c[a];
+        let mut neighbours = 0u32;
+        let mut xsph = Vector::<D>::zeros();
+        // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
+        let mut compression = 0.0;
+        let mut laplacian_u = 0.0;
+        let mut a_transport = Vector::<D>::zeros();
+        // EDAC: dp/dt, the neighbourhood's pressure sum and count, and the gradient of
+        // a unit pressure Σ_b m_b (g_a ∇W_a + g_b ∇W_b), g = 1/(Ω ρ²), that p̄_a scales.
+        let mut dp = 0.0;
+        let (mut p_sum, mut p_count) = (0.0, 0u32);
+        let mut unit_gradient = Vector::<D>::zeros();
+        grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
+            let hb = pr.h[b];
+            let hmax = ha.max(hb);
+            if r2 >= zeta * zeta * hmax * hmax {
+                return;
+            }
+            if r2 < zeta * zeta * ha * ha {
+                neighbours += 1;
+                if EDAC {
+                    p_sum += pr.p[b];
+                    p_count += 1;
+                }
+            }
+            if r2 <= 0.0 {
+                return; // self, or a coincident particle: no direction, no force
+            }
+            let r = r2.sqrt();
+            let inv_r = 1.0 / r;
+            let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
+            // Equal smoothing lengths (fixed h): the same value, without a second kernel.
+            let dwb = if hb == ha {
+                dwa
+            } else {
+                kernel.dw_dr(r, hb, D)
+            };
+            let f_mean = 0.5 * (dwa + dwb);
+            let (rho_b, pb) = (pr.rho[b], pr.p[b]);
+            let fb = f[b];
+            let v_ab = vel[a] - vel[b];
+            let vr = v_ab.dot(&r_ab);
+            let m_b = pr.m[b];
+            let mut pi = 0.0;
+            let needs_pair = terms.viscosity.is_some() || (EXTRA && terms.conductivity.is_some());
+            if needs_pair {
+                let s = PairState {
+                    vr,
+                    r2,
+                    h_a: ha,
+                    h_b: hb,
+                    h_mean: 0.5 * (ha + hb),
+                    rho_a,
+                    rho_b,
+                    rho_mean: 0.5 * (rho_a + rho_b),
+                    c_a: pr.c[a],
+                    c_b: pr.c[b],
+                    c_mean: 0.5 * (pr.c[a] + pr.c[b]),
+                    p_a: pa,
+                    p_b: pb,
+                    u_a: if ENERGY { pr.u[a] } else { 0.0 },
+                    u_b: if ENERGY { pr.u[b] } else { 0.0 },
+                };
+                if let Some(visc) = &terms.viscosity {
+                    pi = if EXTRA && switch.is_some() {
+                        // A wall particle has no α of its own: the pair takes the fluid's.
+                        let alpha_b = if b >= n_fluid && b < n_persistent {
+                            pr.alpha[a]
+                        } else {
+                            pr.alpha[b]
+                        };
+                        visc.with_alpha(0.5 * (pr.alpha[a] + alpha_b)).pi(&s)
+                    } else {
+                        visc.pi(&s)
+                    };
+                }
+                if let Some(cond) = terms.conductivity.as_ref().filter(|_| EXTRA) {
+                    du += m_b
+                        * if EXTRA && u_switch.is_some() {
+                            let alpha_b = if b >= n_fluid && b < n_persistent {
+                                pr.alpha_u[a]
+                            } else {
+                                pr.alpha_u[b]
+                            };
+                            laplacian_u += 2.0 * m_b / rho_b * (s.u_a - s.u_b) * f_mean / r;
+                            cond.with_alpha_u(0.5 * (pr.alpha_u[a] + alpha_b))
+                                .du(&s, f_mean)
+                        } else {
+                            cond.du(&s, f_mean)
+                        };
+                }
+            }
+            let scalar = fa * dwa + fb * dwb + pi * f_mean;
+            acc -= (m_b * scalar * inv_r) * r_ab;
+            let vr_over_r = vr * inv_r;
+            if let Some(e) = edac.as_ref().filter(|_| EDAC) {
+                unit_gradient += (m_b * (unit[a] * dwa + unit[b] * dwb) * inv_r) * r_ab;
+                let h_mean = 0.5 * (ha + hb);
+                dp += e.dp(
+                    m_b,
+                    rho_a,
+                    rho_b,
+                    pa,
+                    pb,
+                    f_mean * vr_over_r,
+                    r2,
+                    f_mean,
+                    h_mean,
+                );
+            }
+            if ENERGY {
+                du += m_b * (fa * dwa + 0.5 * pi * f_mean) * vr_over_r;
+            }
+            drho += m_b * f_mean * vr_over_r;
+            if EXTRA && switch.is_some() {
+                compression += m_b * f_mean * vr_over_r;
+            }
+            let is_wall = b >= n_fluid && b < n_persistent;
+            let h_mean = 0.5 * (ha + hb);
+            if let Some(visc) = terms.physical_viscosity.as_ref().filter(|_| EXTRA) {
+                // Against a wall: its no-slip velocity, or nothing when the wall is free-slip.
+                let v_b = if is_wall {
+                    no_slip.then(|| pr.v_wall[b - n_fluid])
+                } else {
+                    Some(vel[b])
+                };
+                if let Some(v_b) = v_b {
+                    acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
+                }
+            }
+            if EXTRA && !is_wall {
+                if let Some(delta) = &terms.delta_sph {
+                    drho += delta.drho(rho_a, rho_b, m_b, r, f_mean, h_mean);
+                }
+                if terms.xsph.is_some() {
+                    let w = kernel.w(r, h_mean, D);
+                    xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
+                }
+            }
+            if let Some(tv) = terms.transport.as_ref().filter(|_| EXTRA) {
+                let grad = (f_mean * inv_r) * r_ab;
+                a_transport += tv.background(m_b, rho_a, rho_b, &grad);
+                // Walls and ghosts do not drift: their stress is zero.
+                let shift_b = if b < n_fluid {
+                    pr.v_shift[b]
+                } else {
+                    Vector::zeros()
+                };
+                acc += TransportVelocity::stress(
+                    m_b,
+                    rho_a,
+                    rho_b,
+                    &vel[a],
+                    &vel[b],
+                    &pr.v_shift[a],
+                    &shift_b,
+                    &grad,
+                );
+            }
+            let w = vr_over_r.min(0.0);
+            v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
+        });
+        if EDAC && p_count > 0 {
+            // p − p̄_a in place of p on both sides of the pressure gradient.
+            acc += (p_sum / f64::from(p_count)) * unit_gradient;
+        }
+        if let Some(g) = terms.gravity {
+            acc += g;
+        }
+        let dalpha = match switch.filter(|_| EXTRA) {
+            Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
+            None => 0.0,
+        };
+        let dalpha_u = match u_switch.filter(|_| EXTRA) {
+            Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
+            None => 0.0,
+        };
+        Rates {
+            a: acc,
+            du,
+            drho,
+            v_sig,
+            neighbours,
+            xsph,
+            dalpha,
+            dalpha_u,
+            a_transport,
+            dp,
         }
     }
 }
