@@ -81,15 +81,26 @@ pub fn compute<const D: usize>(
         || terms.delta_sph.is_some()
         || terms.xsph.is_some()
         || terms.transport.is_some();
-    let rates_of: BlockRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra) {
-        (false, false, false) => block_rates::<D, false, false, false>,
-        (false, false, true) => block_rates::<D, false, false, true>,
-        (false, true, false) => block_rates::<D, false, true, false>,
-        (false, true, true) => block_rates::<D, false, true, true>,
-        (true, false, false) => block_rates::<D, true, false, false>,
-        (true, false, true) => block_rates::<D, true, false, true>,
-        (true, true, false) => block_rates::<D, true, true, false>,
-        (true, true, true) => block_rates::<D, true, true, true>,
+    // Fixed h (every particle's the same, as in the liquid presets): no second kernel, no
+    // per-pair h_b, one radius test.
+    let fixed_h = pr.h.first().is_none_or(|&h0| pr.h.iter().all(|&h| h == h0));
+    let rates_of: BlockRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra, fixed_h) {
+        (false, false, false, false) => block_rates::<D, false, false, false, false>,
+        (false, false, false, true) => block_rates::<D, false, false, false, true>,
+        (false, false, true, false) => block_rates::<D, false, false, true, false>,
+        (false, false, true, true) => block_rates::<D, false, false, true, true>,
+        (false, true, false, false) => block_rates::<D, false, true, false, false>,
+        (false, true, false, true) => block_rates::<D, false, true, false, true>,
+        (false, true, true, false) => block_rates::<D, false, true, true, false>,
+        (false, true, true, true) => block_rates::<D, false, true, true, true>,
+        (true, false, false, false) => block_rates::<D, true, false, false, false>,
+        (true, false, false, true) => block_rates::<D, true, false, false, true>,
+        (true, false, true, false) => block_rates::<D, true, false, true, false>,
+        (true, false, true, true) => block_rates::<D, true, false, true, true>,
+        (true, true, false, false) => block_rates::<D, true, true, false, false>,
+        (true, true, false, true) => block_rates::<D, true, true, false, true>,
+        (true, true, true, false) => block_rates::<D, true, true, true, false>,
+        (true, true, true, true) => block_rates::<D, true, true, true, true>,
     };
     let n_fluid = pr.n_real;
     // In blocks, so that the rates held at once stay small beside the particle arrays (peak
@@ -147,14 +158,20 @@ type BlockRates<const D: usize> = fn(&PairLoop<'_, D>, std::ops::Range<usize>) -
 /// conductivity reads `u`); `EDAC`: EDAC's pressure equation and mean pressure; `EXTRA`: the
 /// switches, conductivity, physical viscosity, δ-SPH, XSPH and transport velocity. A term
 /// whose group is off is compiled out; one that is on still checks its own `Option`.
-fn block_rates<const D: usize, const ENERGY: bool, const EDAC: bool, const EXTRA: bool>(
+fn block_rates<
+    const D: usize,
+    const ENERGY: bool,
+    const EDAC: bool,
+    const EXTRA: bool,
+    const FIXED_H: bool,
+>(
     ctx: &PairLoop<'_, D>,
     range: std::ops::Range<usize>,
 ) -> Vec<Rates<D>> {
     range
         .into_par_iter()
         .with_min_len(64)
-        .map_init(Vec::new, |buf, a| ctx.rates::<ENERGY, EDAC, EXTRA>(buf, a))
+        .map_init(Vec::new, |buf, a| ctx.rates::<ENERGY, EDAC, EXTRA, FIXED_H>(buf, a))
         .collect()
 }
 
@@ -173,7 +190,7 @@ struct PairLoop<'a, const D: usize> {
 
 impl<const D: usize> PairLoop<'_, D> {
     #[inline(always)]
-    fn rates<const ENERGY: bool, const EDAC: bool, const EXTRA: bool>(
+    fn rates<const ENERGY: bool, const EDAC: bool, const EXTRA: bool, const FIXED_H: bool>(
         &self,
         buf: &mut Vec<Candidate<D>>,
         a: usize,
@@ -195,6 +212,7 @@ impl<const D: usize> PairLoop<'_, D> {
         let edac = terms.edac;
         let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
         let hinv_a = 1.0 / ha;
+        let support2_a = zeta * zeta * ha * ha;
         let fa = f[a];
         let mut acc = Vector::<D>::zeros();
         let mut du = 0.0;
@@ -212,16 +230,28 @@ impl<const D: usize> PairLoop<'_, D> {
         let (mut p_sum, mut p_count) = (0.0, 0u32);
         let mut unit_gradient = Vector::<D>::zeros();
         grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
-            let hb = pr.h[b];
-            let hmax = ha.max(hb);
-            if r2 >= zeta * zeta * hmax * hmax {
-                return;
-            }
-            if r2 < zeta * zeta * ha * ha {
+            let hb = if FIXED_H { ha } else { pr.h[b] };
+            if FIXED_H {
+                // h_b = h_a: the pair radius is a's own, so every partner is a's neighbour.
+                if r2 >= support2_a {
+                    return;
+                }
                 neighbours += 1;
                 if EDAC {
                     p_sum += pr.p[b];
                     p_count += 1;
+                }
+            } else {
+                let hmax = ha.max(hb);
+                if r2 >= zeta * zeta * hmax * hmax {
+                    return;
+                }
+                if r2 < support2_a {
+                    neighbours += 1;
+                    if EDAC {
+                        p_sum += pr.p[b];
+                        p_count += 1;
+                    }
                 }
             }
             if r2 <= 0.0 {
@@ -231,7 +261,7 @@ impl<const D: usize> PairLoop<'_, D> {
             let inv_r = 1.0 / r;
             let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
             // Equal smoothing lengths (fixed h): the same value, without a second kernel.
-            let dwb = if hb == ha {
+            let dwb = if FIXED_H || hb == ha {
                 dwa
             } else {
                 kernel.dw_dr(r, hb, D)
