@@ -210,14 +210,28 @@ impl<const D: usize> PairLoop<'_, D> {
         let switch = terms.viscosity_switch;
         let u_switch = terms.conductivity_switch;
         let edac = terms.edac;
-        let (ha, rho_a, pa) = (pr.h[a], pr.rho[a], pr.p[a]);
+        // Every array indexed by a partner b, cut to one length: the first bounds check of b
+        // then serves them all.
+        let n = pr.len();
+        let (h, rho, p, c, m, f, vel) = (
+            &pr.h[..n],
+            &pr.rho[..n],
+            &pr.p[..n],
+            &pr.c[..n],
+            &pr.m[..n],
+            &f[..n],
+            &vel[..n],
+        );
+        let (ha, rho_a, pa, c_a, va) = (h[a], rho[a], p[a], c[a], vel[a]);
         let hinv_a = 1.0 / ha;
+        // σ_d / h_a^(d+1), the part of ∂W/∂r(h_a) common to all of a's pairs.
+        let dw_factor_a = kernel.dw_dr_factor(hinv_a, D);
         let support2_a = zeta * zeta * ha * ha;
         let fa = f[a];
         let mut acc = Vector::<D>::zeros();
         let mut du = 0.0;
         let mut drho = 0.0;
-        let mut v_sig = pr.c[a];
+        let mut v_sig = c_a;
         let mut neighbours = 0u32;
         let mut xsph = Vector::<D>::zeros();
         // Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a, for the switch's source.
@@ -230,7 +244,7 @@ impl<const D: usize> PairLoop<'_, D> {
         let (mut p_sum, mut p_count) = (0.0, 0u32);
         let mut unit_gradient = Vector::<D>::zeros();
         grid.for_each_pair_buffered(&pr.x, &pr.x[a], ha, zeta, buf, |b, r_ab, r2| {
-            let hb = if FIXED_H { ha } else { pr.h[b] };
+            let hb = if FIXED_H { ha } else { h[b] };
             if FIXED_H {
                 // h_b = h_a: the pair radius is a's own, so every partner is a's neighbour.
                 if r2 >= support2_a {
@@ -238,7 +252,7 @@ impl<const D: usize> PairLoop<'_, D> {
                 }
                 neighbours += 1;
                 if EDAC {
-                    p_sum += pr.p[b];
+                    p_sum += p[b];
                     p_count += 1;
                 }
             } else {
@@ -249,7 +263,7 @@ impl<const D: usize> PairLoop<'_, D> {
                 if r2 < support2_a {
                     neighbours += 1;
                     if EDAC {
-                        p_sum += pr.p[b];
+                        p_sum += p[b];
                         p_count += 1;
                     }
                 }
@@ -259,7 +273,7 @@ impl<const D: usize> PairLoop<'_, D> {
             }
             let r = r2.sqrt();
             let inv_r = 1.0 / r;
-            let dwa = kernel.dw_dr_hinv(r, hinv_a, D);
+            let dwa = dw_factor_a * kernel.shape(r * hinv_a, D).1;
             // Equal smoothing lengths (fixed h): the same value, without a second kernel.
             let dwb = if FIXED_H || hb == ha {
                 dwa
@@ -267,11 +281,11 @@ impl<const D: usize> PairLoop<'_, D> {
                 kernel.dw_dr(r, hb, D)
             };
             let f_mean = 0.5 * (dwa + dwb);
-            let (rho_b, pb) = (pr.rho[b], pr.p[b]);
+            let (rho_b, pb) = (rho[b], p[b]);
             let fb = f[b];
-            let v_ab = vel[a] - vel[b];
+            let v_ab = va - vel[b];
             let vr = v_ab.dot(&r_ab);
-            let m_b = pr.m[b];
+            let m_b = m[b];
             let mut pi = 0.0;
             let needs_pair = terms.viscosity.is_some() || (EXTRA && terms.conductivity.is_some());
             if needs_pair {
@@ -284,9 +298,9 @@ impl<const D: usize> PairLoop<'_, D> {
                     rho_a,
                     rho_b,
                     rho_mean: 0.5 * (rho_a + rho_b),
-                    c_a: pr.c[a],
-                    c_b: pr.c[b],
-                    c_mean: 0.5 * (pr.c[a] + pr.c[b]),
+                    c_a,
+                    c_b: c[b],
+                    c_mean: 0.5 * (c_a + c[b]),
                     p_a: pa,
                     p_b: pb,
                     u_a: if ENERGY { pr.u[a] } else { 0.0 },
@@ -356,7 +370,7 @@ impl<const D: usize> PairLoop<'_, D> {
                     Some(vel[b])
                 };
                 if let Some(v_b) = v_b {
-                    acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (vel[a] - v_b);
+                    acc += (m_b * visc.factor(rho_a, rho_b, r2, f_mean, h_mean)) * (va - v_b);
                 }
             }
             if EXTRA && !is_wall {
@@ -365,7 +379,7 @@ impl<const D: usize> PairLoop<'_, D> {
                 }
                 if terms.xsph.is_some() {
                     let w = kernel.w(r, h_mean, D);
-                    xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - vel[a]);
+                    xsph += (m_b / (0.5 * (rho_a + rho_b)) * w) * (vel[b] - va);
                 }
             }
             if let Some(tv) = terms.transport.as_ref().filter(|_| EXTRA) {
@@ -381,7 +395,7 @@ impl<const D: usize> PairLoop<'_, D> {
                     m_b,
                     rho_a,
                     rho_b,
-                    &vel[a],
+                    &va,
                     &vel[b],
                     &pr.v_shift[a],
                     &shift_b,
@@ -389,7 +403,7 @@ impl<const D: usize> PairLoop<'_, D> {
                 );
             }
             let w = vr_over_r.min(0.0);
-            v_sig = v_sig.max(0.5 * (pr.c[a] + pr.c[b]) - w);
+            v_sig = v_sig.max(0.5 * (c_a + c[b]) - w);
         });
         if EDAC && p_count > 0 {
             // p − p̄_a in place of p on both sides of the pressure gradient.
@@ -399,11 +413,11 @@ impl<const D: usize> PairLoop<'_, D> {
             acc += g;
         }
         let dalpha = match switch.filter(|_| EXTRA) {
-            Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, pr.c[a]),
+            Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, c_a),
             None => 0.0,
         };
         let dalpha_u = match u_switch.filter(|_| EXTRA) {
-            Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, pr.c[a]),
+            Some(sw) => sw.rate(pr.alpha_u[a], laplacian_u, pr.u[a], ha, c_a),
             None => 0.0,
         };
         Rates {

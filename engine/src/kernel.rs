@@ -144,7 +144,14 @@ impl Kernel {
     /// [`Kernel::dw_dr`] without its division.
     #[inline(always)]
     pub fn dw_dr_hinv(self, r: f64, hinv: f64, d: usize) -> f64 {
-        self.sigma(d) * hinv.powi(d as i32 + 1) * self.shape(r * hinv, d).1
+        self.dw_dr_factor(hinv, d) * self.shape(r * hinv, d).1
+    }
+
+    /// σ_d / h^(d+1) from `1/h`: ∂W/∂r is this times f'(r/h) (the same value as
+    /// [`Kernel::dw_dr_hinv`] when multiplied so), for loops that hold it per particle.
+    #[inline(always)]
+    pub fn dw_dr_factor(self, hinv: f64, d: usize) -> f64 {
+        self.sigma(d) * hinv.powi(d as i32 + 1)
     }
 
     /// ∂W/∂h = −σ_d / h^(d+1) · (d f(q) + q f'(q)).
