@@ -214,8 +214,14 @@ impl<const D: usize> CellGrid<D> {
 
     /// Squared distance from `xa` to the nearest point of cell `coords` (minimum image).
     fn cell_distance2(&self, xa: &Vector<D>, coords: &[usize; D]) -> f64 {
+        self.cell_distance2_from(xa, coords, 0)
+    }
+
+    /// As [`CellGrid::cell_distance2`], over the axes from `k0` on only (`k0 = 1`: the distance
+    /// to a whole row of cells along axis 0).
+    fn cell_distance2_from(&self, xa: &Vector<D>, coords: &[usize; D], k0: usize) -> f64 {
         let mut d2 = 0.0;
-        for k in 0..D {
+        for k in k0..D {
             let lo = self.lo[k] + coords[k] as f64 * self.side[k];
             let mut d = if xa[k] < lo {
                 lo - xa[k]
@@ -337,6 +343,12 @@ impl<const D: usize> CellGrid<D> {
     /// test), then `f` runs over them in the same order. The distance test of a cell stencil
     /// fails for about two candidates in three at random, which costs a mispredicted branch
     /// each when `f` runs inside the scan; this way the pair loop sees only partners.
+    ///
+    /// The cells of a row along axis 0 are consecutive, and so are their particles in `order`:
+    /// a row of the stencil is scanned as one run (two where a periodic axis 0 wraps), with the
+    /// radius of its largest h, instead of cell by cell. The candidates and their order are
+    /// those of a scan cell by cell; a run may offer a few more (a corner cell out of reach, a
+    /// cell of smaller h), which the caller's exact pair radius rejects.
     #[inline]
     pub fn for_each_pair_buffered(
         &self,
@@ -348,28 +360,70 @@ impl<const D: usize> CellGrid<D> {
         mut f: impl FnMut(usize, Vector<D>, f64),
     ) {
         let reach = zeta * h_a.max(self.h_max);
-        let ranges = self.ranges(xa, reach);
+        let mut ranges = self.ranges(xa, reach);
+        let (n0, r0) = (self.dims[0], ranges[0]);
+        let runs = if r0.first + r0.len <= n0 {
+            [(r0.first, r0.len), (0, 0)]
+        } else {
+            [(r0.first, n0 - r0.first), (0, r0.first + r0.len - n0)]
+        };
+        // Rows: the stencil with axis 0 pinned to its first cell.
+        ranges[0] = AxisRange { first: 0, len: 1 };
         let mut n = 0;
-        self.for_each_cell(&ranges, |cell, coords| {
-            let r = zeta * h_a.max(self.cell_h[cell]);
-            let (s, e) = (self.start[cell] as usize, self.start[cell + 1] as usize);
-            if s == e || self.cell_distance2(xa, coords) >= r * r {
-                return;
-            }
-            if buf.len() < n + (e - s) {
-                buf.resize(n + (e - s), (0, Vector::zeros(), 0.0));
-            }
-            let r2max = r * r;
-            for &j in &self.order[s..e] {
-                let d = self.separation(xa, &x[j as usize]);
-                let r2 = d.norm_squared();
-                buf[n] = (j, d, r2);
-                n += usize::from(r2 < r2max);
+        self.for_each_cell(&ranges, |row, coords| {
+            let d2 = self.cell_distance2_from(xa, coords, 1);
+            for &(first, len) in &runs {
+                if len == 0 {
+                    continue;
+                }
+                let c0 = row + first;
+                let h_run = self.cell_h[c0..c0 + len]
+                    .iter()
+                    .fold(h_a, |m, &h| m.max(h));
+                let r = zeta * h_run;
+                let r2max = r * r;
+                let (s, e) = (self.start[c0] as usize, self.start[c0 + len] as usize);
+                if s == e || d2 >= r2max {
+                    continue;
+                }
+                if buf.len() < n + (e - s) {
+                    buf.resize(n + (e - s), (0, Vector::zeros(), 0.0));
+                }
+                n = if self.any_periodic {
+                    self.gather::<true>(x, xa, &self.order[s..e], r2max, buf, n)
+                } else {
+                    self.gather::<false>(x, xa, &self.order[s..e], r2max, buf, n)
+                };
             }
         });
         for &(j, d, r2) in &buf[..n] {
             f(j as usize, d, r2);
         }
+    }
+
+    /// Writes every particle of `run` into `buf` from `n` on, advancing past those nearer than
+    /// √`r2max`; returns the new count. `PERIODIC`: with the minimum image.
+    #[inline(always)]
+    fn gather<const PERIODIC: bool>(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        run: &[u32],
+        r2max: f64,
+        buf: &mut [Candidate<D>],
+        mut n: usize,
+    ) -> usize {
+        for &j in run {
+            let d = if PERIODIC {
+                self.separation(xa, &x[j as usize])
+            } else {
+                xa - x[j as usize]
+            };
+            let r2 = d.norm_squared();
+            buf[n] = (j, d, r2);
+            n += usize::from(r2 < r2max);
+        }
+        n
     }
 
     /// Calls `f(j, r_aj, |r_aj|²)` for every `j` with `|r_aj| < ζ max(h_a, h_j)`, and possibly
@@ -429,6 +483,21 @@ mod tests {
                     assert!(offered.contains(&j), "pair ({a}, {j}) at {r} missed");
                 }
             }
+            // The buffered search (rows as runs) offers the same partners in the same order.
+            let within = |j: usize, r2: f64| r2 < ra.max(radii[j]).powi(2);
+            let mut cell_by_cell = Vec::new();
+            grid.for_each_pair(&x, &x[a], ra, 1.0, |j, _, r2| {
+                if within(j, r2) {
+                    cell_by_cell.push((j, r2));
+                }
+            });
+            let mut buffered = Vec::new();
+            grid.for_each_pair_buffered(&x, &x[a], ra, 1.0, &mut Vec::new(), |j, _, r2| {
+                if within(j, r2) {
+                    buffered.push((j, r2));
+                }
+            });
+            assert_eq!(buffered, cell_by_cell, "buffered pair search of particle {a}");
             let mut found = Vec::new();
             grid.for_each_within(&x, &x[a], ra, |j, r, r2| {
                 assert!((r2 - r.norm_squared()).abs() < 1e-15);
