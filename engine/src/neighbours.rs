@@ -150,10 +150,12 @@ impl<const D: usize> CellGrid<D> {
 
     #[inline]
     fn coord(&self, p: &Vector<D>, k: usize) -> usize {
-        // `as` truncates towards zero and saturates negatives (and NaN) to 0, so with the
-        // clamp this is floor-then-clamp without a libm call.
-        let c = ((p[k] - self.lo[k]) * self.inv_side[k]) as usize;
-        c.min(self.dims[k] - 1)
+        // `as` truncates towards zero (NaN to 0) and the clamp takes negatives to 0, so this is
+        // floor-then-clamp without a libm call. Through i64: the portable x86-64 baseline
+        // converts a double to a signed integer in one instruction, to an unsigned one only by
+        // a longer, branching sequence.
+        let c = ((p[k] - self.lo[k]) * self.inv_side[k]) as i64;
+        c.clamp(0, self.dims[k] as i64 - 1) as usize
     }
 
     fn cell_of(&self, p: &Vector<D>) -> usize {
@@ -191,7 +193,8 @@ impl<const D: usize> CellGrid<D> {
             let n = self.dims[k];
             let c = self.coord(xa, k);
             let x = radius * self.inv_side[k];
-            let reach = x as usize + usize::from((x as usize as f64) < x); // ceil
+            let t = x as i64; // x ≥ 0; signed, as in `coord`
+            let reach = (t + i64::from((t as f64) < x)) as usize; // ceil
             out[k] = if self.periodic[k] {
                 if 2 * reach + 1 >= n {
                     AxisRange { first: 0, len: n }
