@@ -187,6 +187,7 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Per axis, the cells within `radius` of `xa`, each once.
+    #[inline]
     fn ranges(&self, xa: &Vector<D>, radius: f64) -> [AxisRange; D] {
         let mut out = [AxisRange::default(); D];
         for k in 0..D {
