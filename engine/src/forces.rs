@@ -402,8 +402,15 @@ impl<const D: usize> PairLoop<'_, D> {
                     &grad,
                 );
             }
-            let w = vr_over_r.min(0.0);
-            v_sig = v_sig.max(0.5 * (c_a + c[b]) - w);
+            // Plain comparisons (one minsd/maxsd each) rather than f64::min/max, whose NaN
+            // handling costs a few instructions per pair. They differ for NaN only: a NaN
+            // candidate is skipped as before; a NaN c_a now stays in v_sig (f64::max dropped
+            // it), so the CFL step is NaN and the run stops with its named error.
+            let w = if vr_over_r < 0.0 { vr_over_r } else { 0.0 };
+            let v_sig_ab = 0.5 * (c_a + c[b]) - w;
+            if v_sig_ab > v_sig {
+                v_sig = v_sig_ab;
+            }
         });
         if EDAC && p_count > 0 {
             // p − p̄_a in place of p on both sides of the pressure gradient.
