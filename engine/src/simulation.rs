@@ -44,6 +44,15 @@ pub struct InitialParticles<const D: usize> {
     pub wall_rho: Vec<f64>,
 }
 
+/// `a` then `b` in one allocation of exactly their length; both inputs are freed.
+fn joined<T: Clone>(a: Vec<T>, b: Vec<T>) -> Vec<T> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    out.extend_from_slice(&a);
+    drop(a);
+    out.extend_from_slice(&b);
+    out
+}
+
 /// Margin of the neighbour grid over the current largest support, so h can grow during the
 /// Newton–Raphson iteration without a rebuild.
 const GRID_MARGIN: f64 = 1.25;
@@ -102,14 +111,26 @@ impl<const D: usize> Simulation<D> {
             )));
         }
         let d = D as f64;
-        let mut x = init.x;
-        x.extend_from_slice(&init.wall_x);
-        let mut v = init.v;
-        v.extend_from_slice(&init.wall_v);
-        let mut m = init.m;
-        m.extend_from_slice(&init.wall_m);
-        let mut rho = init.rho;
-        rho.extend_from_slice(&init.wall_rho);
+        // Moved apart so that each input is freed as soon as it is joined: at 1e6 particles the
+        // set-up, not the stepping, otherwise sets the peak memory.
+        let InitialParticles {
+            x,
+            v,
+            m,
+            rho,
+            thermo,
+            wall_x,
+            wall_v,
+            wall_m,
+            wall_rho,
+        } = init;
+        let v_wall = if nw > 0 { wall_v.clone() } else { Vec::new() };
+        let (x, v, m, rho) = (
+            joined(x, wall_x),
+            joined(v, wall_v),
+            joined(m, wall_m),
+            joined(rho, wall_rho),
+        );
         let total = n + nw;
         let h: Vec<f64> = (0..total)
             .map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d))
@@ -139,11 +160,7 @@ impl<const D: usize> Simulation<D> {
             neighbours: vec![0; n],
             v_sig: vec![0.0; n],
             ghost_of: Vec::new(),
-            v_wall: if nw > 0 {
-                init.wall_v.clone()
-            } else {
-                Vec::new()
-            },
+            v_wall,
             xsph: if cfg.terms.xsph.is_some() {
                 vec![Vector::zeros(); n]
             } else {
@@ -185,7 +202,7 @@ impl<const D: usize> Simulation<D> {
         };
         // EDAC's pressure is a state: from the initial pressure, or the EOS at the nominal density.
         if cfg.terms.edac.is_some() {
-            for (i, th) in init.thermo.iter().enumerate() {
+            for (i, th) in thermo.iter().enumerate() {
                 p.p[i] = match *th {
                     InitialThermo::Pressure(p0) => p0,
                     _ => cfg.terms.eos.pressure_and_sound_speed(p.rho[i], 0.0).0,
@@ -197,7 +214,7 @@ impl<const D: usize> Simulation<D> {
             cfg.domain.confine(&mut x, &mut v);
             p.x[i] = x;
             p.v[i] = v;
-            if let (InitialThermo::InternalEnergy(u), true) = (init.thermo[i], energy) {
+            if let (InitialThermo::InternalEnergy(u), true) = (thermo[i], energy) {
                 p.u[i] = u;
             }
         }
@@ -219,12 +236,13 @@ impl<const D: usize> Simulation<D> {
         };
         sim.update_density()?;
         if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
-            for (i, th) in init.thermo.iter().enumerate() {
+            for (i, th) in thermo.iter().enumerate() {
                 if let InitialThermo::Pressure(p0) = *th {
                     sim.p.u[i] = gas.internal_energy(sim.p.rho[i], p0);
                 }
             }
         }
+        drop(thermo);
         let fluid_v = sim.p.v[..n].to_vec();
         let vel = sim.velocities_with_ghosts(&fluid_v);
         sim.update_forces(&vel);
