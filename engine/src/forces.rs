@@ -171,7 +171,9 @@ fn block_rates<
     range
         .into_par_iter()
         .with_min_len(64)
-        .map_init(Vec::new, |buf, a| ctx.rates::<ENERGY, EDAC, EXTRA, FIXED_H>(buf, a))
+        .map_init(Vec::new, |buf, a| {
+            ctx.rates::<ENERGY, EDAC, EXTRA, FIXED_H>(buf, a)
+        })
         .collect()
 }
 

@@ -381,9 +381,7 @@ impl<const D: usize> CellGrid<D> {
                     continue;
                 }
                 let c0 = row + first;
-                let h_run = self.cell_h[c0..c0 + len]
-                    .iter()
-                    .fold(h_a, |m, &h| m.max(h));
+                let h_run = self.cell_h[c0..c0 + len].iter().fold(h_a, |m, &h| m.max(h));
                 let r = zeta * h_run;
                 let r2max = r * r;
                 let (s, e) = (self.start[c0] as usize, self.start[c0 + len] as usize);
@@ -501,7 +499,10 @@ mod tests {
                     buffered.push((j, r2));
                 }
             });
-            assert_eq!(buffered, cell_by_cell, "buffered pair search of particle {a}");
+            assert_eq!(
+                buffered, cell_by_cell,
+                "buffered pair search of particle {a}"
+            );
             let mut found = Vec::new();
             grid.for_each_within(&x, &x[a], ra, |j, r, r2| {
                 assert!((r2 - r.norm_squared()).abs() < 1e-15);
