@@ -3,6 +3,8 @@
 //! `Σ m e(ρ)` (`physics/tait.rs`). Sums run sequentially in particle order, so they are bit-identical for
 //! any thread count.
 
+use rayon::prelude::*;
+
 use crate::particles::{Particles, Vector};
 use crate::physics::Eos;
 
@@ -34,6 +36,55 @@ pub fn measure<const D: usize>(
     t: f64,
     dt: f64,
 ) -> Diagnostics {
+    // Partial sums over fixed chunks, in parallel, added in chunk order: the same figures for
+    // any number of threads.
+    let Sums {
+        ke,
+        ie,
+        pe,
+        mom,
+        ang,
+        mass,
+        nsum,
+        nmax,
+    } = (0..p.n_real.div_ceil(SUM_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            sums(
+                p,
+                eos,
+                gravity,
+                c * SUM_CHUNK..((c + 1) * SUM_CHUNK).min(p.n_real),
+            )
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .fold(Sums::default(), Sums::add);
+    let n = p.n_real.max(1) as f64;
+    Diagnostics {
+        step,
+        t,
+        dt,
+        kinetic_energy: ke,
+        internal_energy: ie,
+        potential_energy: pe,
+        total_energy: ke + ie + pe,
+        momentum: mom,
+        angular_momentum: ang,
+        mass,
+        mean_neighbours: nsum as f64 / n,
+        max_neighbours: nmax,
+    }
+}
+
+/// The sums of [`measure`] over the fluid particles in `range`.
+#[inline(never)]
+fn sums<const D: usize>(
+    p: &Particles<D>,
+    eos: &Eos,
+    gravity: Option<&Vector<D>>,
+    range: std::ops::Range<usize>,
+) -> Sums {
     let mut ke = 0.0;
     let mut ie = 0.0;
     let mut pe = 0.0;
@@ -42,7 +93,7 @@ pub fn measure<const D: usize>(
     let mut mass = 0.0;
     let mut nsum = 0u64;
     let mut nmax = 0u32;
-    for i in 0..p.n_real {
+    for i in range {
         let m = p.m[i];
         let (x, v) = (pad(&p.x[i]), pad(&p.v[i]));
         mass += m;
@@ -64,20 +115,46 @@ pub fn measure<const D: usize>(
         nsum += u64::from(nb);
         nmax = nmax.max(nb);
     }
-    let n = p.n_real.max(1) as f64;
-    Diagnostics {
-        step,
-        t,
-        dt,
-        kinetic_energy: ke,
-        internal_energy: ie,
-        potential_energy: pe,
-        total_energy: ke + ie + pe,
-        momentum: mom,
-        angular_momentum: ang,
+    Sums {
+        ke,
+        ie,
+        pe,
+        mom,
+        ang,
         mass,
-        mean_neighbours: nsum as f64 / n,
-        max_neighbours: nmax,
+        nsum,
+        nmax,
+    }
+}
+
+/// Particles per partial sum of [`measure`].
+const SUM_CHUNK: usize = 4096;
+
+/// The sums [`measure`] takes over the fluid particles.
+#[derive(Default)]
+struct Sums {
+    ke: f64,
+    ie: f64,
+    pe: f64,
+    mom: [f64; 3],
+    ang: [f64; 3],
+    mass: f64,
+    nsum: u64,
+    nmax: u32,
+}
+
+impl Sums {
+    fn add(self, o: Sums) -> Sums {
+        Sums {
+            ke: self.ke + o.ke,
+            ie: self.ie + o.ie,
+            pe: self.pe + o.pe,
+            mom: [0, 1, 2].map(|k| self.mom[k] + o.mom[k]),
+            ang: [0, 1, 2].map(|k| self.ang[k] + o.ang[k]),
+            mass: self.mass + o.mass,
+            nsum: self.nsum + o.nsum,
+            nmax: self.nmax.max(o.nmax),
+        }
     }
 }
 

@@ -1,6 +1,8 @@
 //! One simulation in `D` dimensions: the state, and the evaluation of densities and forces that
 //! the integrators call. The engine does no I/O and is deterministic for any thread count.
 
+use rayon::prelude::*;
+
 use crate::boundary::Boundary;
 use crate::config::{Config, DensityMethod, SmoothingLength};
 use crate::density::{self, DensityPass};
@@ -553,6 +555,21 @@ impl<const D: usize> Simulation<D> {
 
     /// Fails on the first non-finite or non-physical value of a fluid particle.
     fn check(&self) -> Result<(), EngineError> {
+        // The first failing particle of each fixed chunk, in parallel, then of the first
+        // failing chunk: the particle a serial scan would name.
+        const CHUNK: usize = 4096;
+        let n = self.p.n_real;
+        (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| self.check_range(c * CHUNK..((c + 1) * CHUNK).min(n)))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect()
+    }
+
+    /// [`Self::check`] over the fluid particles in `range`.
+    #[inline(never)]
+    fn check_range(&self, range: std::ops::Range<usize>) -> Result<(), EngineError> {
         let p = &self.p;
         let step = self.step;
         let bad = |particle, quantity, value| EngineError::NonFinite {
@@ -561,7 +578,7 @@ impl<const D: usize> Simulation<D> {
             quantity,
             value,
         };
-        for i in 0..p.n_real {
+        for i in range {
             for k in 0..D {
                 if !p.x[i][k].is_finite() {
                     return Err(bad(i, "position", p.x[i][k]));

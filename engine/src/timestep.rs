@@ -5,6 +5,8 @@
 //! signal velocity), and `Δt_acc = C_a sqrt(h_a / |a_a|)`. A fixed step overrides both.
 //! With a physical viscosity ν the viscous limit `Δt ≤ 0.125 h²/ν` joins (Morris 1997).
 
+use rayon::prelude::*;
+
 use crate::config::TimeControl;
 use crate::particles::Particles;
 use crate::physics::Terms;
@@ -26,12 +28,45 @@ pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms<
             limiter: "fixed",
         };
     }
+    // The tightest limit of each fixed chunk, in parallel, then of the chunks in order with the
+    // serial pass's rule (the earlier of equal limits, the later NaN): the same step and
+    // particle for any number of threads.
+    (0..p.n_real.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| tightest(p, time, terms, c * CHUNK..((c + 1) * CHUNK).min(p.n_real)))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .reduce(|best, c| {
+            if c.dt < best.dt || c.dt.is_nan() {
+                c
+            } else {
+                best
+            }
+        })
+        .unwrap_or(StepLimit {
+            dt: f64::INFINITY,
+            particle: 0,
+            limiter: "cfl",
+        })
+}
+
+/// Particles per chunk of [`next`]'s parallel minimum.
+const CHUNK: usize = 4096;
+
+/// The tightest limit of the particles in `range`, in one serial pass.
+#[inline(never)]
+fn tightest<const D: usize>(
+    p: &Particles<D>,
+    time: &TimeControl,
+    terms: &Terms<D>,
+    range: std::ops::Range<usize>,
+) -> StepLimit {
     let mut best = StepLimit {
         dt: f64::INFINITY,
         particle: 0,
         limiter: "cfl",
     };
-    for i in 0..p.n_real {
+    for i in range {
         let h = p.h[i];
         let cfl = time.cfl * h / p.v_sig[i];
         if cfl < best.dt || cfl.is_nan() {
