@@ -4,20 +4,12 @@
 
 mod common;
 
-use common::preset_case;
+use common::{preset_case, reference_error as error};
 
 use sph_runner::{self as runner, Quiet};
 
 fn run(name: &str) -> runner::RunSummary {
     runner::run(&preset_case(&format!("extreme/{name}")), &mut Quiet).unwrap()
-}
-
-fn error(s: &runner::RunSummary, name: &str) -> f64 {
-    let r = s
-        .reference
-        .as_ref()
-        .expect("the preset declares a reference");
-    r.errors.iter().find(|(n, _)| *n == name).unwrap().1
 }
 
 fn positive(s: &runner::RunSummary) {

@@ -5,17 +5,9 @@
 
 mod common;
 
-use common::preset_case;
+use common::{preset_case, reference_error as error};
 
 use sph_runner::{self as runner, Quiet};
-
-fn error(s: &runner::RunSummary, name: &str) -> f64 {
-    let r = s
-        .reference
-        .as_ref()
-        .expect("the preset declares a reference");
-    r.errors.iter().find(|(n, _)| *n == name).unwrap().1
-}
 
 /// The rate is the least-squares slope of ln M over the 23 frames of the linear phase
 /// (t = 0.5 to 1.6, after the start-up transient of the uniform seed, which is not the

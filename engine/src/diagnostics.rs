@@ -38,16 +38,7 @@ pub fn measure<const D: usize>(
 ) -> Diagnostics {
     // Partial sums over fixed chunks, in parallel, added in chunk order: the same figures for
     // any number of threads.
-    let Sums {
-        ke,
-        ie,
-        pe,
-        mom,
-        ang,
-        mass,
-        nsum,
-        nmax,
-    } = (0..p.n_real.div_ceil(SUM_CHUNK))
+    let s = (0..p.n_real.div_ceil(SUM_CHUNK))
         .into_par_iter()
         .map(|c| {
             sums(
@@ -65,15 +56,15 @@ pub fn measure<const D: usize>(
         step,
         t,
         dt,
-        kinetic_energy: ke,
-        internal_energy: ie,
-        potential_energy: pe,
-        total_energy: ke + ie + pe,
-        momentum: mom,
-        angular_momentum: ang,
-        mass,
-        mean_neighbours: nsum as f64 / n,
-        max_neighbours: nmax,
+        kinetic_energy: s.ke,
+        internal_energy: s.ie,
+        potential_energy: s.pe,
+        total_energy: s.ke + s.ie + s.pe,
+        momentum: s.mom,
+        angular_momentum: s.ang,
+        mass: s.mass,
+        mean_neighbours: s.nsum as f64 / n,
+        max_neighbours: s.nmax,
     }
 }
 

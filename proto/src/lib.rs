@@ -57,16 +57,16 @@ mod validate;
 
 pub use case::{
     Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain,
-    EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics,
-    Pressure, RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
+    EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure,
+    RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
     ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,
-    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec, ReferenceSpec,
-    RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, VelocityFieldSpec,
-    ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec,
+    ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
+    VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

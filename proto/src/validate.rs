@@ -19,8 +19,9 @@ use crate::case::{
 };
 use crate::case_spec::{
     BoundarySpec, CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, EosSpec,
-    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, ShiftingSpec,
-    SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
+    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec,
+    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec,
+    WallSlipSpec,
 };
 use crate::error::ValidationErrors;
 

@@ -8,8 +8,8 @@ use common::{errors, malformed, refused, sod_1d, sod_2d};
 use serde_json::{json, Value};
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, BlockKind, Boundary, Case, CaseSpec, Conductivity,
-    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Pressure, Reference, Shifting, Thermo,
-    WallSlip,
+    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Pressure, Reference, Shifting,
+    Thermo, WallSlip,
 };
 
 const G: f64 = 9.81;
@@ -409,7 +409,11 @@ fn edac_pressure() {
         "must be in (0, 10], got 0",
     );
     c["sph"]["pressure"] = json!("edac_tvf");
-    malformed(&c.to_string(), "/sph/pressure", "unknown variant `edac_tvf`");
+    malformed(
+        &c.to_string(),
+        "/sph/pressure",
+        "unknown variant `edac_tvf`",
+    );
     let mut c = sod_1d();
     c["sph"]["pressure"] = json!({ "edac": { "alpha": 0.5 } });
     refused(c, "/sph/pressure", "it needs the tait equation of state");

@@ -320,10 +320,13 @@ impl CaseReference {
             Self::TaylorGreen(_) => {
                 // The signed error of largest magnitude over the output frames, then the final
                 // frame's norms.
-                let worst = history
-                    .iter()
-                    .map(|&(_, e)| e)
-                    .fold(0.0, |w: f64, e| if e.abs() > w.abs() { e } else { w });
+                let worst = history.iter().map(|&(_, e)| e).fold(0.0, |w: f64, e| {
+                    if e.abs() > w.abs() {
+                        e
+                    } else {
+                        w
+                    }
+                });
                 let mut report = self.errors(frame)?;
                 report
                     .errors

@@ -19,3 +19,17 @@ pub fn preset_case(name: &str) -> sph_proto::Case {
     )
     .unwrap()
 }
+
+/// The error `name` of the reference report of run `s` (the preset must declare a reference).
+pub fn reference_error(s: &sph_runner::RunSummary, name: &str) -> f64 {
+    let report = s
+        .reference
+        .as_ref()
+        .expect("the preset declares a reference");
+    report
+        .errors
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no error named {name}"))
+        .1
+}

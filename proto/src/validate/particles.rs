@@ -75,7 +75,9 @@ pub(crate) fn blocks(
         let radial = radial_velocity(c, &p, spec, dimension);
         let jitter = match spec.jitter {
             None => Some(None),
-            Some(a) => c.within(&format!("{p}/jitter"), a, (0.0, 0.5), true).map(Some),
+            Some(a) => c
+                .within(&format!("{p}/jitter"), a, (0.0, 0.5), true)
+                .map(Some),
         };
         if let (Some(l), Some(domain)) = (&region, domain) {
             inside(c, &p, l, domain);
