@@ -13,9 +13,11 @@
 //! kept within their bounds after each update.
 //! Particles drift with `v`, or with XSPH's or the transport velocity's correction of it.
 
+use rayon::prelude::*;
+
 use crate::config::Integrator;
 use crate::error::EngineError;
-use crate::particles::{Particles, Vector};
+use crate::particles::{Particles, Vector, PAR_MIN_LEN};
 use crate::simulation::Simulation;
 
 /// Advances `sim` by `dt` with its configured integrator.
@@ -30,24 +32,54 @@ pub(crate) fn advance<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Resul
 /// or the transport velocity `v + dt_step/2 · â` when the scene enables them.
 fn drift<const D: usize>(sim: &mut Simulation<D>, dt: f64, dt_step: f64) {
     let eps = sim.cfg.terms.xsph.unwrap_or(0.0);
+    let domain = &sim.cfg.domain;
     let p = &mut sim.p;
-    let has_xsph = !p.xsph.is_empty();
-    let has_transport = !p.a_transport.is_empty();
-    for i in 0..p.n_real {
-        let mut v_drift = p.v[i];
-        if has_xsph {
-            v_drift += eps * p.xsph[i];
-        }
-        if has_transport {
-            p.v_shift[i] = (0.5 * dt_step) * p.a_transport[i];
-            v_drift += p.v_shift[i];
-        }
-        let mut x = p.x[i] + dt * v_drift;
-        let mut v = p.v[i];
-        sim.cfg.domain.confine(&mut x, &mut v);
-        p.x[i] = x;
-        p.v[i] = v;
+    let n = p.n_real;
+    if !p.a_transport.is_empty() {
+        p.v_shift
+            .par_iter_mut()
+            .zip(p.a_transport.par_iter())
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(s, a)| *s = (0.5 * dt_step) * a);
     }
+    let (xsph, v_shift) = (&p.xsph, &p.v_shift);
+    p.x[..n]
+        .par_iter_mut()
+        .zip(p.v[..n].par_iter_mut())
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, (x, v))| {
+            let mut v_drift = *v;
+            if !xsph.is_empty() {
+                v_drift += eps * xsph[i];
+            }
+            if !v_shift.is_empty() {
+                v_drift += v_shift[i];
+            }
+            *x += dt * v_drift;
+            domain.confine(x, v);
+        });
+}
+
+/// `v += dt · a` for every fluid particle.
+fn kick<const D: usize>(p: &mut Particles<D>, dt: f64) {
+    let n = p.n_real;
+    p.v[..n]
+        .par_iter_mut()
+        .zip(p.a.par_iter())
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(v, a)| *v += dt * a);
+}
+
+/// The velocity predictor `v + dt · a` of every fluid particle.
+fn predicted_velocities<const D: usize>(p: &Particles<D>, dt: f64) -> Vec<Vector<D>> {
+    let n = p.n_real;
+    p.v[..n]
+        .par_iter()
+        .zip(p.a.par_iter())
+        .with_min_len(PAR_MIN_LEN)
+        .map(|(v, a)| v + dt * a)
+        .collect()
 }
 
 /// The switches' coefficients α and α_u of the fluid particles (empty without switches).
@@ -99,61 +131,55 @@ fn snapshot_scalars<const D: usize>(p: &mut Particles<D>) -> [Vec<f64>; 3] {
 /// `s += dt · ds/dt` for every rated scalar, from `base` (the current values when `None`).
 fn kick_scalars<const D: usize>(p: &mut Particles<D>, base: Option<&[Vec<f64>; 3]>, dt: f64) {
     for (k, (s, rate)) in rated_scalars(p).into_iter().enumerate() {
-        for i in 0..s.len() {
-            let from = base.map_or(s[i], |b| b[k][i]);
-            s[i] = from + dt * rate[i];
-        }
+        let base = base.map(|b| &b[k][..]);
+        s.par_iter_mut()
+            .zip(rate.par_iter())
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, (s, r))| {
+                let from = base.map_or(*s, |b| b[i]);
+                *s = from + dt * r;
+            });
     }
 }
 
 fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
-    let n = sim.p.n_real;
     let half = 0.5 * dt;
     drift(sim, half, dt);
     let p = &mut sim.p;
     let scalars0 = snapshot_scalars(p);
     kick_scalars(p, None, half);
-    let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    let v_pred = predicted_velocities(p, half);
     let switches0 = switch_state(sim);
     advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
     advance_switches(sim, Some(&switches0), dt);
-    let p = &mut sim.p;
-    for i in 0..n {
-        p.v[i] += dt * p.a[i];
-    }
-    kick_scalars(p, Some(&scalars0), dt);
+    kick(&mut sim.p, dt);
+    kick_scalars(&mut sim.p, Some(&scalars0), dt);
     drift(sim, half, dt);
     Ok(())
 }
 
 fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
-    let n = sim.p.n_real;
     let half = 0.5 * dt;
-    let p = &mut sim.p;
-    for i in 0..n {
-        p.v[i] += half * p.a[i];
-    }
-    kick_scalars(p, None, half);
+    kick(&mut sim.p, half);
+    kick_scalars(&mut sim.p, None, half);
     advance_switches(sim, None, half);
     drift(sim, dt, dt);
     let p = &mut sim.p;
     let scalars_half = snapshot_scalars(p);
     // Predictors at the end of the step for the force evaluation.
     kick_scalars(p, None, half);
-    let v_pred: Vec<Vector<D>> = (0..n).map(|i| p.v[i] + half * p.a[i]).collect();
+    let v_pred = predicted_velocities(p, half);
     let switches_half = switch_state(sim);
     advance_switches(sim, None, half);
     sim.update_density()?;
     let vel = sim.velocities_with_ghosts(&v_pred);
     sim.update_forces(&vel);
     advance_switches(sim, Some(&switches_half), half);
-    let p = &mut sim.p;
-    for i in 0..n {
-        p.v[i] += half * p.a[i];
-    }
-    kick_scalars(p, Some(&scalars_half), half);
+    kick(&mut sim.p, half);
+    kick_scalars(&mut sim.p, Some(&scalars_half), half);
     Ok(())
 }

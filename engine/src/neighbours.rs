@@ -8,7 +8,7 @@
 
 use rayon::prelude::*;
 
-use crate::particles::Vector;
+use crate::particles::{Vector, PAR_MIN_LEN};
 
 /// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: `(j, r_aj, |r_aj|²)`.
 pub type Candidate<const D: usize> = (u32, Vector<D>, f64);
@@ -98,30 +98,17 @@ impl<const D: usize> CellGrid<D> {
             h_max: 0.0,
         };
         let ncells: usize = dims.iter().product();
-        let cell: Vec<u32> = x.par_iter().map(|p| grid.cell_of(p) as u32).collect();
-        let mut start = vec![0u32; ncells + 1];
-        for &c in &cell {
-            start[c as usize + 1] += 1;
-        }
-        for c in 0..ncells {
-            start[c + 1] += start[c];
-        }
-        let mut fill = start.clone();
-        let mut order = vec![0u32; x.len()];
-        for (i, &c) in cell.iter().enumerate() {
-            order[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
-        }
-        if let Some(h) = h {
-            let mut cell_h = vec![0.0f64; ncells];
-            for (i, &c) in cell.iter().enumerate() {
-                cell_h[c as usize] = cell_h[c as usize].max(h[i]);
-            }
-            grid.h_max = h.iter().copied().fold(0.0, f64::max);
-            grid.cell_h = cell_h;
-        }
+        let cell: Vec<u32> = x
+            .par_iter()
+            .with_min_len(PAR_MIN_LEN)
+            .map(|p| grid.cell_of(p) as u32)
+            .collect();
+        let (start, order) = counting_sort(&cell, ncells);
         grid.start = start;
         grid.order = order;
+        if let Some(h) = h {
+            grid.refresh_h(h);
+        }
         grid
     }
 
@@ -131,6 +118,7 @@ impl<const D: usize> CellGrid<D> {
         let ncells = self.start.len() - 1;
         let cell_h: Vec<f64> = (0..ncells)
             .into_par_iter()
+            .with_min_len(PAR_MIN_LEN / 4)
             .map(|c| {
                 let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
                 self.order[s..e]
@@ -139,7 +127,7 @@ impl<const D: usize> CellGrid<D> {
                     .fold(0.0, f64::max)
             })
             .collect();
-        self.h_max = h.iter().copied().fold(0.0, f64::max);
+        self.h_max = cell_h.iter().copied().fold(0.0, f64::max);
         self.cell_h = cell_h;
     }
 
@@ -453,6 +441,73 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
+/// The stable counting sort of particle indices by cell: `order[start[c]..start[c + 1]]` are the
+/// particles of cell `c` in index order. Such a sort has one result, so the work splits over
+/// the threads however it likes: the counts per part of the particles, then the scatter per
+/// part of the cells (each part owns one slice of `order` and reads every particle's cell).
+fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
+    let n = cell.len();
+    let parts = rayon::current_num_threads().min(n / PAR_MIN_LEN).max(1);
+    let count = |cells: &[u32]| {
+        let mut counts = vec![0u32; ncells];
+        for &c in cells {
+            counts[c as usize] += 1;
+        }
+        counts
+    };
+    let counts = if parts == 1 {
+        count(cell)
+    } else {
+        cell.par_chunks(n.div_ceil(parts))
+            .map(count)
+            .reduce_with(|mut a, b| {
+                a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
+                a
+            })
+            .unwrap_or_else(|| vec![0; ncells])
+    };
+    let mut start = vec![0u32; ncells + 1];
+    for c in 0..ncells {
+        start[c + 1] = start[c] + counts[c];
+    }
+    drop(counts);
+    // Cell boundaries of the parts, splitting the particles about evenly.
+    let mut bounds = vec![0usize];
+    for k in 1..parts {
+        let target = (k * n / parts) as u32;
+        let c = start.partition_point(|&s| s < target).min(ncells);
+        bounds.push(c.max(*bounds.last().unwrap_or(&0)));
+    }
+    bounds.push(ncells);
+    let mut order = vec![0u32; n];
+    let mut slices = Vec::with_capacity(parts);
+    let mut rest: &mut [u32] = &mut order;
+    for w in bounds.windows(2) {
+        let len = (start[w[1]] - start[w[0]]) as usize;
+        let (head, tail) = rest.split_at_mut(len);
+        slices.push((w[0], w[1], head));
+        rest = tail;
+    }
+    let scatter = |(c0, c1, out): (usize, usize, &mut [u32])| {
+        let base = start[c0];
+        let mut fill: Vec<u32> = start[c0..c1].iter().map(|&s| s - base).collect();
+        for (i, &c) in cell.iter().enumerate() {
+            let c = c as usize;
+            if c >= c0 && c < c1 {
+                let f = &mut fill[c - c0];
+                out[*f as usize] = i as u32;
+                *f += 1;
+            }
+        }
+    };
+    if parts == 1 {
+        slices.into_iter().for_each(scatter);
+    } else {
+        slices.into_par_iter().for_each(scatter);
+    }
+    (start, order)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -533,6 +588,30 @@ mod tests {
         fn matches_brute_force_2d((p, r, per) in case::<2>()) { check(p, r, per); }
         #[test]
         fn matches_brute_force_3d((p, r, per) in case::<3>()) { check(p, r, per); }
+    }
+
+    #[test]
+    fn counting_sort_in_parts_is_the_stable_sort() {
+        // Enough particles for several parts, cells bunched so that parts are uneven.
+        let n = 5 * PAR_MIN_LEN + 17;
+        let ncells = 997;
+        let cell: Vec<u32> = (0..n as u64)
+            .map(|i| ((i * 2654435761 % 1000003) % (ncells as u64 / (1 + i % 3))) as u32)
+            .collect();
+        let mut expected: Vec<u32> = (0..n as u32).collect();
+        expected.sort_by_key(|&i| cell[i as usize]);
+        for threads in [1, 3, 7] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (start, order) = pool.install(|| counting_sort(&cell, ncells));
+            assert_eq!(order, expected, "{threads} threads");
+            for c in 0..ncells {
+                let (s, e) = (start[c] as usize, start[c + 1] as usize);
+                assert!(order[s..e].iter().all(|&i| cell[i as usize] == c as u32));
+            }
+        }
     }
 
     #[test]

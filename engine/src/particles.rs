@@ -11,6 +11,11 @@
 
 use nalgebra::SVector;
 
+/// The fewest particles an elementwise parallel pass hands one task: below it a pass runs
+/// on the calling thread alone (waking a second thread for a few microseconds of work costs
+/// more than it saves on the small cases).
+pub const PAR_MIN_LEN: usize = 4096;
+
 /// A vector of the simulation's dimension.
 pub type Vector<const D: usize> = SVector<f64, D>;
 

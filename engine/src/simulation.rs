@@ -11,7 +11,7 @@ use crate::error::EngineError;
 use crate::forces;
 use crate::integrator;
 use crate::neighbours::CellGrid;
-use crate::particles::{Particles, Vector};
+use crate::particles::{Particles, Vector, PAR_MIN_LEN};
 use crate::physics::Eos;
 use crate::stability::{self, EnergyWatch};
 use crate::timestep::{self, StepLimit};
@@ -508,21 +508,31 @@ impl<const D: usize> Simulation<D> {
             return;
         }
         let eos = self.cfg.terms.eos;
-        let has_u = !self.p.u.is_empty();
-        for i in 0..self.p.n_real {
-            let u = if has_u { self.p.u[i] } else { 0.0 };
-            let (p, c) = eos.pressure_and_sound_speed(self.p.rho[i], u);
-            self.p.p[i] = p;
-            self.p.c[i] = c;
-        }
+        let n = self.p.n_real;
+        let Particles { p, c, rho, u, .. } = &mut self.p;
+        let u: &[f64] = u;
+        p[..n]
+            .par_iter_mut()
+            .zip(c[..n].par_iter_mut())
+            .zip(rho[..n].par_iter())
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, ((p, c), &rho))| {
+                let u = if u.is_empty() { 0.0 } else { u[i] };
+                (*p, *c) = eos.pressure_and_sound_speed(rho, u);
+            });
         add_since(&mut self.timing.density, started);
     }
 
     /// Fluid velocities `v` extended with the walls' prescribed velocities and the mirrored
     /// velocities of the current ghosts.
     pub(crate) fn velocities_with_ghosts(&self, v: &[Vector<D>]) -> Vec<Vector<D>> {
-        let mut vel = v[..self.p.n_real].to_vec();
-        vel.extend_from_slice(&self.p.v[self.p.n_real..self.p.n_persistent()]);
+        let (n, persistent) = (self.p.n_real, self.p.n_persistent());
+        let mut vel: Vec<Vector<D>> = (0..persistent)
+            .into_par_iter()
+            .with_min_len(PAR_MIN_LEN)
+            .map(|i| if i < n { v[i] } else { self.p.v[i] })
+            .collect();
         vel.resize(self.p.len(), Vector::zeros());
         self.cfg.domain.mirror_velocities(&self.p, &mut vel);
         vel
@@ -539,8 +549,11 @@ impl<const D: usize> Simulation<D> {
         }
         let t = Instant::now();
         self.p.refresh_ghosts();
-        let grid = self.grid.as_mut().expect("grid built by update_density");
-        grid.refresh_h(&self.p.h);
+        if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+            // The density pass moved h after the grid was built; a fixed h never moves.
+            let grid = self.grid.as_mut().expect("grid built by update_density");
+            grid.refresh_h(&self.p.h);
+        }
         add_since(&mut self.timing.neighbour_search, t);
         let t = Instant::now();
         let grid = self.grid.as_ref().expect("grid built by update_density");
