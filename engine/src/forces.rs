@@ -17,11 +17,8 @@ use rayon::prelude::*;
 
 use crate::kernel::Kernel;
 use crate::neighbours::{Candidate, CellGrid};
-use crate::particles::{Particles, Vector};
+use crate::particles::{cut, Particles, Vector};
 use crate::physics::{PairState, Terms, TransportVelocity, WallSlip};
-
-/// Fluid particles whose rates are computed before they are stored.
-const RATES_BLOCK: usize = 16_384;
 
 /// Rates of one fluid particle.
 #[derive(Debug, Clone, Copy)]
@@ -84,81 +81,175 @@ pub fn compute<const D: usize>(
     // Fixed h (every particle's the same, as in the liquid presets): no second kernel, no
     // per-pair h_b, one radius test.
     let fixed_h = pr.h.first().is_none_or(|&h0| pr.h.iter().all(|&h| h == h0));
-    let rates_of: BlockRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra, fixed_h) {
-        (false, false, false, false) => block_rates::<D, false, false, false, false>,
-        (false, false, false, true) => block_rates::<D, false, false, false, true>,
-        (false, false, true, false) => block_rates::<D, false, false, true, false>,
-        (false, false, true, true) => block_rates::<D, false, false, true, true>,
-        (false, true, false, false) => block_rates::<D, false, true, false, false>,
-        (false, true, false, true) => block_rates::<D, false, true, false, true>,
-        (false, true, true, false) => block_rates::<D, false, true, true, false>,
-        (false, true, true, true) => block_rates::<D, false, true, true, true>,
-        (true, false, false, false) => block_rates::<D, true, false, false, false>,
-        (true, false, false, true) => block_rates::<D, true, false, false, true>,
-        (true, false, true, false) => block_rates::<D, true, false, true, false>,
-        (true, false, true, true) => block_rates::<D, true, false, true, true>,
-        (true, true, false, false) => block_rates::<D, true, true, false, false>,
-        (true, true, false, true) => block_rates::<D, true, true, false, true>,
-        (true, true, true, false) => block_rates::<D, true, true, true, false>,
-        (true, true, true, true) => block_rates::<D, true, true, true, true>,
+    let rates_of: RunRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra, fixed_h) {
+        (false, false, false, false) => run_rates::<D, false, false, false, false>,
+        (false, false, false, true) => run_rates::<D, false, false, false, true>,
+        (false, false, true, false) => run_rates::<D, false, false, true, false>,
+        (false, false, true, true) => run_rates::<D, false, false, true, true>,
+        (false, true, false, false) => run_rates::<D, false, true, false, false>,
+        (false, true, false, true) => run_rates::<D, false, true, false, true>,
+        (false, true, true, false) => run_rates::<D, false, true, true, false>,
+        (false, true, true, true) => run_rates::<D, false, true, true, true>,
+        (true, false, false, false) => run_rates::<D, true, false, false, false>,
+        (true, false, false, true) => run_rates::<D, true, false, false, true>,
+        (true, false, true, false) => run_rates::<D, true, false, true, false>,
+        (true, false, true, true) => run_rates::<D, true, false, true, true>,
+        (true, true, false, false) => run_rates::<D, true, true, false, false>,
+        (true, true, false, true) => run_rates::<D, true, true, false, true>,
+        (true, true, true, false) => run_rates::<D, true, true, true, false>,
+        (true, true, true, true) => run_rates::<D, true, true, true, true>,
     };
-    let n_fluid = pr.n_real;
-    // In blocks, so that the rates held at once stay small beside the particle arrays (peak
-    // memory at 1e6 particles); a block is still thousands of particles per rayon split.
-    for block in (0..n_fluid).step_by(RATES_BLOCK) {
-        let ctx = PairLoop {
-            pr: p,
-            vel,
-            grid,
-            kernel,
-            terms,
-            f: &f,
-            unit: &unit,
-        };
-        let rates = rates_of(&ctx, block..(block + RATES_BLOCK).min(n_fluid));
-        let (has_drho, has_du, has_xsph) =
-            (!p.drho.is_empty(), !p.du.is_empty(), !p.xsph.is_empty());
-        let (has_alpha, has_alpha_u) = (!p.dalpha.is_empty(), !p.dalpha_u.is_empty());
-        let has_transport = !p.a_transport.is_empty();
-        let has_dp = !p.dp.is_empty();
-        for (i, r) in rates.into_iter().enumerate() {
-            let i = block + i;
-            p.a[i] = r.a;
-            if has_du {
-                p.du[i] = r.du;
-            }
-            if has_xsph {
-                p.xsph[i] = r.xsph;
-            }
-            if has_transport {
-                p.a_transport[i] = r.a_transport;
-            }
-            if has_drho {
-                p.drho[i] = r.drho;
-            }
-            if has_dp {
-                p.dp[i] = r.dp;
-            }
-            if has_alpha {
-                p.dalpha[i] = r.dalpha;
-            }
-            if has_alpha_u {
-                p.dalpha_u[i] = r.dalpha_u;
-            }
-            p.v_sig[i] = r.v_sig;
-            p.neighbours[i] = r.neighbours;
+    let mut out = RateArrays::take(p);
+    let ctx = PairLoop {
+        pr: p,
+        vel,
+        grid,
+        kernel,
+        terms,
+        f: &f,
+        unit: &unit,
+    };
+    // Each task computes a run of particles and stores their rates straight into its own
+    // slices of the rate arrays, taken out of `p` meanwhile (the loop reads none of them).
+    out.runs(RUN)
+        .into_par_iter()
+        .for_each_init(Vec::new, |buf, mut run| rates_of(&ctx, buf, &mut run));
+    out.restore(p);
+}
+
+/// Fluid particles per task of the pair loop: enough to amortise a task, few enough to balance.
+const RUN: usize = 128;
+
+/// The arrays the pair loop writes, out of the particles while it runs (empty when a scene
+/// lacks them, as in [`Particles`]).
+struct RateArrays<const D: usize> {
+    a: Vec<Vector<D>>,
+    du: Vec<f64>,
+    drho: Vec<f64>,
+    v_sig: Vec<f64>,
+    neighbours: Vec<u32>,
+    xsph: Vec<Vector<D>>,
+    dalpha: Vec<f64>,
+    dalpha_u: Vec<f64>,
+    a_transport: Vec<Vector<D>>,
+    dp: Vec<f64>,
+}
+
+/// The rates of fluid particles `start..start + a.len()`, written by one task.
+struct RateRun<'a, const D: usize> {
+    start: usize,
+    a: &'a mut [Vector<D>],
+    du: &'a mut [f64],
+    drho: &'a mut [f64],
+    v_sig: &'a mut [f64],
+    neighbours: &'a mut [u32],
+    xsph: &'a mut [Vector<D>],
+    dalpha: &'a mut [f64],
+    dalpha_u: &'a mut [f64],
+    a_transport: &'a mut [Vector<D>],
+    dp: &'a mut [f64],
+}
+
+impl<const D: usize> RateArrays<D> {
+    fn take(p: &mut Particles<D>) -> Self {
+        use std::mem::take;
+        RateArrays {
+            a: take(&mut p.a),
+            du: take(&mut p.du),
+            drho: take(&mut p.drho),
+            v_sig: take(&mut p.v_sig),
+            neighbours: take(&mut p.neighbours),
+            xsph: take(&mut p.xsph),
+            dalpha: take(&mut p.dalpha),
+            dalpha_u: take(&mut p.dalpha_u),
+            a_transport: take(&mut p.a_transport),
+            dp: take(&mut p.dp),
+        }
+    }
+
+    fn restore(self, p: &mut Particles<D>) {
+        p.a = self.a;
+        p.du = self.du;
+        p.drho = self.drho;
+        p.v_sig = self.v_sig;
+        p.neighbours = self.neighbours;
+        p.xsph = self.xsph;
+        p.dalpha = self.dalpha;
+        p.dalpha_u = self.dalpha_u;
+        p.a_transport = self.a_transport;
+        p.dp = self.dp;
+    }
+
+    /// The arrays cut into runs of `len` particles.
+    fn runs(&mut self, len: usize) -> Vec<RateRun<'_, D>> {
+        let count = self.a.len().div_ceil(len);
+        let mut du = cut(&mut self.du, len, count).into_iter();
+        let mut drho = cut(&mut self.drho, len, count).into_iter();
+        let mut xsph = cut(&mut self.xsph, len, count).into_iter();
+        let mut dalpha = cut(&mut self.dalpha, len, count).into_iter();
+        let mut dalpha_u = cut(&mut self.dalpha_u, len, count).into_iter();
+        let mut a_transport = cut(&mut self.a_transport, len, count).into_iter();
+        let mut dp = cut(&mut self.dp, len, count).into_iter();
+        self.a
+            .chunks_mut(len)
+            .zip(self.v_sig.chunks_mut(len))
+            .zip(self.neighbours.chunks_mut(len))
+            .enumerate()
+            .map(|(k, ((a, v_sig), neighbours))| RateRun {
+                start: k * len,
+                a,
+                v_sig,
+                neighbours,
+                du: du.next().unwrap_or_default(),
+                drho: drho.next().unwrap_or_default(),
+                xsph: xsph.next().unwrap_or_default(),
+                dalpha: dalpha.next().unwrap_or_default(),
+                dalpha_u: dalpha_u.next().unwrap_or_default(),
+                a_transport: a_transport.next().unwrap_or_default(),
+                dp: dp.next().unwrap_or_default(),
+            })
+            .collect()
+    }
+}
+
+impl<const D: usize> RateRun<'_, D> {
+    #[inline(always)]
+    fn store(&mut self, k: usize, r: Rates<D>) {
+        self.a[k] = r.a;
+        self.v_sig[k] = r.v_sig;
+        self.neighbours[k] = r.neighbours;
+        if !self.du.is_empty() {
+            self.du[k] = r.du;
+        }
+        if !self.drho.is_empty() {
+            self.drho[k] = r.drho;
+        }
+        if !self.xsph.is_empty() {
+            self.xsph[k] = r.xsph;
+        }
+        if !self.dalpha.is_empty() {
+            self.dalpha[k] = r.dalpha;
+        }
+        if !self.dalpha_u.is_empty() {
+            self.dalpha_u[k] = r.dalpha_u;
+        }
+        if !self.a_transport.is_empty() {
+            self.a_transport[k] = r.a_transport;
+        }
+        if !self.dp.is_empty() {
+            self.dp[k] = r.dp;
         }
     }
 }
 
-/// One monomorphised [`block_rates`], picked once per evaluation.
-type BlockRates<const D: usize> = fn(&PairLoop<'_, D>, std::ops::Range<usize>) -> Vec<Rates<D>>;
+/// One monomorphised [`run_rates`], picked once per evaluation.
+type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate<D>>, &mut RateRun<'_, D>);
 
-/// The rates of the fluid particles in `range`. `ENERGY`: the energy equation (and the
+/// The rates of the fluid particles of `run`. `ENERGY`: the energy equation (and the
 /// conductivity reads `u`); `EDAC`: EDAC's pressure equation and mean pressure; `EXTRA`: the
 /// switches, conductivity, physical viscosity, δ-SPH, XSPH and transport velocity. A term
 /// whose group is off is compiled out; one that is on still checks its own `Option`.
-fn block_rates<
+fn run_rates<
     const D: usize,
     const ENERGY: bool,
     const EDAC: bool,
@@ -166,15 +257,13 @@ fn block_rates<
     const FIXED_H: bool,
 >(
     ctx: &PairLoop<'_, D>,
-    range: std::ops::Range<usize>,
-) -> Vec<Rates<D>> {
-    range
-        .into_par_iter()
-        .with_min_len(64)
-        .map_init(Vec::new, |buf, a| {
-            ctx.rates::<ENERGY, EDAC, EXTRA, FIXED_H>(buf, a)
-        })
-        .collect()
+    buf: &mut Vec<Candidate<D>>,
+    run: &mut RateRun<'_, D>,
+) {
+    for k in 0..run.a.len() {
+        let r = ctx.rates::<ENERGY, EDAC, EXTRA, FIXED_H>(buf, run.start + k);
+        run.store(k, r);
+    }
 }
 
 /// What the pair loop reads, for one evaluation.

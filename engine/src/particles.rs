@@ -16,6 +16,16 @@ use nalgebra::SVector;
 /// more than it saves on the small cases).
 pub const PAR_MIN_LEN: usize = 4096;
 
+/// `v` cut into `count` runs of `len` (the last shorter), or into `count` empty runs if `v` is
+/// empty: the per-task slices of an array a scene may lack, to zip with those of one it has.
+pub fn cut<T>(v: &mut [T], len: usize, count: usize) -> Vec<&mut [T]> {
+    if v.is_empty() {
+        (0..count).map(|_| <&mut [T]>::default()).collect()
+    } else {
+        v.chunks_mut(len).collect()
+    }
+}
+
 /// A vector of the simulation's dimension.
 pub type Vector<const D: usize> = SVector<f64, D>;
 

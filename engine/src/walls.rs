@@ -5,12 +5,9 @@ use rayon::prelude::*;
 
 use crate::kernel::Kernel;
 use crate::neighbours::CellGrid;
-use crate::particles::{Particles, Vector};
+use crate::particles::{cut, Particles, Vector};
 use crate::physics::adami2012_wall::WallSums;
 use crate::physics::{Eos, Terms};
-
-/// Wall particles whose states are computed and held at once.
-const STATES_BLOCK: usize = 16_384;
 
 /// Sets `p`, `rho`, `c` (and `u` for a gas) of every wall particle and its no-slip velocity,
 /// from the fluid particles within its support; `vel` are the velocities the forces will use.
@@ -23,8 +20,28 @@ pub fn update<const D: usize>(
 ) {
     let (n, nw) = (p.n_real, p.n_wall);
     let g = terms.gravity.unwrap_or_else(Vector::zeros);
-    let pr: &Particles<D> = p;
-    let has_u = !pr.u.is_empty();
+    let has_u = !p.u.is_empty();
+    // The states read the fluid's entries and write the walls': split each array between them.
+    let Particles {
+        x,
+        v,
+        h,
+        rho,
+        p: pressure,
+        c,
+        u,
+        v_wall,
+        ..
+    } = p;
+    let (x, v, h) = (&x[..], &v[..], &h[..]);
+    let (rho_f, rho_w) = rho.split_at_mut(n);
+    let (p_f, p_w) = pressure.split_at_mut(n);
+    let (u_f, u_w) = if has_u {
+        u.split_at_mut(n)
+    } else {
+        (&mut [][..], &mut [][..])
+    };
+    let (rho_f, p_f, u_f): (&[f64], &[f64], &[f64]) = (rho_f, p_f, u_f);
     // Most wall particles of a tank see no fluid, or sit above the surface at P = 0: their
     // state is that of a fixed pressure, computed once here rather than with two `pow`s each.
     let tait_at = |t: &crate::physics::Tait, pw: f64| {
@@ -38,66 +55,101 @@ pub fn update<const D: usize>(
         )),
         Eos::IdealGas(_) => None,
     };
-    // In blocks, as the force rates, so that the states held at once stay small beside the
-    // particle arrays (at 1e6 particles, half of them wall, a single Vec of all was 30 MB).
-    for block in (n..n + nw).step_by(STATES_BLOCK) {
-        let pr: &Particles<D> = p;
-        let states: Vec<(f64, f64, f64, f64, Vector<D>)> = (block
-            ..(block + STATES_BLOCK).min(n + nw))
-            .into_par_iter()
-            .map(|w| {
-                let h = pr.h[w];
-                let mut sums = WallSums::<D>::new();
-                let mut u_sum = 0.0;
-                // Fluid only (indices below n): cells of wall particles are skipped at once.
-                let support = kernel.support() * h;
-                grid.for_each_within_below(&pr.x, &pr.x[w], support, n, |f, r_wf, r2| {
-                    let wf = kernel.w(r2.sqrt(), h, D);
-                    sums.add(wf, pr.p[f], pr.rho[f], &r_wf, &vel[f]);
-                    if has_u {
-                        u_sum += pr.u[f] * wf;
-                    }
-                });
-                let v_wall = sums.no_slip_velocity(&pr.v[w]);
-                match terms.eos {
-                    Eos::Tait(t) => {
-                        // A wall holds no tension (absolute pressure ≥ 0, as for the gas below).
-                        // Above a free surface the hydrostatic term extrapolates −ρ0 |g| Δz into
-                        // the air; such wall particles would suck the surface onto the wall and
-                        // through a corner (dam_break_3d leaked so at t ≈ 0.4).
-                        let pw = sums.pressure(&g).unwrap_or(t.background_pressure).max(0.0);
-                        let (pw, rho, c) = match fixed {
-                            Some((bg, _)) if pw == bg.0 => bg,
-                            Some((_, zero)) if pw == 0.0 => zero,
-                            _ => tait_at(&t, pw),
-                        };
-                        (pw, rho, c, 0.0, v_wall)
-                    }
-                    Eos::IdealGas(gas) => {
-                        // A gas next to wall particles: the wall takes the local gas state.
-                        if sums.w > 0.0 {
-                            let pw = sums.pressure(&g).unwrap_or(0.0).max(0.0);
-                            let u = u_sum / sums.w;
-                            let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE)))
-                                .max(f64::MIN_POSITIVE);
-                            let (_, c) = gas.pressure_and_sound_speed(rho, u);
-                            (pw, rho, c, u, v_wall)
-                        } else {
-                            (0.0, pr.rho[w], 0.0, 0.0, v_wall)
-                        }
-                    }
-                }
-            })
-            .collect();
-        for (k, (pw, rho, c, u, v_wall)) in states.into_iter().enumerate() {
-            let w = block + k;
-            p.p[w] = pw;
-            p.rho[w] = rho;
-            p.c[w] = c;
+    let state_of = |w: usize| {
+        let h = h[w];
+        let mut sums = WallSums::<D>::new();
+        let mut u_sum = 0.0;
+        // Fluid only (indices below n): cells of wall particles are skipped at once.
+        let support = kernel.support() * h;
+        grid.for_each_within_below(x, &x[w], support, n, |f, r_wf, r2| {
+            let wf = kernel.w(r2.sqrt(), h, D);
+            sums.add(wf, p_f[f], rho_f[f], &r_wf, &vel[f]);
             if has_u {
-                p.u[w] = u;
+                u_sum += u_f[f] * wf;
             }
-            p.v_wall[w - n] = v_wall;
+        });
+        let v_wall = sums.no_slip_velocity(&v[w]);
+        match terms.eos {
+            Eos::Tait(t) => {
+                // A wall holds no tension (absolute pressure ≥ 0, as for the gas below).
+                // Above a free surface the hydrostatic term extrapolates −ρ0 |g| Δz into
+                // the air; such wall particles would suck the surface onto the wall and
+                // through a corner (dam_break_3d leaked so at t ≈ 0.4).
+                let pw = sums.pressure(&g).unwrap_or(t.background_pressure).max(0.0);
+                let (pw, rho, c) = match fixed {
+                    Some((bg, _)) if pw == bg.0 => bg,
+                    Some((_, zero)) if pw == 0.0 => zero,
+                    _ => tait_at(&t, pw),
+                };
+                (pw, Some(rho), c, 0.0, v_wall)
+            }
+            Eos::IdealGas(gas) => {
+                // A gas next to wall particles: the wall takes the local gas state.
+                if sums.w > 0.0 {
+                    let pw = sums.pressure(&g).unwrap_or(0.0).max(0.0);
+                    let u = u_sum / sums.w;
+                    let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE)))
+                        .max(f64::MIN_POSITIVE);
+                    let (_, c) = gas.pressure_and_sound_speed(rho, u);
+                    (pw, Some(rho), c, u, v_wall)
+                } else {
+                    // No gas in reach: the wall keeps its density.
+                    (0.0, None, 0.0, 0.0, v_wall)
+                }
+            }
+        }
+    };
+    // Each task computes a run of wall particles and stores their states into its own slices.
+    let count = nw.div_ceil(RUN);
+    let u_len = nw.min(u_w.len());
+    let mut u_runs = cut(&mut u_w[..u_len], RUN, count).into_iter();
+    let runs: Vec<WallRun<'_, D>> = p_w[..nw]
+        .chunks_mut(RUN)
+        .zip(rho_w[..nw].chunks_mut(RUN))
+        .zip(c[n..n + nw].chunks_mut(RUN))
+        .zip(v_wall.chunks_mut(RUN))
+        .enumerate()
+        .map(|(k, (((p, rho), c), v_wall))| WallRun {
+            start: k * RUN,
+            p,
+            rho,
+            c,
+            u: u_runs.next().unwrap_or_default(),
+            v_wall,
+        })
+        .collect();
+    runs.into_par_iter().for_each(|run| run.fill(n, &state_of));
+}
+
+/// Wall particles per task.
+const RUN: usize = 128;
+
+/// One task's slices of the wall particles' states, from wall `start` (`w − n_real`) on.
+struct WallRun<'a, const D: usize> {
+    start: usize,
+    p: &'a mut [f64],
+    rho: &'a mut [f64],
+    c: &'a mut [f64],
+    u: &'a mut [f64],
+    v_wall: &'a mut [Vector<D>],
+}
+
+/// `(p, ρ, c, u, ṽ)` of a wall particle; `ρ` is `None` where it keeps its own.
+type WallState<const D: usize> = (f64, Option<f64>, f64, f64, Vector<D>);
+
+impl<const D: usize> WallRun<'_, D> {
+    fn fill(self, n: usize, state_of: &(impl Fn(usize) -> WallState<D> + Sync)) {
+        for k in 0..self.p.len() {
+            let (pw, rho, c, u, v_wall) = state_of(n + self.start + k);
+            self.p[k] = pw;
+            if let Some(rho) = rho {
+                self.rho[k] = rho;
+            }
+            self.c[k] = c;
+            if !self.u.is_empty() {
+                self.u[k] = u;
+            }
+            self.v_wall[k] = v_wall;
         }
     }
 }
