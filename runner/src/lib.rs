@@ -8,6 +8,8 @@ pub mod records;
 pub mod reference;
 mod run;
 pub mod scene;
+pub mod warm_pool;
 
 pub use job::{run_job, JobOutcome, JobSpec};
 pub use run::{run, run_steps, Observer, ObserverError, Quiet, RunError, RunSummary};
+pub use warm_pool::WarmPool;

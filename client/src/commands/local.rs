@@ -95,7 +95,11 @@ pub fn run(
         recording,
         stop_after_steps: steps,
     };
-    let outcome = pool.install(|| run_job(spec, &mut progress));
+    // The pool is this run's alone: keep its threads awake between the passes of a step.
+    let outcome = pool.install(|| {
+        let _warm = sph_runner::WarmPool::start();
+        run_job(spec, &mut progress)
+    });
     bar.finish_and_clear();
     let Some(summary) = outcome.summary else {
         let why = outcome.status.error.unwrap_or_default();

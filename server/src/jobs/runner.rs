@@ -53,7 +53,11 @@ fn drive(manager: &Manager, pending: Pending) {
         recording: Some(&recording),
     };
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        manager.pool.install(|| run_job(spec, &mut observer))
+        manager.pool.install(|| {
+            // One job at a time on the pool: keep its threads awake between a step's passes.
+            let _warm = (manager.settings.max_jobs == 1).then(sph_runner::WarmPool::start);
+            run_job(spec, &mut observer)
+        })
     }));
     match outcome {
         Ok(outcome) => tracing::info!(
