@@ -443,35 +443,34 @@ impl<const D: usize> CellGrid<D> {
 
 /// The stable counting sort of particle indices by cell: `order[start[c]..start[c + 1]]` are the
 /// particles of cell `c` in index order. Such a sort has one result, so the work splits over
-/// the threads however it likes: the counts per part of the particles, then the scatter per
-/// part of the cells (each part owns one slice of `order` and reads every particle's cell).
+/// the threads however it likes: each part owns a range of cells, reads every particle's cell
+/// and counts (then places) only its own, into its own slice of `start` (then `order`). All
+/// arrays are allocated here, once, as the serial sort's.
 fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     let n = cell.len();
     let parts = rayon::current_num_threads().min(n / PAR_MIN_LEN).max(1);
-    let count = |cells: &[u32]| {
-        let mut counts = vec![0u32; ncells];
-        for &c in cells {
-            counts[c as usize] += 1;
-        }
-        counts
-    };
-    let counts = if parts == 1 {
-        count(cell)
-    } else {
-        cell.par_chunks(n.div_ceil(parts))
-            .map(count)
-            .reduce_with(|mut a, b| {
-                a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
-                a
-            })
-            .unwrap_or_else(|| vec![0; ncells])
-    };
+    // start[c + 1] counts cell c first; the prefix sum then makes it the cell's end.
     let mut start = vec![0u32; ncells + 1];
-    for c in 0..ncells {
-        start[c + 1] = start[c] + counts[c];
+    let even: Vec<usize> = (0..=parts).map(|k| k * ncells / parts).collect();
+    let count = |(c0, counts): (usize, &mut [u32])| {
+        let c1 = c0 + counts.len();
+        for &c in cell {
+            let c = c as usize;
+            if c >= c0 && c < c1 {
+                counts[c - c0] += 1;
+            }
+        }
+    };
+    let slices = split_by(&mut start[1..], &even);
+    if parts == 1 {
+        slices.into_iter().for_each(count);
+    } else {
+        slices.into_par_iter().for_each(count);
     }
-    drop(counts);
-    // Cell boundaries of the parts, splitting the particles about evenly.
+    for c in 0..ncells {
+        start[c + 1] += start[c];
+    }
+    // Cell boundaries of the parts for the placing, splitting the particles about evenly.
     let mut bounds = vec![0usize];
     for k in 1..parts {
         let target = (k * n / parts) as u32;
@@ -480,32 +479,41 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     }
     bounds.push(ncells);
     let mut order = vec![0u32; n];
-    let mut slices = Vec::with_capacity(parts);
-    let mut rest: &mut [u32] = &mut order;
-    for w in bounds.windows(2) {
-        let len = (start[w[1]] - start[w[0]]) as usize;
-        let (head, tail) = rest.split_at_mut(len);
-        slices.push((w[0], w[1], head));
-        rest = tail;
-    }
-    let scatter = |(c0, c1, out): (usize, usize, &mut [u32])| {
-        let base = start[c0];
-        let mut fill: Vec<u32> = start[c0..c1].iter().map(|&s| s - base).collect();
+    let mut fill = start[..ncells].to_vec();
+    let out_bounds: Vec<usize> = bounds.iter().map(|&c| start[c] as usize).collect();
+    let place = |((c0, fill), (_, out)): ((usize, &mut [u32]), (usize, &mut [u32]))| {
+        let (c1, base) = (c0 + fill.len(), start[c0]);
         for (i, &c) in cell.iter().enumerate() {
             let c = c as usize;
             if c >= c0 && c < c1 {
                 let f = &mut fill[c - c0];
-                out[*f as usize] = i as u32;
+                out[(*f - base) as usize] = i as u32;
                 *f += 1;
             }
         }
     };
+    let work: Vec<_> = split_by(&mut fill, &bounds)
+        .into_iter()
+        .zip(split_by(&mut order, &out_bounds))
+        .collect();
     if parts == 1 {
-        slices.into_iter().for_each(scatter);
+        work.into_iter().for_each(place);
     } else {
-        slices.into_par_iter().for_each(scatter);
+        work.into_par_iter().for_each(place);
     }
     (start, order)
+}
+
+/// `v` cut at the increasing `bounds` (from 0 to `v.len()`): each piece with its first index.
+fn split_by<'a, T>(v: &'a mut [T], bounds: &[usize]) -> Vec<(usize, &'a mut [T])> {
+    let mut rest = v;
+    let mut pieces = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(w[1] - w[0]);
+        pieces.push((w[0], head));
+        rest = tail;
+    }
+    pieces
 }
 
 #[cfg(test)]
