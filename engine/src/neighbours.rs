@@ -28,7 +28,8 @@ pub struct CellGrid<const D: usize> {
     /// `order[start[c]..start[c + 1]]` are the particles of cell `c`.
     start: Vec<u32>,
     order: Vec<u32>,
-    /// Largest smoothing length of each cell's particles (empty unless built with h).
+    /// Largest smoothing length of each cell's particles (empty unless built with h, and when
+    /// all particles have one h, `h_max`).
     cell_h: Vec<f64>,
     h_max: f64,
 }
@@ -115,6 +116,14 @@ impl<const D: usize> CellGrid<D> {
     /// Recomputes the per-cell largest h after the smoothing lengths changed (the density pass
     /// moves h after the grid is built); positions must be those the grid was built from.
     pub fn refresh_h(&mut self, h: &[f64]) {
+        // One h for all (the liquid presets): every cell's largest h is that h, so none is
+        // stored and the searches take `h_max` (a pass over h instead of one over the cells).
+        let h0 = h.first().copied().unwrap_or(0.0);
+        if h.par_iter().with_min_len(PAR_MIN_LEN).all(|&x| x == h0) {
+            self.h_max = h0;
+            self.cell_h = Vec::new();
+            return;
+        }
         let ncells = self.start.len() - 1;
         let cell_h: Vec<f64> = (0..ncells)
             .into_par_iter()
@@ -129,6 +138,12 @@ impl<const D: usize> CellGrid<D> {
             .collect();
         self.h_max = cell_h.iter().copied().fold(0.0, f64::max);
         self.cell_h = cell_h;
+    }
+
+    /// The largest h of cell `c`'s particles (at most `h_max`, which it is when all h are one).
+    #[inline]
+    fn h_of_cell(&self, c: usize) -> f64 {
+        self.cell_h.get(c).copied().unwrap_or(self.h_max)
     }
 
     /// The largest h the grid was built with (0 without h).
@@ -369,7 +384,11 @@ impl<const D: usize> CellGrid<D> {
                     continue;
                 }
                 let c0 = row + first;
-                let h_run = self.cell_h[c0..c0 + len].iter().fold(h_a, |m, &h| m.max(h));
+                let h_run = if self.cell_h.is_empty() {
+                    h_a.max(self.h_max)
+                } else {
+                    self.cell_h[c0..c0 + len].iter().fold(h_a, |m, &h| m.max(h))
+                };
                 let r = zeta * h_run;
                 let r2max = r * r;
                 let (s, e) = (self.start[c0] as usize, self.start[c0 + len] as usize);
@@ -431,7 +450,7 @@ impl<const D: usize> CellGrid<D> {
         let reach = zeta * h_a.max(self.h_max);
         let ranges = self.ranges(xa, reach);
         self.for_each_cell(&ranges, |cell, coords| {
-            let r = zeta * h_a.max(self.cell_h[cell]);
+            let r = zeta * h_a.max(self.h_of_cell(cell));
             if self.start[cell] == self.start[cell + 1] || self.cell_distance2(xa, coords) >= r * r
             {
                 return;
@@ -596,6 +615,12 @@ mod tests {
         fn matches_brute_force_2d((p, r, per) in case::<2>()) { check(p, r, per); }
         #[test]
         fn matches_brute_force_3d((p, r, per) in case::<3>()) { check(p, r, per); }
+        /// One radius for all: the grid keeps no per-cell h.
+        #[test]
+        fn matches_brute_force_one_radius_2d((p, r, per) in case::<2>()) {
+            let one = vec![r[0]; r.len()];
+            check(p, one, per);
+        }
     }
 
     #[test]
