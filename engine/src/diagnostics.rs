@@ -51,7 +51,12 @@ pub fn measure<const D: usize>(
         .collect::<Vec<_>>()
         .into_iter()
         .fold(Sums::default(), Sums::add);
-    let n = p.n_real.max(1) as f64;
+    from_sums(&s, p.n_real, step, t, dt)
+}
+
+/// The diagnostics of `n` fluid particles from their sums.
+pub(crate) fn from_sums(s: &Sums, n: usize, step: u64, t: f64, dt: f64) -> Diagnostics {
+    let n = n.max(1) as f64;
     Diagnostics {
         step,
         t,
@@ -70,7 +75,7 @@ pub fn measure<const D: usize>(
 
 /// The sums of [`measure`] over the fluid particles in `range`.
 #[inline(never)]
-fn sums<const D: usize>(
+pub(crate) fn sums<const D: usize>(
     p: &Particles<D>,
     eos: &Eos,
     gravity: Option<&Vector<D>>,
@@ -119,11 +124,11 @@ fn sums<const D: usize>(
 }
 
 /// Particles per partial sum of [`measure`].
-const SUM_CHUNK: usize = 4096;
+pub(crate) const SUM_CHUNK: usize = 4096;
 
 /// The sums [`measure`] takes over the fluid particles.
 #[derive(Default)]
-struct Sums {
+pub(crate) struct Sums {
     ke: f64,
     ie: f64,
     pe: f64,
@@ -135,7 +140,7 @@ struct Sums {
 }
 
 impl Sums {
-    fn add(self, o: Sums) -> Sums {
+    pub(crate) fn add(self, o: Sums) -> Sums {
         Sums {
             ke: self.ke + o.ke,
             ie: self.ie + o.ie,

@@ -358,9 +358,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         let t = Instant::now();
-        self.check()?;
-        self.next = timestep::next(&self.p, &self.cfg.time, &self.cfg.terms);
-        let diagnostics = self.diagnostics();
+        let diagnostics = self.end_of_step()?;
         add_since(&mut self.timing.diagnostics, t);
         // Integration is the rest of the step: what the other phases did not account for.
         let inner = self.timing.since(&before).total();
@@ -564,6 +562,54 @@ impl<const D: usize> Simulation<D> {
         // Each particle counts itself among its neighbours.
         self.timing.pairs += within.saturating_sub(n as u64);
         self.timing.force_evaluations += 1;
+    }
+
+    /// The checks of [`Self::check`], the next step's limit and the diagnostics, in one pass
+    /// over the particles: each chunk runs the three serial loops back to back, so that the
+    /// second and third read it from cache. Chunks are those of each alone, combined in the
+    /// same order: the same results for any thread count.
+    fn end_of_step(&mut self) -> Result<Diagnostics, EngineError> {
+        const CHUNK: usize = 4096;
+        const _: () = assert!(CHUNK == timestep::CHUNK && CHUNK == diagnostics::SUM_CHUNK);
+        let n = self.p.n_real;
+        let (p, cfg) = (&self.p, &self.cfg);
+        let fixed = cfg.time.fixed_dt.is_some();
+        let chunks: Vec<_> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+                let checked = self.check_range(range.clone());
+                let limit = (!fixed && checked.is_ok())
+                    .then(|| timestep::tightest(p, &cfg.time, &cfg.terms, range.clone()));
+                let sums = checked.is_ok().then(|| {
+                    diagnostics::sums(p, &cfg.terms.eos, cfg.terms.gravity.as_ref(), range)
+                });
+                (checked, limit, sums)
+            })
+            .collect();
+        let mut limit = timestep::UNLIMITED;
+        let mut sums = diagnostics::Sums::default();
+        for (checked, l, s) in chunks {
+            checked?;
+            if let Some(l) = l {
+                limit = timestep::tighter(limit, l);
+            }
+            if let Some(s) = s {
+                sums = sums.add(s);
+            }
+        }
+        self.next = if fixed {
+            timestep::next(&self.p, &self.cfg.time, &self.cfg.terms)
+        } else {
+            limit
+        };
+        Ok(diagnostics::from_sums(
+            &sums,
+            n,
+            self.step,
+            self.t,
+            self.last_dt,
+        ))
     }
 
     /// Fails on the first non-finite or non-physical value of a fluid particle.

@@ -36,36 +36,38 @@ pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms<
         .map(|c| tightest(p, time, terms, c * CHUNK..((c + 1) * CHUNK).min(p.n_real)))
         .collect::<Vec<_>>()
         .into_iter()
-        .reduce(|best, c| {
-            if c.dt < best.dt || c.dt.is_nan() {
-                c
-            } else {
-                best
-            }
-        })
-        .unwrap_or(StepLimit {
-            dt: f64::INFINITY,
-            particle: 0,
-            limiter: "cfl",
-        })
+        .fold(UNLIMITED, tighter)
+}
+
+/// No limit yet: what [`tightest`] starts from.
+pub(crate) const UNLIMITED: StepLimit = StepLimit {
+    dt: f64::INFINITY,
+    particle: 0,
+    limiter: "cfl",
+};
+
+/// The tighter of the limits of two consecutive chunks (the earlier of equal limits, the
+/// later NaN), so that chunk limits combined in order give the serial pass's.
+pub(crate) fn tighter(best: StepLimit, c: StepLimit) -> StepLimit {
+    if c.dt < best.dt || c.dt.is_nan() {
+        c
+    } else {
+        best
+    }
 }
 
 /// Particles per chunk of [`next`]'s parallel minimum.
-const CHUNK: usize = 4096;
+pub(crate) const CHUNK: usize = 4096;
 
 /// The tightest limit of the particles in `range`, in one serial pass.
 #[inline(never)]
-fn tightest<const D: usize>(
+pub(crate) fn tightest<const D: usize>(
     p: &Particles<D>,
     time: &TimeControl,
     terms: &Terms<D>,
     range: std::ops::Range<usize>,
 ) -> StepLimit {
-    let mut best = StepLimit {
-        dt: f64::INFINITY,
-        particle: 0,
-        limiter: "cfl",
-    };
+    let mut best = UNLIMITED;
     for i in range {
         let h = p.h[i];
         let cfl = time.cfl * h / p.v_sig[i];
