@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::config::Integrator;
 use crate::error::EngineError;
-use crate::particles::{Particles, Vector, PAR_MIN_LEN};
+use crate::particles::{Particles, PAR_MIN_LEN};
 use crate::simulation::Simulation;
 
 /// Advances `sim` by `dt` with its configured integrator.
@@ -69,17 +69,6 @@ fn kick<const D: usize>(p: &mut Particles<D>, dt: f64) {
         .zip(p.a.par_iter())
         .with_min_len(PAR_MIN_LEN)
         .for_each(|(v, a)| *v += dt * a);
-}
-
-/// The velocity predictor `v + dt · a` of every fluid particle.
-fn predicted_velocities<const D: usize>(p: &Particles<D>, dt: f64) -> Vec<Vector<D>> {
-    let n = p.n_real;
-    p.v[..n]
-        .par_iter()
-        .zip(p.a.par_iter())
-        .with_min_len(PAR_MIN_LEN)
-        .map(|(v, a)| v + dt * a)
-        .collect()
 }
 
 /// The switches' coefficients α and α_u of the fluid particles (empty without switches).
@@ -149,11 +138,10 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     let p = &mut sim.p;
     let scalars0 = snapshot_scalars(p);
     kick_scalars(p, None, half);
-    let v_pred = predicted_velocities(p, half);
     let switches0 = switch_state(sim);
     advance_switches(sim, None, half);
     sim.update_density()?;
-    let vel = sim.velocities_with_ghosts(&v_pred);
+    let vel = sim.velocities_with_ghosts(Some(half));
     sim.update_forces(&vel);
     advance_switches(sim, Some(&switches0), dt);
     kick(&mut sim.p, dt);
@@ -172,11 +160,10 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     let scalars_half = snapshot_scalars(p);
     // Predictors at the end of the step for the force evaluation.
     kick_scalars(p, None, half);
-    let v_pred = predicted_velocities(p, half);
     let switches_half = switch_state(sim);
     advance_switches(sim, None, half);
     sim.update_density()?;
-    let vel = sim.velocities_with_ghosts(&v_pred);
+    let vel = sim.velocities_with_ghosts(Some(half));
     sim.update_forces(&vel);
     advance_switches(sim, Some(&switches_half), half);
     kick(&mut sim.p, half);

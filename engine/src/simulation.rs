@@ -245,8 +245,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         drop(thermo);
-        let fluid_v = sim.p.v[..n].to_vec();
-        let vel = sim.velocities_with_ghosts(&fluid_v);
+        let vel = sim.velocities_with_ghosts(None);
         sim.update_forces(&vel);
         sim.check()?;
         sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
@@ -342,7 +341,7 @@ impl<const D: usize> Simulation<D> {
                 self.apply_eos();
                 if self.p.n_wall > 0 {
                     // Wall densities enter the Shepard sums: bring them up to date first.
-                    let vel = self.velocities_with_ghosts(&self.p.v[..self.p.n_real]);
+                    let vel = self.velocities_with_ghosts(None);
                     let grid = self.grid.as_ref().expect("grid built by update_density");
                     let t = Instant::now();
                     walls::update(&mut self.p, &vel, grid, self.cfg.kernel, &self.cfg.terms);
@@ -522,17 +521,22 @@ impl<const D: usize> Simulation<D> {
         add_since(&mut self.timing.density, started);
     }
 
-    /// Fluid velocities `v` extended with the walls' prescribed velocities and the mirrored
-    /// velocities of the current ghosts.
-    pub(crate) fn velocities_with_ghosts(&self, v: &[Vector<D>]) -> Vec<Vector<D>> {
-        let (n, persistent) = (self.p.n_real, self.p.n_persistent());
+    /// The velocities of every particle for a force evaluation: the fluid's `v`, or with
+    /// `predict = Some(dt)` the predictor `v + dt a`, then the walls' prescribed velocities and
+    /// the mirrored velocities of the current ghosts.
+    pub(crate) fn velocities_with_ghosts(&self, predict: Option<f64>) -> Vec<Vector<D>> {
+        let p = &self.p;
+        let (n, persistent) = (p.n_real, p.n_persistent());
         let mut vel: Vec<Vector<D>> = (0..persistent)
             .into_par_iter()
             .with_min_len(PAR_MIN_LEN)
-            .map(|i| if i < n { v[i] } else { self.p.v[i] })
+            .map(|i| match predict {
+                Some(dt) if i < n => p.v[i] + dt * p.a[i],
+                _ => p.v[i],
+            })
             .collect();
-        vel.resize(self.p.len(), Vector::zeros());
-        self.cfg.domain.mirror_velocities(&self.p, &mut vel);
+        vel.resize(p.len(), Vector::zeros());
+        self.cfg.domain.mirror_velocities(p, &mut vel);
         vel
     }
 
