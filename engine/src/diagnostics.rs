@@ -124,7 +124,7 @@ pub(crate) fn sums<const D: usize>(
 }
 
 /// Particles per partial sum of [`measure`].
-pub(crate) const SUM_CHUNK: usize = 4096;
+pub(crate) const SUM_CHUNK: usize = 1024;
 
 /// The sums [`measure`] takes over the fluid particles.
 #[derive(Default)]

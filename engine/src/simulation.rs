@@ -573,7 +573,7 @@ impl<const D: usize> Simulation<D> {
     /// second and third read it from cache. Chunks are those of each alone, combined in the
     /// same order: the same results for any thread count.
     fn end_of_step(&mut self) -> Result<Diagnostics, EngineError> {
-        const CHUNK: usize = 4096;
+        const CHUNK: usize = 1024;
         const _: () = assert!(CHUNK == timestep::CHUNK && CHUNK == diagnostics::SUM_CHUNK);
         let n = self.p.n_real;
         let (p, cfg) = (&self.p, &self.cfg);
@@ -620,7 +620,7 @@ impl<const D: usize> Simulation<D> {
     fn check(&self) -> Result<(), EngineError> {
         // The first failing particle of each fixed chunk, in parallel, then of the first
         // failing chunk: the particle a serial scan would name.
-        const CHUNK: usize = 4096;
+        const CHUNK: usize = 1024;
         let n = self.p.n_real;
         (0..n.div_ceil(CHUNK))
             .into_par_iter()

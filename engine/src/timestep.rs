@@ -57,7 +57,7 @@ pub(crate) fn tighter(best: StepLimit, c: StepLimit) -> StepLimit {
 }
 
 /// Particles per chunk of [`next`]'s parallel minimum.
-pub(crate) const CHUNK: usize = 4096;
+pub(crate) const CHUNK: usize = 1024;
 
 /// The tightest limit of the particles in `range`, in one serial pass.
 #[inline(never)]
