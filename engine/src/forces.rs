@@ -80,7 +80,7 @@ pub fn compute<const D: usize>(
         || terms.transport.is_some();
     // Fixed h (every particle's the same, as in the liquid presets): no second kernel, no
     // per-pair h_b, one radius test.
-    let fixed_h = pr.h.first().is_none_or(|&h0| pr.h.iter().all(|&h| h == h0));
+    let fixed_h = grid.has_one_h();
     let rates_of: RunRates<D> = match (!pr.u.is_empty(), terms.edac.is_some(), extra, fixed_h) {
         (false, false, false, false) => run_rates::<D, false, false, false, false>,
         (false, false, false, true) => run_rates::<D, false, false, false, true>,

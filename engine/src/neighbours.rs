@@ -32,6 +32,8 @@ pub struct CellGrid<const D: usize> {
     /// all particles have one h, `h_max`).
     cell_h: Vec<f64>,
     h_max: f64,
+    /// Built (or refreshed) with h, and every particle's the same.
+    one_h: bool,
 }
 
 /// The cells to visit along one axis: `len` consecutive cells from `first`, wrapped on periodic
@@ -97,6 +99,7 @@ impl<const D: usize> CellGrid<D> {
             order: Vec::new(),
             cell_h: Vec::new(),
             h_max: 0.0,
+            one_h: false,
         };
         let ncells: usize = dims.iter().product();
         let cell: Vec<u32> = x
@@ -119,7 +122,8 @@ impl<const D: usize> CellGrid<D> {
         // One h for all (the liquid presets): every cell's largest h is that h, so none is
         // stored and the searches take `h_max` (a pass over h instead of one over the cells).
         let h0 = h.first().copied().unwrap_or(0.0);
-        if h.par_iter().with_min_len(PAR_MIN_LEN).all(|&x| x == h0) {
+        self.one_h = h.par_iter().with_min_len(PAR_MIN_LEN).all(|&x| x == h0);
+        if self.one_h {
             self.h_max = h0;
             self.cell_h = Vec::new();
             return;
@@ -144,6 +148,11 @@ impl<const D: usize> CellGrid<D> {
     #[inline]
     fn h_of_cell(&self, c: usize) -> f64 {
         self.cell_h.get(c).copied().unwrap_or(self.h_max)
+    }
+
+    /// Whether every particle had the same h when the grid was built or last refreshed with h.
+    pub fn has_one_h(&self) -> bool {
+        self.one_h
     }
 
     /// The largest h the grid was built with (0 without h).
@@ -500,7 +509,7 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     let mut order = vec![0u32; n];
     let mut fill = start[..ncells].to_vec();
     let out_bounds: Vec<usize> = bounds.iter().map(|&c| start[c] as usize).collect();
-    let place = |((c0, fill), (_, out)): ((usize, &mut [u32]), (usize, &mut [u32]))| {
+    let place = |((c0, fill), (_, out)): (Piece<'_, u32>, Piece<'_, u32>)| {
         let (c1, base) = (c0 + fill.len(), start[c0]);
         for (i, &c) in cell.iter().enumerate() {
             let c = c as usize;
@@ -523,8 +532,11 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     (start, order)
 }
 
+/// A piece of a slice and the index of its first element in the whole.
+type Piece<'a, T> = (usize, &'a mut [T]);
+
 /// `v` cut at the increasing `bounds` (from 0 to `v.len()`): each piece with its first index.
-fn split_by<'a, T>(v: &'a mut [T], bounds: &[usize]) -> Vec<(usize, &'a mut [T])> {
+fn split_by<'a, T>(v: &'a mut [T], bounds: &[usize]) -> Vec<Piece<'a, T>> {
     let mut rest = v;
     let mut pieces = Vec::with_capacity(bounds.len().saturating_sub(1));
     for w in bounds.windows(2) {
