@@ -9,7 +9,15 @@
 //!
 //! At t = 0 both series are the sine series of minus the steady profile, so v = 0 inside the
 //! channel; for t > 0 they converge exponentially and are summed until the tail is below
-//! [`TOLERANCE`] of the peak speed. The error of a run is measured on the velocity profile:
+//! [`TOLERANCE`] of the peak speed. At early times (`π²νt/L² < 1`) they converge slowly (the
+//! number of terms grows as `(νt/L²)^{−1/2}` and beyond: ν = 1e-35 hung a run), so there the
+//! same solution is summed by images of the plates instead (Carslaw & Jaeger 1959, §2.5 and
+//! §3.3), whose terms fall as `e^{−n²L²/(4νt)}`: with `η(x) = x/(2√(νt))`,
+//!
+//! - Poiseuille: `v = F t − Σ_{n≥0} (−1)ⁿ [G(nL + y) + G((n+1)L − y)]`,
+//!   `G(x) = F t · 4 i²erfc η(x) = F t [(1 + 2η²) erfc η − (2/√π) η e^{−η²}]`
+//!   (the response of a half-space to a wall value rising as F t);
+//! - Couette: `v = V0 Σ_{n≥0} [erfc η((2n+1)L − y) − erfc η((2n+1)L + y)]`. The error of a run is measured on the velocity profile:
 //! the fluid particles binned in slabs across the channel, each slab's mean of
 //! `v_flow − v_exact(y, t)` over its particles (so the slab averages along the flow), and the
 //! largest |mean| over the slabs, divided by the steady peak speed (F L²/(8ν), or V0).
@@ -20,8 +28,15 @@ use crate::scene::Frame;
 
 /// Relative accuracy (of the peak speed) to which the series are summed for t > 0.
 pub const TOLERANCE: f64 = 1e-13;
-/// Most terms summed; reached only for νt/L² ≲ 1e-10.
-const MAX_TERMS: usize = 1 << 22;
+/// Most terms of the sine series summed (it is used only where `π²νt/L² ≥ IMAGES_BELOW`, where
+/// a few dozen suffice).
+const MAX_TERMS: usize = 1 << 12;
+/// Below this `c = π²νt/L²` the solution is summed by images, above it by the sine series:
+/// at c = 1 the images' n-th term is ≈ erfc(1.57 n) and the series' ratio e^{−3}, so either
+/// converges within a few dozen terms.
+const IMAGES_BELOW: f64 = 1.0;
+/// Most image pairs summed (at c < 1 the tenth is below 1e-80 of the first).
+const MAX_IMAGES: usize = 64;
 
 /// Which flow, and what drives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,7 +151,8 @@ impl ChannelFlow {
 
     /// The exact velocity along the flow at distance `y` from the lower plate (0 ≤ y ≤ L) and
     /// time `t`. At t ≤ 0 the fluid is at rest (the moving Couette plate excepted, v(L) = V0);
-    /// for t > 0 the series is summed until its tail is below [`TOLERANCE`] of the peak speed.
+    /// for t > 0 the series (or, early on, the images) are summed until their tail is below
+    /// [`TOLERANCE`] of the peak speed.
     pub fn velocity(&self, y: f64, t: f64) -> f64 {
         let l = self.width;
         if t <= 0.0 {
@@ -147,6 +163,9 @@ impl ChannelFlow {
         }
         let s = PI * y / l;
         let c = PI * PI * t / self.diffusion_time();
+        if c < IMAGES_BELOW {
+            return self.velocity_images(y, t);
+        }
         let tol = TOLERANCE * self.peak_speed().abs();
         let mut v = self.steady(y);
         for k in 1..=MAX_TERMS {
@@ -161,6 +180,47 @@ impl ChannelFlow {
             }
         }
         v
+    }
+
+    /// The solution summed by images of the plates (t > 0), fast where `νt/L²` is small; see
+    /// the module's documentation.
+    pub fn velocity_images(&self, y: f64, t: f64) -> f64 {
+        let l = self.width;
+        let scale = 1.0 / (2.0 * (self.nu * t).sqrt());
+        let tol = TOLERANCE * self.peak_speed().abs();
+        match self.drive {
+            ChannelDrive::Poiseuille { body_force } => {
+                let ramp = body_force * t;
+                // F t · 4 i²erfc η: the half-space's response at distance x.
+                let g = |x: f64| {
+                    let eta = x * scale;
+                    let e = (1.0 + 2.0 * eta * eta) * libm::erfc(eta)
+                        - 2.0 / PI.sqrt() * eta * (-eta * eta).exp();
+                    ramp * e
+                };
+                let mut v = ramp;
+                for n in 0..MAX_IMAGES {
+                    let term = g(n as f64 * l + y) + g((n + 1) as f64 * l - y);
+                    v -= if n % 2 == 0 { term } else { -term };
+                    if n > 0 && term.abs() < tol {
+                        break;
+                    }
+                }
+                v
+            }
+            ChannelDrive::Couette { wall_velocity } => {
+                let mut v = 0.0;
+                for n in 0..MAX_IMAGES {
+                    let odd = (2 * n + 1) as f64 * l;
+                    let term = libm::erfc((odd - y) * scale) - libm::erfc((odd + y) * scale);
+                    v += wall_velocity * term;
+                    if (wall_velocity * term).abs() < tol {
+                        break;
+                    }
+                }
+                v
+            }
+        }
     }
 
     /// The exact profile at time `t`, `(y, v)` at `samples` (≥ 2) evenly spaced distances from
@@ -377,6 +437,60 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn images_and_series_agree_where_both_converge() {
+        for flow in [poiseuille(), couette()] {
+            let peak = flow.peak_speed();
+            // c = π²τ from 0.05 to 3: both sums converge there, by different routes.
+            for tau in [0.005, 0.02, 0.05, 0.1, 0.3] {
+                let t = tau * flow.diffusion_time();
+                for y in ys(&flow, 16) {
+                    let images = flow.velocity_images(y, t);
+                    let series = flow.velocity_terms(y, t, 20_000);
+                    assert!(
+                        (images - series).abs() < 1e-12 * peak,
+                        "{tau} {y}: images {images}, series {series}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_vanishing_viscosity_is_summed_at_once() {
+        // ν = 1e-35 (a fuzzed case): the sine series would need ~1e13 terms. At νt/L² ≈ 1e-29 the
+        // viscous layers are 1e-14 L thick: the interior of a Poiseuille channel accelerates
+        // freely (v = F t), the Couette fluid has not moved, and the plates hold their speeds.
+        let f = 1e-4;
+        let p = ChannelFlow {
+            nu: 1e-35,
+            ..poiseuille()
+        };
+        let c = ChannelFlow {
+            nu: 1e-35,
+            ..couette()
+        };
+        let t = 0.5;
+        for frac in [0.01, 0.3, 0.5, 0.99] {
+            let y = frac * p.width;
+            let body_force = match p.drive {
+                ChannelDrive::Poiseuille { body_force } => body_force,
+                ChannelDrive::Couette { .. } => unreachable!(),
+            };
+            assert!(
+                (p.velocity(y, t) - body_force * t).abs() < 1e-12 * body_force * t,
+                "{frac}"
+            );
+            assert_eq!(c.velocity(frac * c.width, t), 0.0, "{frac}");
+        }
+        assert!(p.velocity(0.0, t).abs() < 1e-12 * f * t);
+        let top = c.velocity(c.width, t);
+        assert!(
+            (top - c.peak_speed()).abs() < 1e-15 * c.peak_speed(),
+            "{top}"
+        );
     }
 
     #[test]
