@@ -80,6 +80,8 @@ fn scan_records(
     mut f: impl FnMut(Record<'_>) -> Result<ControlFlow<()>, RecordError>,
 ) -> Result<Tail, RecordError> {
     let mut file = File::open(path)?;
+    // What the file holds now (a recording being written grows: what comes later is not read).
+    let mut unread = file.metadata()?.len();
     let options = LinearReaderOptions::default()
         .with_prevalidate_chunk_crcs(true)
         .with_skip_end_magic(lenient);
@@ -97,6 +99,11 @@ fn scan_records(
         match event {
             Err(e) => return bad(e),
             Ok(LinearReadEvent::ReadRequest(need)) => {
+                // A record is never longer than the rest of the file: a corrupt length field
+                // must end the read, not become an allocation (fuzzing found one of 16 PB).
+                if need as u64 > unread {
+                    return bad(mcap::McapError::UnexpectedEof);
+                }
                 let n = loop {
                     match file.read(reader.insert(need)) {
                         Ok(n) => break n,
@@ -104,6 +111,7 @@ fn scan_records(
                         Err(e) => return Err(e.into()),
                     }
                 };
+                unread -= n as u64;
                 reader.notify_read(n);
             }
             Ok(LinearReadEvent::Record { opcode, data }) => {

@@ -1,14 +1,17 @@
-//! Every input that made a fuzz target (`fuzz/`) crash or hang, kept as a case in
-//! `tests/fuzz_regressions/` and run as the `case_run` target runs it: validated with small
-//! limits, then 5 steps. Each must end, with finite diagnostics or a named error, within a
-//! bound far above what a few hundred particles need (a hang fails the test instead of
-//! blocking it).
+//! Every input that made a fuzz target (`fuzz/`) crash or hang, kept in `tests/fuzz_regressions/`:
+//! cases (`.json`) are run as the `case_run` target runs them, validated with small limits, then
+//! 5 steps, and must end with finite diagnostics or a named error within a bound far above what
+//! a few hundred particles need (a hang fails the test instead of blocking it); recordings
+//! (`.mcap`) are read, read leniently and recovered as `recording_read` does, and must give a
+//! result or an error, never a panic or an abort.
 
-use std::path::Path;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
 use sph_proto::{parse_case, Limits};
+use sph_runner::recording;
 use sph_runner::{run_steps, Quiet};
 
 /// The fuzz target runs ≤ 1,500 particles for 5 steps: milliseconds; a minute means a hang.
@@ -48,18 +51,47 @@ fn run_within_bound(name: &str, json: String) {
     }
 }
 
-#[test]
-fn every_fuzz_finding_ends_with_a_result_or_a_named_error() {
+/// The findings with extension `ext`, sorted.
+fn findings(ext: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_regressions");
-    let mut cases: Vec<_> = std::fs::read_dir(&dir)
+    let mut found: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
         .collect();
-    cases.sort();
-    assert!(!cases.is_empty(), "no cases in {}", dir.display());
-    for path in cases {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        run_within_bound(&name, std::fs::read_to_string(&path).unwrap());
+    found.sort();
+    assert!(!found.is_empty(), "no .{ext} in {}", dir.display());
+    found
+}
+
+fn name(path: &Path) -> String {
+    path.file_name().unwrap().to_string_lossy().into_owned()
+}
+
+#[test]
+fn every_fuzzed_case_ends_with_a_result_or_a_named_error() {
+    for path in findings("json") {
+        run_within_bound(&name(&path), std::fs::read_to_string(&path).unwrap());
+    }
+}
+
+#[test]
+fn every_fuzzed_recording_reads_to_a_result_or_an_error() {
+    for path in findings("mcap") {
+        let dir = tempfile::tempdir().unwrap();
+        let copy = dir.path().join("recording.mcap");
+        std::fs::copy(&path, &copy).unwrap();
+        let strict = recording::read(&copy).map(|r| r.diagnostics.len());
+        let lenient = recording::for_each_message_lenient(&copy, |_, _| ControlFlow::Continue(()));
+        let partial = dir.path().join("recording.mcap.partial");
+        std::fs::rename(&copy, &partial).unwrap();
+        let recovered = recording::recover(&partial, "fuzz").map(|r| {
+            recording::read(&r.path).expect("a recovered recording reads back");
+            r.messages
+        });
+        println!(
+            "{}: read {strict:?}, lenient {lenient:?}, recovered {recovered:?}",
+            name(&path)
+        );
     }
 }
