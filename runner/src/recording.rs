@@ -83,6 +83,7 @@ fn scan_records(
     // What the file holds now (a recording being written grows: what comes later is not read).
     let mut unread = file.metadata()?.len();
     let options = LinearReaderOptions::default()
+        .with_record_length_limit(record_length_limit(unread))
         .with_prevalidate_chunk_crcs(true)
         .with_skip_end_magic(lenient);
     let mut reader = LinearReader::new_with_options(options);
@@ -138,6 +139,16 @@ fn scan_records(
         // A strict reader returns `None` only after the end magic, which follows the footer.
         Tail::Complete
     })
+}
+
+/// The longest record, compressed or not, that a file of `file_len` bytes may hold: 64 times
+/// the file, and at least 64 MiB. zstd shrinks a frame of float64 columns a few times (×3 on
+/// the seeds of `fuzz/`, more for fields that are constant), never ×64, so no recording this
+/// crate wrote reaches it; a corrupt length inside a chunk (fuzzing found one of 2^55 bytes)
+/// is refused instead of allocated.
+fn record_length_limit(file_len: u64) -> usize {
+    let limit = file_len.saturating_mul(64).max(64 << 20);
+    usize::try_from(limit).unwrap_or(usize::MAX)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
