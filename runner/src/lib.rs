@@ -2,6 +2,7 @@
 //! [`run`], so a case gives the same diagnostics, frames and recording either way.
 
 mod job;
+pub mod logged;
 pub mod recorder;
 pub mod recording;
 pub mod records;

@@ -19,7 +19,7 @@
 
 use std::collections::HashMap;
 use std::fs::File;
-use std::io::{BufWriter, Read};
+use std::io::{BufWriter, Read, Seek, SeekFrom};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
@@ -72,17 +72,110 @@ pub enum Tail {
     Truncated { reason: String },
 }
 
+/// Largest record (or chunk) a read accepts: a corrupt length field is an error, not an
+/// allocation of that size. A frame of 2e6 particles is 176 MB.
+const RECORD_LENGTH_LIMIT: usize = 1 << 30;
+
+/// Largest read handed to the reader at once (it asks again for the rest).
+const READ_SIZE_LIMIT: usize = 4 << 20;
+
 /// Reads `path`'s records linearly, handing each to `f`. A lenient read ends at the first record
 /// that cannot be read instead of failing; errors of `f` always propagate.
 fn scan_records(
     path: &Path,
     lenient: bool,
+    f: impl FnMut(Record<'_>) -> Result<ControlFlow<()>, RecordError>,
+) -> Result<Tail, RecordError> {
+    scan_file(File::open(path)?, lenient, None, f)
+}
+
+/// A file still being written, read only up to the end of its last complete top-level record.
+/// The mcap writer streams a chunk behind a placeholder header (length `!0`) and writes the
+/// real header once the chunk is complete (its data is in the file by then: the `BufWriter`
+/// writes its buffer out before seeking back), so a reader that ran into the open chunk would
+/// take it for a corrupt one.
+struct Growing {
+    file: File,
+    /// Where the next read starts.
+    pos: u64,
+    /// The end of the last complete record (of the magic, at first).
+    end: u64,
+}
+
+/// The opcode and length of a record.
+const RECORD_HEAD: usize = 9;
+
+impl Growing {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.pos == self.end {
+            self.advance()?;
+        }
+        let n = usize::try_from(self.end - self.pos).map_or(buf.len(), |n| n.min(buf.len()));
+        if n == 0 {
+            return Ok(0);
+        }
+        self.file.seek(SeekFrom::Start(self.pos))?;
+        let n = self.file.read(&mut buf[..n])?;
+        self.pos += n as u64;
+        Ok(n)
+    }
+
+    /// Moves `end` past the next record if it is all in the file.
+    fn advance(&mut self) -> std::io::Result<()> {
+        let len = self.file.metadata()?.len();
+        if self.end == 0 {
+            if len >= mcap::MAGIC.len() as u64 {
+                self.end = mcap::MAGIC.len() as u64;
+            }
+            return Ok(());
+        }
+        let mut head = [0u8; RECORD_HEAD];
+        self.file.seek(SeekFrom::Start(self.end))?;
+        let mut got = 0;
+        while got < RECORD_HEAD {
+            match self.file.read(&mut head[got..])? {
+                0 => return Ok(()),
+                n => got += n,
+            }
+        }
+        let record_len = u64::from_le_bytes(head[1..].try_into().expect("8 bytes"));
+        let end = (record_len != u64::MAX)
+            .then(|| self.end.checked_add(RECORD_HEAD as u64 + record_len))
+            .flatten();
+        if let Some(end) = end.filter(|&end| end <= len) {
+            self.end = end;
+        }
+        Ok(())
+    }
+}
+
+/// [`scan_records`] over an open file. With `follow`, the file may still be growing: it is read
+/// up to its last complete record, and there `follow()` is asked whether to wait for more (it
+/// does the waiting and returns `true`) or to stop (`false`). Without it, a record claiming
+/// more bytes than the file has left ends the read as truncated before anything is allocated
+/// for it.
+pub(crate) fn scan_file(
+    file: File,
+    lenient: bool,
+    mut follow: Option<&mut dyn FnMut() -> bool>,
     mut f: impl FnMut(Record<'_>) -> Result<ControlFlow<()>, RecordError>,
 ) -> Result<Tail, RecordError> {
-    let mut file = File::open(path)?;
+    let mut left = file.metadata()?.len();
+    let (mut plain, mut growing) = match follow {
+        Some(_) => (
+            None,
+            Some(Growing {
+                file,
+                pos: 0,
+                end: 0,
+            }),
+        ),
+        None => (Some(file), None),
+    };
     let options = LinearReaderOptions::default()
         .with_prevalidate_chunk_crcs(true)
-        .with_skip_end_magic(lenient);
+        .with_skip_end_magic(lenient)
+        .with_record_length_limit(RECORD_LENGTH_LIMIT);
     let mut reader = LinearReader::new_with_options(options);
     let bad = |e: mcap::McapError| -> Result<Tail, RecordError> {
         if lenient {
@@ -97,13 +190,24 @@ fn scan_records(
         match event {
             Err(e) => return bad(e),
             Ok(LinearReadEvent::ReadRequest(need)) => {
+                if follow.is_none() && need as u64 > left {
+                    return bad(mcap::McapError::UnexpectedEof);
+                }
                 let n = loop {
-                    match file.read(reader.insert(need)) {
+                    let buf = reader.insert(need.min(READ_SIZE_LIMIT));
+                    let read = match (growing.as_mut(), plain.as_mut()) {
+                        (Some(growing), _) => growing.read(buf),
+                        (None, Some(file)) => file.read(buf),
+                        (None, None) => Ok(0),
+                    };
+                    match read {
+                        Ok(0) if follow.as_mut().is_some_and(|wait| wait()) => continue,
                         Ok(n) => break n,
                         Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
                         Err(e) => return Err(e.into()),
                     }
                 };
+                left = left.saturating_sub(n as u64);
                 reader.notify_read(n);
             }
             Ok(LinearReadEvent::Record { opcode, data }) => {
@@ -133,7 +237,7 @@ fn scan_records(
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind {
+pub(crate) enum Kind {
     Diagnostics,
     Status,
     Particles,
@@ -143,8 +247,8 @@ enum Kind {
 
 /// Turns raw records into [`Message`]s.
 #[derive(Debug, Default)]
-struct Decoder {
-    channels: HashMap<u16, Kind>,
+pub(crate) struct Decoder {
+    pub(crate) channels: HashMap<u16, Kind>,
     /// Step and exact time of the latest diagnostics.
     last_diagnostics: Option<(u64, f64)>,
     case_seen: bool,
@@ -155,7 +259,10 @@ fn format_error(what: &str, e: impl std::fmt::Display) -> RecordError {
 }
 
 impl Decoder {
-    fn record(&mut self, record: Record<'_>) -> Result<Option<(u64, Message)>, RecordError> {
+    pub(crate) fn record(
+        &mut self,
+        record: Record<'_>,
+    ) -> Result<Option<(u64, Message)>, RecordError> {
         Ok(match record {
             Record::Channel(c) => {
                 let (kind, encoding) = match c.topic.as_str() {

@@ -51,10 +51,22 @@ pub struct Config {
     #[arg(long, env = "SPHD_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
 
+    /// Recordings read at once by `/diagnostics`, `/replay` and the catch-up of a stream (each
+    /// holds about one chunk in memory); beyond, 503 with `Retry-After`.
+    #[arg(long, env = "SPHD_MAX_HEAVY_READS", default_value_t = 8,
+          value_parser = clap::value_parser!(u64).range(1..=4096))]
+    pub max_heavy_reads: u64,
+
     /// Live messages buffered per job for each watcher before it gets `lagged`.
     #[arg(long, env = "SPHD_STREAM_BUFFER", default_value_t = 4096,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub stream_buffer: u64,
+
+    /// Latest messages a running job keeps in memory (about 500 bytes each); a watcher joining
+    /// later reads the earlier steps from the recording.
+    #[arg(long, env = "SPHD_STREAM_TAIL", default_value_t = 4096,
+          value_parser = clap::value_parser!(u64).range(2..))]
+    pub stream_tail: u64,
 }
 
 impl Config {

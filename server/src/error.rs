@@ -12,6 +12,9 @@ pub const PROBLEM_JSON: &str = "application/problem+json";
 /// Seconds a client is told to wait when the queue is full.
 pub const RETRY_AFTER_SECONDS: u32 = 5;
 
+/// Seconds a client is told to wait when every heavy-read slot is taken.
+pub const READ_RETRY_AFTER_SECONDS: u32 = 2;
+
 /// Why a request was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
@@ -37,6 +40,9 @@ pub enum ApiError {
     Conflict(String),
     #[error("the queue is full ({0} jobs waiting)")]
     QueueFull(usize),
+    /// Too many recordings being read at once (503, with `Retry-After`).
+    #[error("{0}")]
+    Busy(String),
     /// A failure of the server itself: logged, never shown.
     #[error("internal error")]
     Internal(#[from] anyhow::Error),
@@ -55,7 +61,7 @@ impl ApiError {
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::NoSuchJob(_) | ApiError::NotFound(_) => StatusCode::NOT_FOUND,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
-            ApiError::QueueFull(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::QueueFull(_) | ApiError::Busy(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -124,6 +130,12 @@ impl IntoResponse for ApiError {
         match self {
             ApiError::QueueFull(_) => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_SECONDS));
+            }
+            ApiError::Busy(_) => {
+                headers.insert(
+                    header::RETRY_AFTER,
+                    HeaderValue::from(READ_RETRY_AFTER_SECONDS),
+                );
             }
             ApiError::Unauthorized => {
                 headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));

@@ -70,6 +70,7 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         max_queue: config.queue,
         max_recording_bytes: config.max_recording_bytes,
         stream_buffer: usize::try_from(config.stream_buffer).unwrap_or(usize::MAX),
+        stream_tail: usize::try_from(config.stream_tail).unwrap_or(usize::MAX),
     };
     let jobs = Manager::open(store, pool, settings)?;
     Ok(AppState {
@@ -80,6 +81,9 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
             .filter(|t| !t.is_empty())
             .map(Arc::from),
         max_body: config.max_body,
+        heavy_reads: Arc::new(tokio::sync::Semaphore::new(
+            usize::try_from(config.max_heavy_reads).unwrap_or(4096),
+        )),
     })
 }
 

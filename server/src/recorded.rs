@@ -1,15 +1,11 @@
-//! A finished job's recording as stream messages (for `/stream` of a finished job, `/replay`
-//! and `/diagnostics`), and the recovery of partial recordings at start-up. The one place that
-//! reads MCAP, through `sph_runner::recording`.
+//! The recovery of partial recordings at start-up, through `sph_runner::recording`. Requests
+//! read recordings through [`crate::stream::reader`], chunk by chunk.
 
-use std::ops::ControlFlow;
 use std::path::Path;
 
 use anyhow::Context;
-use sph_proto::{StatusRecord, StreamMessage};
-use sph_runner::recording::{self, for_each_message, Message};
-
-use crate::stream::{Item, Timed};
+use sph_proto::StatusRecord;
+use sph_runner::recording;
 
 /// Turns a `recording.mcap.partial` left by a crash into a readable `recording.mcap`, ending
 /// with a `failed` status whose error is `reason` (at the last recorded step) unless the
@@ -24,26 +20,4 @@ pub fn recover(partial: &Path, reason: &str) -> anyhow::Result<StatusRecord> {
         "recording recovered"
     );
     Ok(recovered.status)
-}
-
-/// The recording's `/status` and `/diagnostics` messages in file order, which is the order a
-/// live watcher received them in: `running`, every step, the terminal status.
-pub fn messages(path: &Path) -> anyhow::Result<Vec<Timed>> {
-    let mut out = Vec::new();
-    for_each_message(path, |_, message| {
-        let (t, message) = match message {
-            Message::Diagnostics(d) => (d.t, StreamMessage::Diagnostics(d)),
-            Message::Status(s) => (s.t, StreamMessage::Status(s)),
-            Message::Case(_) | Message::Particles(_) | Message::Boundary(_) => {
-                return ControlFlow::Continue(())
-            }
-        };
-        out.push(Timed {
-            t,
-            item: Item::new(&message),
-        });
-        ControlFlow::Continue(())
-    })
-    .with_context(|| format!("reading {}", path.display()))?;
-    Ok(out)
 }

@@ -2,6 +2,8 @@
 
 use std::sync::Arc;
 
+use tokio::sync::Semaphore;
+
 use crate::jobs::Manager;
 
 #[derive(Debug, Clone)]
@@ -11,4 +13,6 @@ pub struct AppState {
     pub token: Option<Arc<str>>,
     /// Largest request body in bytes.
     pub max_body: usize,
+    /// One permit per recording read at once (`/diagnostics`, `/replay`, a stream's catch-up).
+    pub heavy_reads: Arc<Semaphore>,
 }

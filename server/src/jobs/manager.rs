@@ -21,6 +21,7 @@ pub struct Settings {
     pub max_queue: usize,
     pub max_recording_bytes: u64,
     pub stream_buffer: usize,
+    pub stream_tail: usize,
 }
 
 #[derive(Debug)]
@@ -69,7 +70,10 @@ impl Manager {
             finished: None,
             error: None,
         };
-        let hub = Arc::new(Hub::new(self.settings.stream_buffer));
+        let hub = Arc::new(Hub::with_tail(
+            self.settings.stream_buffer,
+            self.settings.stream_tail,
+        ));
         hub.publish(&StreamMessage::Status(StatusRecord {
             status: JobStatus::Queued,
             step: 0,

@@ -5,6 +5,8 @@ mod jobs;
 mod meta;
 mod watch;
 
+use std::sync::Arc;
+
 use axum::extract::DefaultBodyLimit;
 use axum::routing::{get, post};
 use axum::{middleware, Router};
@@ -48,6 +50,17 @@ fn job_id(id: String) -> Result<String, ApiError> {
     } else {
         Err(ApiError::NoSuchJob(id))
     }
+}
+
+/// A slot for reading a recording, or 503 when every one is taken.
+fn heavy_read(state: &AppState) -> Result<tokio::sync::OwnedSemaphorePermit, ApiError> {
+    Arc::clone(&state.heavy_reads)
+        .try_acquire_owned()
+        .map_err(|_| {
+            ApiError::Busy(
+                "too many recordings are being read at once (sphd --max-heavy-reads)".into(),
+            )
+        })
 }
 
 /// Runs blocking work (file system, parsing) off tokio's worker threads.

@@ -8,11 +8,11 @@ use axum::response::Response;
 use serde::Deserialize;
 use sph_proto::{JobInfo, StatusRecord, StreamMessage};
 
-use super::{blocking, job_id};
+use super::data::open_recording;
+use super::{heavy_read, job_id};
 use crate::error::ApiError;
-use crate::recorded;
 use crate::state::AppState;
-use crate::stream::{send_live, send_recorded, Item, Timed};
+use crate::stream::{reader, send_live, send_recorded, Event, Item, Live, Start, Timed};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,26 +54,30 @@ pub async fn stream(
     let job = state.jobs.get(&job_id(id)?)?;
     let ws = upgrade(ws)?;
     if let Some(hub) = job.hub() {
-        let subscription = hub.subscribe();
-        return Ok(ws.on_upgrade(move |socket| send_live(socket, subscription, every)));
+        let start = match hub.subscribe() {
+            Start::Memory(subscription) => Live::Memory(subscription),
+            Start::Recording { head } => {
+                let store = state.jobs.store();
+                let permit = heavy_read(&state)?;
+                let events = reader::catch_up(
+                    hub,
+                    store.partial(&job.id),
+                    store.recording(&job.id),
+                    permit,
+                );
+                Live::Recording { head, events }
+            }
+        };
+        return Ok(ws.on_upgrade(move |socket| send_live(socket, start, every)));
     }
     // Finished (possibly before a restart): serve the recording, or at least the final status.
-    let info = job.info();
-    let path = state.jobs.store().recording(&job.id);
-    let messages = blocking(move || {
-        let recorded = if path.exists() {
-            recorded::messages(&path)
-                .inspect_err(|e| tracing::warn!(error = format!("{e:#}"), "unreadable recording"))
-                .ok()
-        } else {
-            None
-        };
-        Ok(recorded
-            .filter(|m| m.last().is_some_and(|m| m.item.is_terminal()))
-            .unwrap_or_else(|| vec![final_status(&info)]))
-    })
-    .await?;
-    Ok(ws.on_upgrade(move |socket| send_recorded(socket, messages, 0.0, every)))
+    let last = final_status(&job.info());
+    let permit = heavy_read(&state)?;
+    let events = match open_recording(&state, &job).await {
+        Ok(Some(file)) => reader::finished(file, false, permit),
+        Ok(None) | Err(_) => tokio::sync::mpsc::channel(1).1,
+    };
+    Ok(ws.on_upgrade(move |socket| send_recorded(socket, None, events, 0.0, every, last)))
 }
 
 /// `GET /v1/jobs/{id}/replay?speed=X&every=N`: 409 unless the job has finished, 404 when it
@@ -102,16 +106,26 @@ pub async fn replay(
             status.as_str()
         )));
     }
-    let path = state.jobs.store().recording(&job.id);
-    let id = job.id.clone();
-    let messages = blocking(move || {
-        if !path.exists() {
-            return Err(ApiError::NotFound(format!("job {id} has no recording")));
+    let permit = heavy_read(&state)?;
+    let Some(file) = open_recording(&state, &job).await? else {
+        return Err(ApiError::NotFound(format!(
+            "job {} has no recording",
+            job.id
+        )));
+    };
+    let mut events = reader::finished(file, false, permit);
+    // Nothing to replay from a file unreadable from its first record.
+    let first = match events.recv().await {
+        Some(Event::Unreadable(reason)) => {
+            return Err(ApiError::Conflict(format!(
+                "the recording of job {} is unreadable: {reason}",
+                job.id
+            )))
         }
-        recorded::messages(&path).map_err(ApiError::Internal)
-    })
-    .await?;
-    Ok(ws.on_upgrade(move |socket| send_recorded(socket, messages, speed, every)))
+        first => first,
+    };
+    let last = final_status(&job.info());
+    Ok(ws.on_upgrade(move |socket| send_recorded(socket, first, events, speed, every, last)))
 }
 
 /// The terminal status of a job, as its stream's last message.

@@ -1,5 +1,7 @@
-//! The per-job hub: message history plus a broadcast channel, updated under one lock.
+//! The per-job hub: the latest messages plus a broadcast channel, updated under one lock.
 
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use axum::extract::ws::Utf8Bytes;
@@ -39,42 +41,105 @@ impl Item {
         }
     }
 
+    /// A message read from a recording: its JSON object as recorded, with the stream's `type`
+    /// put first (the bytes a live watcher got, when the values were finite).
+    pub fn recorded(kind: Kind, json: &[u8]) -> Item {
+        let tag = match kind {
+            Kind::Diagnostics { .. } => "diagnostics",
+            Kind::Status { .. } => "status",
+            Kind::Lagged => "lagged",
+        };
+        let json = String::from_utf8_lossy(json);
+        // The reader passes on JSON objects only.
+        let fields = json.trim_start().strip_prefix('{').unwrap_or("}");
+        let text = if fields.trim_start().starts_with('}') {
+            format!("{{\"type\":\"{tag}\"}}")
+        } else {
+            format!("{{\"type\":\"{tag}\",{fields}")
+        };
+        Item {
+            kind,
+            text: text.into(),
+        }
+    }
+
     pub fn is_terminal(&self) -> bool {
         self.kind == Kind::Status { terminal: true }
     }
 }
 
-/// What a watcher starts from: everything so far, then the live receiver (`None` when the job
-/// has already published its terminal status, which is then the last item of `history`).
+/// What a watcher starts from: the messages so far, then the live receiver (`None` when the
+/// job has already published its terminal status, which is then the last item of `history`).
 #[derive(Debug)]
 pub struct Subscription {
     pub history: Vec<Item>,
     pub live: Option<broadcast::Receiver<Item>>,
 }
 
+/// How a watcher catches up.
+#[derive(Debug)]
+pub enum Start {
+    /// The hub still holds every message: all of them, then live.
+    Memory(Subscription),
+    /// Early steps have left the tail: the `head` (the statuses before step 0), then the
+    /// diagnostics from the recording (`.partial`) until [`Hub::resume`] takes over.
+    Recording { head: Vec<Item> },
+}
+
 #[derive(Debug, Default)]
 struct State {
-    history: Vec<Item>,
+    /// What was published before the first diagnostics (`queued`, `running`): kept.
+    head: Vec<Item>,
+    /// The latest messages from the first diagnostics on, at most `tail_len`.
+    tail: VecDeque<Item>,
+    /// Diagnostics have left the tail.
+    evicted: bool,
     finished: bool,
 }
 
-/// A job's messages: history and live channel.
+impl State {
+    /// The step of the oldest diagnostics in the tail.
+    fn first_step(&self) -> Option<u64> {
+        self.tail.iter().find_map(|i| match i.kind {
+            Kind::Diagnostics { step } => Some(step),
+            _ => None,
+        })
+    }
+}
+
+/// A job's messages: a bounded tail of the latest and the live channel. The earlier steps of a
+/// running job are in its recording, which the flusher writes out at least every 2 s.
 #[derive(Debug)]
 pub struct Hub {
     state: Mutex<State>,
     live: broadcast::Sender<Item>,
+    tail_len: usize,
+    /// `State::first_step` once steps were evicted (`u64::MAX` before), read without the lock
+    /// by catch-up readers to know when to try [`Hub::resume`].
+    first_step: AtomicU64,
+    finished: AtomicBool,
 }
 
 impl Hub {
-    /// A hub whose live channel keeps `capacity` messages for each slow watcher.
+    /// A hub whose live channel keeps `capacity` messages for each slow watcher, and whose tail
+    /// keeps as many.
     pub fn new(capacity: usize) -> Hub {
+        Hub::with_tail(capacity, capacity)
+    }
+
+    /// A hub whose live channel keeps `capacity` messages for each slow watcher and whose tail
+    /// keeps the latest `tail_len` (at least 2) messages.
+    pub fn with_tail(capacity: usize, tail_len: usize) -> Hub {
         Hub {
             state: Mutex::default(),
             live: broadcast::channel(capacity.max(1)).0,
+            tail_len: tail_len.max(2),
+            first_step: AtomicU64::new(u64::MAX),
+            finished: AtomicBool::new(false),
         }
     }
 
-    /// Appends `message` to the history and sends it to the watchers; never blocks on them.
+    /// Appends `message` to the tail and sends it to the watchers; never blocks on them.
     /// Nothing is published after a terminal status.
     pub fn publish(&self, message: &StreamMessage) {
         let item = Item::new(message);
@@ -83,29 +148,76 @@ impl Hub {
             return;
         }
         state.finished = item.is_terminal();
-        state.history.push(item.clone());
+        let before_steps = state.tail.is_empty() && !state.evicted;
+        if before_steps && !matches!(item.kind, Kind::Diagnostics { .. }) {
+            state.head.push(item.clone());
+        } else {
+            state.tail.push_back(item.clone());
+            if state.tail.len() > self.tail_len {
+                state.tail.pop_front();
+                state.evicted = true;
+                let first = state.first_step().unwrap_or(u64::MAX);
+                self.first_step.store(first, Ordering::Release);
+            }
+        }
+        if state.finished {
+            self.finished.store(true, Ordering::Release);
+        }
         // An error only means that nobody is watching right now.
         let _ = self.live.send(item);
     }
 
-    /// The history so far and a receiver of everything published after it.
-    pub fn subscribe(&self) -> Subscription {
+    /// Where a new watcher starts: everything from memory while the hub still has it all,
+    /// else from the recording.
+    pub fn subscribe(&self) -> Start {
         let state = self.lock();
-        Subscription {
-            history: state.history.clone(),
+        if state.evicted {
+            return Start::Recording {
+                head: state.head.clone(),
+            };
+        }
+        Start::Memory(Subscription {
+            history: state.head.iter().chain(&state.tail).cloned().collect(),
             live: (!state.finished).then(|| self.live.subscribe()),
+        })
+    }
+
+    /// Whether the tail now reaches back to step `next` (a reader that has every step before
+    /// `next` from the recording can [`Hub::resume`]); a hint, taken without the lock.
+    pub fn reaches(&self, next: u64) -> bool {
+        self.first_step.load(Ordering::Acquire) <= next
+    }
+
+    /// Whether the terminal status has been published (the recording is then complete).
+    pub fn is_finished(&self) -> bool {
+        self.finished.load(Ordering::Acquire)
+    }
+
+    /// For a watcher that has every step before `next`: the tail's messages from step `next`
+    /// on and the live receiver, or `None` when the tail no longer reaches back that far (read
+    /// more of the recording first).
+    pub fn try_resume(&self, next: u64) -> Option<Subscription> {
+        match self.resume(next) {
+            (0, subscription) => Some(subscription),
+            _ => None,
         }
     }
 
-    /// The diagnostics published so far.
-    pub fn diagnostics(&self) -> Vec<Item> {
+    /// [`Hub::try_resume`], whatever the tail holds: the first number counts the steps from
+    /// `next` that the tail no longer has (the recording ended short of them).
+    pub fn resume(&self, next: u64) -> (u64, Subscription) {
         let state = self.lock();
-        state
-            .history
+        let skipped = state
+            .first_step()
+            .map_or(0, |first| first.saturating_sub(next));
+        let history = state
+            .tail
             .iter()
-            .filter(|i| matches!(i.kind, Kind::Diagnostics { .. }))
+            .filter(|i| !matches!(i.kind, Kind::Diagnostics { step } if step < next))
             .cloned()
-            .collect()
+            .collect();
+        let live = (!state.finished).then(|| self.live.subscribe());
+        (skipped, Subscription { history, live })
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, State> {
@@ -158,7 +270,9 @@ pub(crate) mod tests {
         for s in 0..10 {
             hub.publish(&diag(s));
         }
-        let mut sub = hub.subscribe();
+        let Start::Memory(mut sub) = hub.subscribe() else {
+            panic!("the hub holds every step");
+        };
         for s in 10..20 {
             hub.publish(&diag(s));
         }
@@ -177,7 +291,10 @@ pub(crate) mod tests {
     #[test]
     fn a_slow_subscriber_lags_and_the_publisher_goes_on() {
         let hub = Hub::new(4);
-        let mut live = hub.subscribe().live.unwrap();
+        let Start::Memory(sub) = hub.subscribe() else {
+            panic!("nothing was published yet");
+        };
+        let mut live = sub.live.unwrap();
         for s in 0..100 {
             hub.publish(&diag(s));
         }
@@ -186,7 +303,7 @@ pub(crate) mod tests {
             Err(broadcast::error::TryRecvError::Lagged(96))
         ));
         assert_eq!(step_of(&live.try_recv().unwrap()), Some(96));
-        assert_eq!(hub.diagnostics().len(), 100);
+        assert!(hub.lock().tail.len() <= 4, "the tail is bounded");
     }
 
     #[test]
@@ -195,9 +312,63 @@ pub(crate) mod tests {
         hub.publish(&diag(0));
         hub.publish(&status(JobStatus::Cancelled));
         hub.publish(&diag(1));
-        let sub = hub.subscribe();
+        let Start::Memory(sub) = hub.subscribe() else {
+            panic!("two messages fit");
+        };
         assert!(sub.live.is_none());
         assert_eq!(sub.history.len(), 2);
         assert!(sub.history[1].is_terminal());
+    }
+
+    #[test]
+    fn the_tail_is_bounded_and_a_late_watcher_resumes_where_the_recording_stops() {
+        let hub = Hub::with_tail(64, 8);
+        hub.publish(&status(JobStatus::Queued));
+        hub.publish(&status(JobStatus::Running));
+        for s in 0..8 {
+            hub.publish(&diag(s));
+        }
+        assert!(matches!(hub.subscribe(), Start::Memory(_)));
+        assert!(!hub.reaches(0), "nothing left the tail yet");
+        for s in 8..100 {
+            hub.publish(&diag(s));
+        }
+        assert_eq!(hub.lock().tail.len(), 8);
+        let Start::Recording { head } = hub.subscribe() else {
+            panic!("steps 0 to 91 have left the tail");
+        };
+        assert_eq!(head.len(), 2, "queued and running are kept");
+        assert!(!hub.reaches(91) && hub.reaches(92) && hub.reaches(99));
+        assert!(hub.try_resume(91).is_none());
+        let sub = hub.try_resume(95).unwrap();
+        let steps: Vec<u64> = sub.history.iter().filter_map(step_of).collect();
+        assert_eq!(steps, (95..100).collect::<Vec<_>>());
+        let (skipped, sub) = hub.resume(80);
+        assert_eq!(skipped, 12, "steps 80 to 91 are in neither");
+        assert_eq!(sub.history.len(), 8);
+        hub.publish(&status(JobStatus::Succeeded));
+        assert!(hub.is_finished());
+        let sub = hub.try_resume(100).unwrap();
+        assert!(sub.live.is_none());
+        assert_eq!(sub.history.len(), 1);
+        assert!(sub.history[0].is_terminal());
+    }
+
+    #[test]
+    fn a_recorded_message_is_the_live_text_and_passes_nulls_through() {
+        let StreamMessage::Diagnostics(d) = diag(7) else {
+            unreachable!()
+        };
+        let json = serde_json::to_vec(&d).unwrap();
+        let item = Item::recorded(Kind::Diagnostics { step: 7 }, &json);
+        assert_eq!(item.text, Item::new(&diag(7)).text);
+        let nulls = br#"{"step":3,"t":0.3,"kinetic_energy":null}"#;
+        let item = Item::recorded(Kind::Diagnostics { step: 3 }, nulls);
+        assert_eq!(
+            item.text.as_str(),
+            r#"{"type":"diagnostics","step":3,"t":0.3,"kinetic_energy":null}"#
+        );
+        let empty = Item::recorded(Kind::Status { terminal: false }, b" {} ");
+        assert_eq!(empty.text.as_str(), r#"{"type":"status"}"#);
     }
 }

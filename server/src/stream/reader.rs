@@ -1,0 +1,189 @@
+//! Reading a recording for a request: on one of tokio's blocking threads, chunk by chunk, into a
+//! small bounded channel. A slow client fills the channel and the reader waits for it, so a
+//! request holds one chunk and [`CHANNEL`] messages whatever the recording's length; a client
+//! that goes away drops the receiver, and the reader stops at its next message.
+//!
+//! - [`finished`]: a finished job's recording, every `/status` and `/diagnostics` message as
+//!   recorded, then [`Event::Unreadable`] if it stops being readable before its end.
+//! - [`catch_up`]: a running job's steps from its `.partial` (the part flushed so far, then
+//!   whatever the flusher writes out while it reads), until the hub's tail reaches back to the
+//!   next step; then [`Event::Resume`] with the tail after it and the live receiver.
+
+use std::fs::File;
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use sph_runner::logged::{for_each_logged, Logged, ReadMode};
+use sph_runner::recording::Tail;
+use tokio::sync::{mpsc, OwnedSemaphorePermit};
+
+use super::hub::{Hub, Item, Kind, Subscription};
+
+/// Messages buffered between a reader and its client.
+pub const CHANNEL: usize = 64;
+
+/// How often a catch-up reader at the end of a `.partial` looks for more (the flusher writes
+/// at least every 2 s).
+const FOLLOW_POLL: Duration = Duration::from_millis(20);
+
+/// A recorded message with its simulation time.
+#[derive(Debug, Clone)]
+pub struct Timed {
+    pub t: f64,
+    pub item: Item,
+}
+
+/// What a reader sends.
+#[derive(Debug)]
+pub enum Event {
+    /// The next recorded message.
+    Item(Timed),
+    /// The recording cannot be read from here on (corrupt or cut short): why.
+    Unreadable(String),
+    /// (Catch-up.) Every step before `next` has been sent: go on with the subscription's
+    /// history, then live, dropping live diagnostics before `next` (the recorder is fed before
+    /// the hub, so the file may be ahead of it). `skipped` steps were neither in the recording
+    /// nor in the tail (a recording that ended short of the job).
+    Resume {
+        next: u64,
+        skipped: u64,
+        subscription: Subscription,
+    },
+}
+
+fn timed(logged: Logged<'_>) -> Timed {
+    match logged {
+        Logged::Diagnostics { step, t, json } => Timed {
+            t,
+            item: Item::recorded(Kind::Diagnostics { step }, json),
+        },
+        Logged::Status { status, t, json } => Timed {
+            t,
+            item: Item::recorded(
+                Kind::Status {
+                    terminal: status.is_terminal(),
+                },
+                json,
+            ),
+        },
+    }
+}
+
+/// Streams a finished recording (only its diagnostics with `diagnostics_only`). The permit is
+/// held until the read ends.
+pub fn finished(
+    file: File,
+    diagnostics_only: bool,
+    permit: OwnedSemaphorePermit,
+) -> mpsc::Receiver<Event> {
+    let (tx, rx) = mpsc::channel(CHANNEL);
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let mode = ReadMode {
+            lenient: true,
+            follow: None,
+        };
+        let read = for_each_logged(file, mode, |logged| {
+            if diagnostics_only && !matches!(logged, Logged::Diagnostics { .. }) {
+                return ControlFlow::Continue(());
+            }
+            match tx.blocking_send(Event::Item(timed(logged))) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(_) => ControlFlow::Break(()),
+            }
+        });
+        let unreadable = match read {
+            Ok(Tail::Truncated { reason }) => Some(reason),
+            Ok(Tail::Complete | Tail::Stopped) => None,
+            Err(e) => Some(e.to_string()),
+        };
+        if let Some(reason) = unreadable {
+            tracing::warn!(reason, "recording unreadable");
+            let _ = tx.blocking_send(Event::Unreadable(reason));
+        }
+    });
+    rx
+}
+
+/// Catches a watcher of a running job up from its recording (`partial`, or `path` once it has
+/// been renamed) to the hub's tail; see the module's documentation. The permit is held until
+/// the watcher is handed over to the hub.
+pub fn catch_up(
+    hub: Arc<Hub>,
+    partial: PathBuf,
+    path: PathBuf,
+    permit: OwnedSemaphorePermit,
+) -> mpsc::Receiver<Event> {
+    let (tx, rx) = mpsc::channel(CHANNEL);
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let mut next = 0u64;
+        let mut resumed = None;
+        // The partial is renamed when the job ends; an open file reads on across the rename.
+        if let Ok(file) = File::open(&partial).or_else(|_| File::open(&path)) {
+            // Once the job is finished the file is final: one more read, then its end is the end.
+            let mut finished_seen = false;
+            let mut wait = || {
+                if tx.is_closed() {
+                    return false;
+                }
+                let finished = hub.is_finished();
+                if finished && finished_seen {
+                    return false;
+                }
+                finished_seen = finished;
+                if !finished {
+                    std::thread::sleep(FOLLOW_POLL);
+                }
+                true
+            };
+            let mode = ReadMode {
+                lenient: true,
+                follow: Some(&mut wait),
+            };
+            let read = for_each_logged(file, mode, |logged| {
+                let Logged::Diagnostics { step, .. } = logged else {
+                    // The statuses come from the hub: its head, and the terminal one in its tail.
+                    return ControlFlow::Continue(());
+                };
+                if step < next {
+                    return ControlFlow::Continue(());
+                }
+                if tx.blocking_send(Event::Item(timed(logged))).is_err() {
+                    return ControlFlow::Break(());
+                }
+                next = step + 1;
+                if hub.reaches(next) {
+                    resumed = hub.try_resume(next);
+                    if resumed.is_some() {
+                        return ControlFlow::Break(());
+                    }
+                }
+                ControlFlow::Continue(())
+            });
+            match read {
+                Ok(Tail::Truncated { reason }) => {
+                    tracing::warn!(reason, next, "catch-up stopped short in the recording");
+                }
+                Err(e) => tracing::warn!(error = %e, next, "catch-up stopped in the recording"),
+                Ok(_) => {}
+            }
+        }
+        if tx.is_closed() {
+            return;
+        }
+        // The recording ended (or is missing) before the tail: what neither has is skipped.
+        let (skipped, subscription) = match resumed {
+            Some(subscription) => (0, subscription),
+            None => hub.resume(next),
+        };
+        let _ = tx.blocking_send(Event::Resume {
+            next,
+            skipped,
+            subscription,
+        });
+    });
+    rx
+}
