@@ -361,3 +361,26 @@ async fn late_watchers_catch_up_from_the_partial_recording_and_the_tail() {
     assert_eq!(&so_far[..], &late[2..2 + got.len()]);
     server.stop().await;
 }
+
+#[tokio::test]
+async fn a_late_watcher_of_a_long_job_goes_on_live_after_catching_up() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    // About 60 000 steps; the watcher joins after 10 000, when the hub keeps only the latest
+    // 4096, and catches up from the recording while the job runs on.
+    let job = server.submit(&common::case_until(70.0)).await;
+    let joined = server.wait_until(&job.id, |j| j.step >= 10_000).await;
+    let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", job.id))).await;
+    let done = server.wait_finished(&job.id).await;
+    assert_eq!(joined.status, JobStatus::Running);
+    assert!(closed);
+    assert!(
+        !messages
+            .iter()
+            .any(|m| matches!(m, StreamMessage::Lagged { .. })),
+        "the catch-up lost nothing"
+    );
+    assert_eq!(steps(&messages), (0..=done.step).collect::<Vec<_>>());
+    assert_eq!(common::final_status(&messages), JobStatus::Succeeded);
+    server.stop().await;
+}

@@ -158,6 +158,7 @@ pub fn catch_up(
                 if hub.reaches(next) {
                     resumed = hub.try_resume(next);
                     if resumed.is_some() {
+                        tracing::debug!(next, "caught up from the recording");
                         return ControlFlow::Break(());
                     }
                 }
