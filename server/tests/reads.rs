@@ -384,3 +384,38 @@ async fn a_late_watcher_of_a_long_job_goes_on_live_after_catching_up() {
     assert_eq!(common::final_status(&messages), JobStatus::Succeeded);
     server.stop().await;
 }
+
+#[tokio::test]
+async fn a_client_that_stops_reading_gives_its_slot_back_and_its_body_is_cut() {
+    let data = tempfile::tempdir().unwrap();
+    let id = stored_job(data.path(), 100_000, None);
+    let mut cfg = config(data.path());
+    cfg.max_heavy_reads = 1;
+    let server = Server::start(cfg).await;
+    let url = server.url(&format!("/v1/jobs/{id}/diagnostics"));
+    let mut stalled = server.http.get(&url).send().await.unwrap();
+    assert_eq!(stalled.status(), StatusCode::OK);
+    // The stalled client never reads, and never goes away: its reader gives up after 30 s.
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let r = server.http.get(&url).send().await.unwrap();
+        if r.status() == StatusCode::OK {
+            assert_eq!(r.text().await.unwrap().lines().count(), 100_001);
+            break;
+        }
+        assert_eq!(r.status(), StatusCode::SERVICE_UNAVAILABLE);
+        assert!(Instant::now() < deadline, "the stalled read kept its slot");
+        tokio::time::sleep(Duration::from_millis(500)).await;
+    }
+    let mut body = Vec::new();
+    let failed = loop {
+        match stalled.chunk().await {
+            Ok(Some(bytes)) => body.extend_from_slice(&bytes),
+            Ok(None) => break false,
+            Err(_) => break true,
+        }
+    };
+    assert!(failed, "the given-up body does not end as if complete");
+    assert!(body.iter().filter(|&&b| b == b'\n').count() < 100_001);
+    server.stop().await;
+}

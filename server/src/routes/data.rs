@@ -24,7 +24,8 @@ pub const MCAP: &str = "application/x-mcap";
 /// recording, each message as recorded. A job that never ran has none (an empty body); 404
 /// when the recording of a job that ran is missing; 409 when it is unreadable from its first
 /// record; when it becomes unreadable later, the body stops after the last readable step with
-/// an error (the transfer is cut short, so it cannot pass for a complete answer).
+/// an error (the transfer is cut short, so it cannot pass for a complete answer). A client that
+/// takes nothing for [`reader::STALL_TIMEOUT`] loses its read (and its slot) the same way.
 pub async fn diagnostics(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -45,13 +46,14 @@ pub async fn diagnostics(
                 hub,
                 store.partial(&job.id),
                 store.recording(&job.id),
+                Some(reader::STALL_TIMEOUT),
                 permit,
             )
         }
         None => {
             let permit = heavy_read(&state)?;
             match open_recording(&state, &job).await? {
-                Some(file) => reader::finished(file, true, permit),
+                Some(file) => reader::finished(file, true, Some(reader::STALL_TIMEOUT), permit),
                 None => return Ok(ndjson(Body::empty())),
             }
         }
@@ -162,8 +164,13 @@ impl Lines {
                     after = Some(Lines::Failed(reason));
                     break;
                 }
-                None => {
+                Some(Event::End) => {
                     after = Some(Lines::Done);
+                    break;
+                }
+                // The reader gave up on a client that stopped reading.
+                None => {
+                    after = Some(Lines::Failed("the client stopped reading".into()));
                     break;
                 }
             }

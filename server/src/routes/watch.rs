@@ -59,10 +59,12 @@ pub async fn stream(
             Start::Recording { head } => {
                 let store = state.jobs.store();
                 let permit = heavy_read(&state)?;
+                // The socket itself drops a watcher that stops reading.
                 let events = reader::catch_up(
                     hub,
                     store.partial(&job.id),
                     store.recording(&job.id),
+                    None,
                     permit,
                 );
                 Live::Recording { head, events }
@@ -72,9 +74,8 @@ pub async fn stream(
     }
     // Finished (possibly before a restart): serve the recording, or at least the final status.
     let last = final_status(&job.info());
-    let permit = heavy_read(&state)?;
     let events = match open_recording(&state, &job).await {
-        Ok(Some(file)) => reader::finished(file, false, permit),
+        Ok(Some(file)) => reader::finished(file, false, None, heavy_read(&state)?),
         Ok(None) | Err(_) => tokio::sync::mpsc::channel(1).1,
     };
     Ok(ws.on_upgrade(move |socket| send_recorded(socket, None, events, 0.0, every, last)))
@@ -113,7 +114,7 @@ pub async fn replay(
             job.id
         )));
     };
-    let mut events = reader::finished(file, false, permit);
+    let mut events = reader::finished(file, false, None, permit);
     // Nothing to replay from a file unreadable from its first record.
     let first = match events.recv().await {
         Some(Event::Unreadable(reason)) => {

@@ -24,6 +24,10 @@ use super::hub::{Hub, Item, Kind, Subscription};
 /// Messages buffered between a reader and its client.
 pub const CHANNEL: usize = 64;
 
+/// How long a reader with a stall limit waits for its client to take the next message before
+/// it gives up (and its slot): an HTTP client that stops reading must not hold one for ever.
+pub const STALL_TIMEOUT: Duration = Duration::from_secs(30);
+
 /// How often a catch-up reader at the end of a `.partial` looks for more (the flusher writes
 /// at least every 2 s).
 const FOLLOW_POLL: Duration = Duration::from_millis(20);
@@ -40,6 +44,9 @@ pub struct Timed {
 pub enum Event {
     /// The next recorded message.
     Item(Timed),
+    /// (Finished recordings.) The whole recording has been sent. A channel that closes
+    /// without `End` (or `Resume`, or `Unreadable`) was given up by its reader.
+    End,
     /// The recording cannot be read from here on (corrupt or cut short): why.
     Unreadable(String),
     /// (Catch-up.) Every step before `next` has been sent: go on with the subscription's
@@ -51,6 +58,36 @@ pub enum Event {
         skipped: u64,
         subscription: Subscription,
     },
+}
+
+/// The sending half of a reader, blocking on a full channel (at most `stall`, if given).
+struct Out {
+    tx: mpsc::Sender<Event>,
+    stall: Option<Duration>,
+    runtime: tokio::runtime::Handle,
+}
+
+impl Out {
+    fn new(stall: Option<Duration>) -> (Out, mpsc::Receiver<Event>) {
+        let (tx, rx) = mpsc::channel(CHANNEL);
+        let runtime = tokio::runtime::Handle::current();
+        (Out { tx, stall, runtime }, rx)
+    }
+
+    /// Whether the event was taken in time; `false` when the client is gone or stalled.
+    fn send(&self, event: Event) -> bool {
+        match self.stall {
+            None => self.tx.blocking_send(event).is_ok(),
+            Some(limit) => self
+                .runtime
+                .block_on(self.tx.send_timeout(event, limit))
+                .is_ok(),
+        }
+    }
+
+    fn is_closed(&self) -> bool {
+        self.tx.is_closed()
+    }
 }
 
 fn timed(logged: Logged<'_>) -> Timed {
@@ -71,14 +108,15 @@ fn timed(logged: Logged<'_>) -> Timed {
     }
 }
 
-/// Streams a finished recording (only its diagnostics with `diagnostics_only`). The permit is
-/// held until the read ends.
+/// Streams a finished recording (only its diagnostics with `diagnostics_only`), giving up
+/// when the client takes no message for `stall`. The permit is held until the read ends.
 pub fn finished(
     file: File,
     diagnostics_only: bool,
+    stall: Option<Duration>,
     permit: OwnedSemaphorePermit,
 ) -> mpsc::Receiver<Event> {
-    let (tx, rx) = mpsc::channel(CHANNEL);
+    let (tx, rx) = Out::new(stall);
     tokio::task::spawn_blocking(move || {
         let _permit = permit;
         let mode = ReadMode {
@@ -89,19 +127,25 @@ pub fn finished(
             if diagnostics_only && !matches!(logged, Logged::Diagnostics { .. }) {
                 return ControlFlow::Continue(());
             }
-            match tx.blocking_send(Event::Item(timed(logged))) {
-                Ok(()) => ControlFlow::Continue(()),
-                Err(_) => ControlFlow::Break(()),
+            match tx.send(Event::Item(timed(logged))) {
+                true => ControlFlow::Continue(()),
+                false => ControlFlow::Break(()),
             }
         });
-        let unreadable = match read {
-            Ok(Tail::Truncated { reason }) => Some(reason),
-            Ok(Tail::Complete | Tail::Stopped) => None,
-            Err(e) => Some(e.to_string()),
-        };
-        if let Some(reason) = unreadable {
-            tracing::warn!(reason, "recording unreadable");
-            let _ = tx.blocking_send(Event::Unreadable(reason));
+        match read {
+            Ok(Tail::Complete) => {
+                tx.send(Event::End);
+            }
+            // The client went away or stalled.
+            Ok(Tail::Stopped) => {}
+            Ok(Tail::Truncated { reason }) => {
+                tracing::warn!(reason, "recording unreadable");
+                tx.send(Event::Unreadable(reason));
+            }
+            Err(e) => {
+                tracing::warn!(error = %e, "recording unreadable");
+                tx.send(Event::Unreadable(e.to_string()));
+            }
         }
     });
     rx
@@ -109,14 +153,15 @@ pub fn finished(
 
 /// Catches a watcher of a running job up from its recording (`partial`, or `path` once it has
 /// been renamed) to the hub's tail; see the module's documentation. The permit is held until
-/// the watcher is handed over to the hub.
+/// the watcher is handed over to the hub (or it takes no message for `stall`).
 pub fn catch_up(
     hub: Arc<Hub>,
     partial: PathBuf,
     path: PathBuf,
+    stall: Option<Duration>,
     permit: OwnedSemaphorePermit,
 ) -> mpsc::Receiver<Event> {
-    let (tx, rx) = mpsc::channel(CHANNEL);
+    let (tx, rx) = Out::new(stall);
     tokio::task::spawn_blocking(move || {
         let _permit = permit;
         let mut next = 0u64;
@@ -151,7 +196,7 @@ pub fn catch_up(
                 if step < next {
                     return ControlFlow::Continue(());
                 }
-                if tx.blocking_send(Event::Item(timed(logged))).is_err() {
+                if !tx.send(Event::Item(timed(logged))) {
                     return ControlFlow::Break(());
                 }
                 next = step + 1;
@@ -180,7 +225,7 @@ pub fn catch_up(
             Some(subscription) => (0, subscription),
             None => hub.resume(next),
         };
-        let _ = tx.blocking_send(Event::Resume {
+        tx.send(Event::Resume {
             next,
             skipped,
             subscription,

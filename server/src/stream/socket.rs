@@ -145,7 +145,7 @@ pub async fn send_live(socket: WebSocket, start: Live, every: u64) {
                         }
                         break (subscription, next);
                     }
-                    Some(Event::Unreadable(_)) => {}
+                    Some(Event::Unreadable(_) | Event::End) => {}
                     None => {
                         out.close_with(close_code::ERROR, "catching up from the recording failed")
                             .await;
@@ -214,7 +214,7 @@ pub async fn send_recorded(
                 unreadable = Some(reason);
                 break;
             }
-            Event::Resume { .. } => break,
+            Event::End | Event::Resume { .. } => break,
         };
         let t0 = *t0.get_or_insert(t);
         if speed > 0.0 {
