@@ -105,5 +105,10 @@ mod tests {
         assert_eq!((c.max_jobs, c.queue), (3, 2));
         assert_eq!(c.token.as_deref(), Some("t"));
         assert!(Config::try_parse_from(["sphd", "--max-jobs", "0"]).is_err());
+        let c = Config::parse_from(["sphd", "--max-heavy-reads", "2", "--stream-tail", "64"]);
+        assert_eq!((c.max_heavy_reads, c.stream_tail), (2, 64));
+        assert_eq!(Config::parse_from(["sphd"]).max_heavy_reads, 8);
+        assert!(Config::try_parse_from(["sphd", "--max-heavy-reads", "0"]).is_err());
+        assert!(Config::try_parse_from(["sphd", "--stream-tail", "1"]).is_err());
     }
 }

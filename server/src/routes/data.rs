@@ -170,7 +170,9 @@ impl Lines {
                 }
                 // The reader gave up on a client that stopped reading.
                 None => {
-                    after = Some(Lines::Failed("the client stopped reading".into()));
+                    after = Some(Lines::Failed(
+                        "the read was given up (a client that stopped reading)".into(),
+                    ));
                     break;
                 }
             }
