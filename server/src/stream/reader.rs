@@ -166,6 +166,7 @@ pub fn catch_up(
         let _permit = permit;
         let mut next = 0u64;
         let mut resumed = None;
+        let mut gone = false;
         // The partial is renamed when the job ends; an open file reads on across the rename.
         if let Ok(file) = File::open(&partial).or_else(|_| File::open(&path)) {
             // Once the job is finished the file is final: one more read, then its end is the end.
@@ -197,6 +198,7 @@ pub fn catch_up(
                     return ControlFlow::Continue(());
                 }
                 if !tx.send(Event::Item(timed(logged))) {
+                    gone = true;
                     return ControlFlow::Break(());
                 }
                 next = step + 1;
@@ -217,7 +219,7 @@ pub fn catch_up(
                 Ok(_) => {}
             }
         }
-        if tx.is_closed() {
+        if gone || tx.is_closed() {
             return;
         }
         // The recording ended (or is missing) before the tail: what neither has is skipped.
