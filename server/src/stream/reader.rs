@@ -1,0 +1,237 @@
+//! Reading a recording for a request: on one of tokio's blocking threads, chunk by chunk, into a
+//! small bounded channel. A slow client fills the channel and the reader waits for it, so a
+//! request holds one chunk and [`CHANNEL`] messages whatever the recording's length; a client
+//! that goes away drops the receiver, and the reader stops at its next message.
+//!
+//! - [`finished`]: a finished job's recording, every `/status` and `/diagnostics` message as
+//!   recorded, then [`Event::Unreadable`] if it stops being readable before its end.
+//! - [`catch_up`]: a running job's steps from its `.partial` (the part flushed so far, then
+//!   whatever the flusher writes out while it reads), until the hub's tail reaches back to the
+//!   next step; then [`Event::Resume`] with the tail after it and the live receiver.
+
+use std::fs::File;
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use sph_runner::logged::{for_each_logged, Logged, ReadMode};
+use sph_runner::recording::Tail;
+use tokio::sync::{mpsc, OwnedSemaphorePermit};
+
+use super::hub::{Hub, Item, Kind, Subscription};
+
+/// Messages buffered between a reader and its client.
+pub const CHANNEL: usize = 64;
+
+/// How long a reader with a stall limit waits for its client to take the next message before
+/// it gives up (and its slot): an HTTP client that stops reading must not hold one for ever.
+pub const STALL_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// How often a catch-up reader at the end of a `.partial` looks for more (the flusher writes
+/// at least every 2 s).
+const FOLLOW_POLL: Duration = Duration::from_millis(20);
+
+/// A recorded message with its simulation time.
+#[derive(Debug, Clone)]
+pub struct Timed {
+    pub t: f64,
+    pub item: Item,
+}
+
+/// What a reader sends.
+#[derive(Debug)]
+pub enum Event {
+    /// The next recorded message.
+    Item(Timed),
+    /// (Finished recordings.) The whole recording has been sent. A channel that closes
+    /// without `End` (or `Resume`, or `Unreadable`) was given up by its reader.
+    End,
+    /// The recording cannot be read from here on (corrupt or cut short): why.
+    Unreadable(String),
+    /// (Catch-up.) Every step before `next` has been sent: go on with the subscription's
+    /// history, then live, dropping live diagnostics before `next` (the recorder is fed before
+    /// the hub, so the file may be ahead of it). `skipped` steps were neither in the recording
+    /// nor in the tail (a recording that ended short of the job).
+    Resume {
+        next: u64,
+        skipped: u64,
+        subscription: Subscription,
+    },
+}
+
+/// The sending half of a reader, blocking on a full channel (at most `stall`, if given).
+struct Out {
+    tx: mpsc::Sender<Event>,
+    stall: Option<Duration>,
+    runtime: tokio::runtime::Handle,
+}
+
+impl Out {
+    fn new(stall: Option<Duration>) -> (Out, mpsc::Receiver<Event>) {
+        let (tx, rx) = mpsc::channel(CHANNEL);
+        let runtime = tokio::runtime::Handle::current();
+        (Out { tx, stall, runtime }, rx)
+    }
+
+    /// Whether the event was taken in time; `false` when the client is gone or stalled.
+    fn send(&self, event: Event) -> bool {
+        match self.stall {
+            None => self.tx.blocking_send(event).is_ok(),
+            Some(limit) => self
+                .runtime
+                .block_on(self.tx.send_timeout(event, limit))
+                .is_ok(),
+        }
+    }
+
+    fn is_closed(&self) -> bool {
+        self.tx.is_closed()
+    }
+}
+
+fn timed(logged: Logged<'_>) -> Timed {
+    match logged {
+        Logged::Diagnostics { step, t, json } => Timed {
+            t,
+            item: Item::recorded(Kind::Diagnostics { step }, json),
+        },
+        Logged::Status { status, t, json } => Timed {
+            t,
+            item: Item::recorded(
+                Kind::Status {
+                    terminal: status.is_terminal(),
+                },
+                json,
+            ),
+        },
+    }
+}
+
+/// Streams a finished recording (only its diagnostics with `diagnostics_only`), giving up
+/// when the client takes no message for `stall`. The permit is held until the read ends.
+pub fn finished(
+    file: File,
+    diagnostics_only: bool,
+    stall: Option<Duration>,
+    permit: OwnedSemaphorePermit,
+) -> mpsc::Receiver<Event> {
+    let (tx, rx) = Out::new(stall);
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let mode = ReadMode {
+            lenient: true,
+            follow: None,
+        };
+        let read = for_each_logged(file, mode, |logged| {
+            if diagnostics_only && !matches!(logged, Logged::Diagnostics { .. }) {
+                return ControlFlow::Continue(());
+            }
+            match tx.send(Event::Item(timed(logged))) {
+                true => ControlFlow::Continue(()),
+                false => ControlFlow::Break(()),
+            }
+        });
+        match read {
+            Ok(Tail::Complete) => {
+                tx.send(Event::End);
+            }
+            // The client went away or stalled.
+            Ok(Tail::Stopped) => {}
+            Ok(Tail::Truncated { reason }) => {
+                tracing::warn!(reason, "recording unreadable");
+                tx.send(Event::Unreadable(reason));
+            }
+            Err(e) => {
+                tracing::warn!(error = %e, "recording unreadable");
+                tx.send(Event::Unreadable(e.to_string()));
+            }
+        }
+    });
+    rx
+}
+
+/// Catches a watcher of a running job up from its recording (`partial`, or `path` once it has
+/// been renamed) to the hub's tail; see the module's documentation. The permit is held until
+/// the watcher is handed over to the hub (or it takes no message for `stall`).
+pub fn catch_up(
+    hub: Arc<Hub>,
+    partial: PathBuf,
+    path: PathBuf,
+    stall: Option<Duration>,
+    permit: OwnedSemaphorePermit,
+) -> mpsc::Receiver<Event> {
+    let (tx, rx) = Out::new(stall);
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let mut next = 0u64;
+        let mut resumed = None;
+        let mut gone = false;
+        // The partial is renamed when the job ends; an open file reads on across the rename.
+        if let Ok(file) = File::open(&partial).or_else(|_| File::open(&path)) {
+            // Once the job is finished the file is final: one more read, then its end is the end.
+            let mut finished_seen = false;
+            let mut wait = || {
+                if tx.is_closed() {
+                    return false;
+                }
+                let finished = hub.is_finished();
+                if finished && finished_seen {
+                    return false;
+                }
+                finished_seen = finished;
+                if !finished {
+                    std::thread::sleep(FOLLOW_POLL);
+                }
+                true
+            };
+            let mode = ReadMode {
+                lenient: true,
+                follow: Some(&mut wait),
+            };
+            let read = for_each_logged(file, mode, |logged| {
+                let Logged::Diagnostics { step, .. } = logged else {
+                    // The statuses come from the hub: its head, and the terminal one in its tail.
+                    return ControlFlow::Continue(());
+                };
+                if step < next {
+                    return ControlFlow::Continue(());
+                }
+                if !tx.send(Event::Item(timed(logged))) {
+                    gone = true;
+                    return ControlFlow::Break(());
+                }
+                next = step + 1;
+                if hub.reaches(next) {
+                    resumed = hub.try_resume(next);
+                    if resumed.is_some() {
+                        tracing::debug!(next, "caught up from the recording");
+                        return ControlFlow::Break(());
+                    }
+                }
+                ControlFlow::Continue(())
+            });
+            match read {
+                Ok(Tail::Truncated { reason }) => {
+                    tracing::warn!(reason, next, "catch-up stopped short in the recording");
+                }
+                Err(e) => tracing::warn!(error = %e, next, "catch-up stopped in the recording"),
+                Ok(_) => {}
+            }
+        }
+        if gone || tx.is_closed() {
+            return;
+        }
+        // The recording ended (or is missing) before the tail: what neither has is skipped.
+        let (skipped, subscription) = match resumed {
+            Some(subscription) => (0, subscription),
+            None => hub.resume(next),
+        };
+        tx.send(Event::Resume {
+            next,
+            skipped,
+            subscription,
+        });
+    });
+    rx
+}
