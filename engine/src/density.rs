@@ -8,14 +8,35 @@
 //!
 //! Optional Shepard normalisation: `ρ̃_a = ρ_a / Σ_b (m_b/ρ_b) W_ab(h_a)`.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
+use crate::cancel::Cancel;
 use crate::error::EngineError;
 use crate::kernel::Kernel;
 use crate::neighbours::CellGrid;
 use crate::particles::Particles;
 
 const MAX_ITERATIONS: usize = 60;
+
+/// Particles between two polls of the cancellation hook in a density pass.
+const CANCEL_POLL: usize = 64;
+
+/// `x` limited to `[lo, hi]`, the same comparisons as `f64::clamp`, which panics when a bound
+/// is NaN (an h gone non-finite through an underflowed mass); here a NaN bound leaves `x` as
+/// it is and the iteration goes on to converge or to fail with a named error.
+#[inline]
+fn within(x: f64, lo: f64, hi: f64) -> f64 {
+    let mut x = x;
+    if x < lo {
+        x = lo;
+    }
+    if x > hi {
+        x = hi;
+    }
+    x
+}
 
 /// The outcome of a density pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +74,10 @@ fn sums<const D: usize>(
 }
 
 /// Summation density with `h` either kept (`tolerance = None`) or solved with the density.
-/// `h_cap` is the largest h the grid supports.
+/// `h_cap` is the largest h the grid supports. `cancel` is polled every [`CANCEL_POLL`]
+/// particles; once it answers `true` the pass skips the rest and returns
+/// [`EngineError::Cancelled`].
+#[allow(clippy::too_many_arguments)]
 pub fn summation<const D: usize>(
     p: &mut Particles<D>,
     grid: &CellGrid<D>,
@@ -62,13 +86,22 @@ pub fn summation<const D: usize>(
     tolerance: Option<f64>,
     h_cap: f64,
     step: u64,
+    cancel: Cancel<'_>,
 ) -> Result<DensityPass, EngineError> {
     let d = D as f64;
     let n = p.n_real;
     let pr: &Particles<D> = p;
+    // Set by the first poll that sees the cancellation; every particle after it is skipped.
+    let stopped = AtomicBool::new(false);
     let solved: Vec<Result<Solved, EngineError>> = (0..n)
         .into_par_iter()
         .map(|a| {
+            if a % CANCEL_POLL == 0 && cancel.requested() {
+                stopped.store(true, Ordering::Relaxed);
+            }
+            if stopped.load(Ordering::Relaxed) {
+                return Err(EngineError::Cancelled { step });
+            }
             let Some(tol) = tolerance else {
                 let (rho, _) = sums(pr, grid, kernel, a, pr.h[a]);
                 return Ok(Solved {
@@ -93,7 +126,7 @@ pub fn summation<const D: usize>(
                 // Outside a trust region, fall back to the fixed-point update, which always
                 // moves towards the root.
                 if !(h_new > 0.8 * h && h_new < 1.25 * h) {
-                    h_new = (eta * (m / rho).powf(1.0 / d)).clamp(0.8 * h, 1.25 * h);
+                    h_new = within(eta * (m / rho).powf(1.0 / d), 0.8 * h, 1.25 * h);
                 }
                 if (h_new - h).abs() <= tol * h {
                     let omega = 1.0 + h / (d * rho) * drho_dh;

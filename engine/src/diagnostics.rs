@@ -5,6 +5,7 @@
 
 use rayon::prelude::*;
 
+use crate::error::EngineError;
 use crate::particles::{Particles, Vector};
 use crate::physics::Eos;
 
@@ -151,6 +152,40 @@ impl Sums {
             nsum: self.nsum + o.nsum,
             nmax: self.nmax.max(o.nmax),
         }
+    }
+}
+
+/// `Err(NonFiniteDiagnostic)` naming the first integral of `d` that is not finite: a sum that
+/// overflowed (an elastic energy of a very stiff liquid, say) while each particle's values
+/// were finite would otherwise be recorded as garbage.
+pub fn check_finite(d: &Diagnostics) -> Result<(), EngineError> {
+    let vectors = [
+        ("momentum", d.momentum),
+        ("angular momentum", d.angular_momentum),
+    ];
+    let scalars = [
+        ("kinetic energy", d.kinetic_energy),
+        ("internal energy", d.internal_energy),
+        ("potential energy", d.potential_energy),
+        ("total energy", d.total_energy),
+        ("mass", d.mass),
+        ("mean neighbour count", d.mean_neighbours),
+    ];
+    let bad = scalars
+        .into_iter()
+        .chain(
+            vectors
+                .into_iter()
+                .flat_map(|(q, v)| v.into_iter().map(move |x| (q, x))),
+        )
+        .find(|(_, x)| !x.is_finite());
+    match bad {
+        Some((quantity, value)) => Err(EngineError::NonFiniteDiagnostic {
+            step: d.step,
+            quantity,
+            value,
+        }),
+        None => Ok(()),
     }
 }
 

@@ -70,6 +70,20 @@ pub enum EngineError {
         axis: usize,
         position: f64,
     },
+    /// A sum over the particles (an energy, a momentum, the mass) overflowed or became NaN
+    /// while every particle's own values were finite.
+    #[error(
+        "step {step}: the {quantity} is not finite ({value}): a sum over the particles \
+         overflowed; check the scales of the case (densities, speeds, the equation of state)"
+    )]
+    NonFiniteDiagnostic {
+        step: u64,
+        quantity: &'static str,
+        value: f64,
+    },
+    /// The caller's [`crate::Cancel`] hook asked the run to stop.
+    #[error("cancelled at step {step}")]
+    Cancelled { step: u64 },
     #[error("the step limit {max_steps} was reached at t = {t} before the end time {end}")]
     StepLimit { max_steps: u64, t: f64, end: f64 },
     #[error("invalid scene: {0}")]

@@ -15,6 +15,7 @@
 
 use rayon::prelude::*;
 
+use crate::cancel::Cancel;
 use crate::kernel::Kernel;
 use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::{cut, Particles, Vector};
@@ -36,13 +37,16 @@ struct Rates<const D: usize> {
 }
 
 /// Computes `a`, `du`, `drho`, `dalpha` (when allocated), `v_sig` and the neighbour counts of the fluid
-/// particles from the state in `p` and the velocities `vel` (fluid and ghosts).
+/// particles from the state in `p` and the velocities `vel` (fluid and ghosts). Each task polls
+/// `cancel` first and, once it is requested, leaves its particles' rates as they were: the
+/// caller checks `cancel` afterwards and abandons the evaluation.
 pub fn compute<const D: usize>(
     p: &mut Particles<D>,
     vel: &[Vector<D>],
     grid: &CellGrid<D>,
     kernel: Kernel,
     terms: &Terms<D>,
+    cancel: Cancel<'_>,
 ) {
     let pr: &Particles<D> = p;
     let has_omega = !pr.omega.is_empty();
@@ -113,7 +117,11 @@ pub fn compute<const D: usize>(
     // slices of the rate arrays, taken out of `p` meanwhile (the loop reads none of them).
     out.runs(RUN)
         .into_par_iter()
-        .for_each_init(Vec::new, |buf, mut run| rates_of(&ctx, buf, &mut run));
+        .for_each_init(Vec::new, |buf, mut run| {
+            if !cancel.requested() {
+                rates_of(&ctx, buf, &mut run);
+            }
+        });
     out.restore(p);
 }
 

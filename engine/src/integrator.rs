@@ -15,16 +15,22 @@
 
 use rayon::prelude::*;
 
+use crate::cancel::Cancel;
 use crate::config::Integrator;
 use crate::error::EngineError;
 use crate::particles::{Particles, PAR_MIN_LEN};
 use crate::simulation::Simulation;
 
 /// Advances `sim` by `dt` with its configured integrator.
-pub(crate) fn advance<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+/// `cancel` is polled inside the density and force passes and after each.
+pub(crate) fn advance<const D: usize>(
+    sim: &mut Simulation<D>,
+    dt: f64,
+    cancel: Cancel<'_>,
+) -> Result<(), EngineError> {
     match sim.cfg.integrator {
-        Integrator::VerletDkd => drift_kick_drift(sim, dt),
-        Integrator::LeapfrogKdk => kick_drift_kick(sim, dt),
+        Integrator::VerletDkd => drift_kick_drift(sim, dt, cancel),
+        Integrator::LeapfrogKdk => kick_drift_kick(sim, dt, cancel),
     }
 }
 
@@ -132,7 +138,11 @@ fn kick_scalars<const D: usize>(p: &mut Particles<D>, base: Option<&[Vec<f64>; 3
     }
 }
 
-fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+fn drift_kick_drift<const D: usize>(
+    sim: &mut Simulation<D>,
+    dt: f64,
+    cancel: Cancel<'_>,
+) -> Result<(), EngineError> {
     let half = 0.5 * dt;
     drift(sim, half, dt);
     let p = &mut sim.p;
@@ -140,9 +150,11 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     kick_scalars(p, None, half);
     let switches0 = switch_state(sim);
     advance_switches(sim, None, half);
-    sim.update_density()?;
+    sim.update_density(cancel)?;
+    cancel.check(sim.step)?;
     let vel = sim.velocities_with_ghosts(Some(half));
-    sim.update_forces(&vel);
+    sim.update_forces(&vel, cancel);
+    cancel.check(sim.step)?;
     advance_switches(sim, Some(&switches0), dt);
     kick(&mut sim.p, dt);
     kick_scalars(&mut sim.p, Some(&scalars0), dt);
@@ -150,7 +162,11 @@ fn drift_kick_drift<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<
     Ok(())
 }
 
-fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(), EngineError> {
+fn kick_drift_kick<const D: usize>(
+    sim: &mut Simulation<D>,
+    dt: f64,
+    cancel: Cancel<'_>,
+) -> Result<(), EngineError> {
     let half = 0.5 * dt;
     kick(&mut sim.p, half);
     kick_scalars(&mut sim.p, None, half);
@@ -162,9 +178,11 @@ fn kick_drift_kick<const D: usize>(sim: &mut Simulation<D>, dt: f64) -> Result<(
     kick_scalars(p, None, half);
     let switches_half = switch_state(sim);
     advance_switches(sim, None, half);
-    sim.update_density()?;
+    sim.update_density(cancel)?;
+    cancel.check(sim.step)?;
     let vel = sim.velocities_with_ghosts(Some(half));
-    sim.update_forces(&vel);
+    sim.update_forces(&vel, cancel);
+    cancel.check(sim.step)?;
     advance_switches(sim, Some(&switches_half), half);
     kick(&mut sim.p, half);
     kick_scalars(&mut sim.p, Some(&scalars_half), half);

@@ -5,6 +5,7 @@
 //! is deterministic: the same input gives bit-identical results for any rayon thread count.
 
 pub mod boundary;
+pub mod cancel;
 pub mod config;
 pub mod density;
 pub mod diagnostics;
@@ -24,6 +25,7 @@ pub mod timing;
 pub mod walls;
 
 pub use boundary::{Boundary, Domain};
+pub use cancel::Cancel;
 pub use config::{Config, DensityMethod, Integrator, SmoothingLength, TimeControl};
 pub use diagnostics::Diagnostics;
 pub use error::EngineError;

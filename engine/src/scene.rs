@@ -2,6 +2,7 @@
 //! the dimension to one of the three compiled engines.
 
 use crate::boundary::{Boundary, Domain};
+use crate::cancel::Cancel;
 use crate::config::{Config, DensityMethod, Integrator, SmoothingLength, TimeControl};
 use crate::diagnostics::{pad, Diagnostics};
 use crate::error::EngineError;
@@ -171,6 +172,9 @@ impl VelocityField {
     }
 }
 
+/// Particles made between two polls of the cancellation hook in the set-up loops.
+const SETUP_POLL: usize = 4096;
+
 /// Everything needed to start a simulation, with vectors of `dimension` entries.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -218,6 +222,14 @@ fn vector<const D: usize>(v: &[f64], what: &str) -> Result<Vector<D>, EngineErro
 impl Scene {
     /// The lattice particles of every block, and the wall layers of `solid` faces.
     pub fn particles<const D: usize>(&self) -> Result<InitialParticles<D>, EngineError> {
+        self.particles_cancellable(Cancel::NEVER)
+    }
+
+    /// [`Self::particles`], polling `cancel` every [`SETUP_POLL`] particles.
+    pub fn particles_cancellable<const D: usize>(
+        &self,
+        cancel: Cancel<'_>,
+    ) -> Result<InitialParticles<D>, EngineError> {
         let mut init = InitialParticles::<D>::default();
         let gravity = match &self.gravity {
             Some(g) => vector::<D>(g, "gravity")?,
@@ -275,7 +287,10 @@ impl Scene {
             let mut injected: Vec<usize> = Vec::new();
             let total: usize = block.counts.iter().product();
             let mut idx = [0usize; D];
-            for _ in 0..total {
+            for made in 0..total {
+                if made % SETUP_POLL == 0 {
+                    cancel.check(0)?;
+                }
                 let mut x = min;
                 for k in 0..D {
                     x[k] += (idx[k] as f64 + 0.5) * block.spacing;
@@ -349,7 +364,7 @@ impl Scene {
                 inject(&mut init, b, first, &injected, e)?;
             }
         }
-        self.solid_layers(&mut init)?;
+        self.solid_layers(&mut init, cancel)?;
         Ok(init)
     }
 
@@ -358,6 +373,7 @@ impl Scene {
     fn solid_layers<const D: usize>(
         &self,
         init: &mut InitialParticles<D>,
+        cancel: Cancel<'_>,
     ) -> Result<(), EngineError> {
         if !self.boundaries.contains(&Boundary::Solid) {
             return Ok(());
@@ -401,6 +417,9 @@ impl Scene {
             }
             let mut idx = [0usize; D];
             'slab: loop {
+                if init.wall_x.len() % SETUP_POLL == 0 {
+                    cancel.check(0)?;
+                }
                 let mut x = Vector::<D>::zeros();
                 for j in 0..D {
                     x[j] = ranges[j][idx[j]];
@@ -563,16 +582,38 @@ macro_rules! each {
 
 impl AnySimulation {
     pub fn new(scene: &Scene) -> Result<Self, EngineError> {
+        Self::new_cancellable(scene, Cancel::NEVER)
+    }
+
+    /// [`Self::new`], polling `cancel` throughout the set-up ([`Simulation::new_cancellable`]).
+    pub fn new_cancellable(scene: &Scene, cancel: Cancel<'_>) -> Result<Self, EngineError> {
         Ok(match scene.dimension {
-            1 => AnySimulation::D1(Simulation::new(scene.config()?, scene.particles()?)?),
-            2 => AnySimulation::D2(Simulation::new(scene.config()?, scene.particles()?)?),
-            3 => AnySimulation::D3(Simulation::new(scene.config()?, scene.particles()?)?),
+            1 => AnySimulation::D1(Simulation::new_cancellable(
+                scene.config()?,
+                scene.particles_cancellable(cancel)?,
+                cancel,
+            )?),
+            2 => AnySimulation::D2(Simulation::new_cancellable(
+                scene.config()?,
+                scene.particles_cancellable(cancel)?,
+                cancel,
+            )?),
+            3 => AnySimulation::D3(Simulation::new_cancellable(
+                scene.config()?,
+                scene.particles_cancellable(cancel)?,
+                cancel,
+            )?),
             d => return Err(EngineError::InvalidScene(format!("dimension {d}"))),
         })
     }
 
     pub fn step(&mut self) -> Result<Diagnostics, EngineError> {
         each!(self, s => s.step())
+    }
+
+    /// [`Simulation::step_cancellable`].
+    pub fn step_cancellable(&mut self, cancel: Cancel<'_>) -> Result<Diagnostics, EngineError> {
+        each!(self, s => s.step_cancellable(cancel))
     }
 
     pub fn diagnostics(&self) -> Diagnostics {
@@ -637,10 +678,16 @@ impl AnySimulation {
     /// continuity equation that is the EOS of the frame's densities, so no copy of the
     /// simulation is made (a copy would double the peak memory at every frame).
     pub fn refreshed_frame(&self) -> Result<Frame, EngineError> {
+        self.refreshed_frame_cancellable(Cancel::NEVER)
+    }
+
+    /// [`Self::refreshed_frame`], polling `cancel` inside the density pass of the copy.
+    pub fn refreshed_frame_cancellable(&self, cancel: Cancel<'_>) -> Result<Frame, EngineError> {
         let continuity = each!(self, s => s.config().density == crate::DensityMethod::Continuity);
         if !continuity {
             let mut copy = self.clone();
-            copy.refresh_state()?;
+            cancel.check(copy.step_count())?;
+            each!(&mut copy, s => s.refresh_state_cancellable(cancel))?;
             return Ok(copy.frame());
         }
         let mut f = self.frame();

@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use crate::boundary::Boundary;
+use crate::cancel::Cancel;
 use crate::config::{Config, DensityMethod, SmoothingLength};
 use crate::density::{self, DensityPass};
 use crate::diagnostics::{self, Diagnostics};
@@ -79,6 +80,16 @@ pub struct Simulation<const D: usize> {
 impl<const D: usize> Simulation<D> {
     /// Sets up the particles, computes the initial densities, pressures and forces.
     pub fn new(cfg: Config<D>, init: InitialParticles<D>) -> Result<Self, EngineError> {
+        Self::new_cancellable(cfg, init, Cancel::NEVER)
+    }
+
+    /// [`Self::new`], polling `cancel` between the passes of the set-up and inside its long
+    /// ones ([`EngineError::Cancelled`] at step 0).
+    pub fn new_cancellable(
+        cfg: Config<D>,
+        init: InitialParticles<D>,
+        cancel: Cancel<'_>,
+    ) -> Result<Self, EngineError> {
         let n = init.x.len();
         if n == 0 {
             return Err(EngineError::InvalidScene("no particles".into()));
@@ -105,6 +116,7 @@ impl<const D: usize> Simulation<D> {
                 "wall arrays differ in length".into(),
             ));
         }
+        cancel.check(0)?;
         if let Some((a, b)) = first_coincident(&init.x) {
             return Err(EngineError::InvalidScene(format!(
                 "particles {a} and {b} coincide at {:?}: a pair at zero distance has no \
@@ -112,6 +124,7 @@ impl<const D: usize> Simulation<D> {
                 init.x[a].as_slice()
             )));
         }
+        cancel.check(0)?;
         let d = D as f64;
         // Moved apart so that each input is freed as soon as it is joined: at 1e6 particles the
         // set-up, not the stepping, otherwise sets the peak memory.
@@ -236,7 +249,8 @@ impl<const D: usize> Simulation<D> {
             energy_watch: None,
             timing: PhaseTimes::default(),
         };
-        sim.update_density()?;
+        cancel.check(0)?;
+        sim.update_density(cancel)?;
         if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
             for (i, th) in thermo.iter().enumerate() {
                 if let InitialThermo::Pressure(p0) = *th {
@@ -246,11 +260,13 @@ impl<const D: usize> Simulation<D> {
         }
         drop(thermo);
         let vel = sim.velocities_with_ghosts(None);
-        sim.update_forces(&vel);
+        sim.update_forces(&vel, cancel);
+        cancel.check(0)?;
         sim.check()?;
         sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
-        let e0 = sim.diagnostics().total_energy;
-        sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, e0);
+        let first = sim.diagnostics();
+        diagnostics::check_finite(&first)?;
+        sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, first.total_energy);
         Ok(sim)
     }
 
@@ -295,6 +311,14 @@ impl<const D: usize> Simulation<D> {
 
     /// Advances one step and returns its diagnostics.
     pub fn step(&mut self) -> Result<Diagnostics, EngineError> {
+        self.step_cancellable(Cancel::NEVER)
+    }
+
+    /// [`Self::step`], polling `cancel` between the passes of the step and inside its long
+    /// ones: [`EngineError::Cancelled`] names the last completed step, and the state is then
+    /// half-advanced (not to be stepped again).
+    pub fn step_cancellable(&mut self, cancel: Cancel<'_>) -> Result<Diagnostics, EngineError> {
+        cancel.check(self.step)?;
         let time = self.cfg.time;
         if self.step >= time.max_steps {
             return Err(EngineError::StepLimit {
@@ -327,7 +351,8 @@ impl<const D: usize> Simulation<D> {
         };
         let started = Instant::now();
         let before = self.timing;
-        integrator::advance(self, dt)?;
+        integrator::advance(self, dt, cancel)?;
+        cancel.check(self.step)?;
         self.step += 1;
         self.t = if dt == remaining {
             time.end
@@ -337,7 +362,7 @@ impl<const D: usize> Simulation<D> {
         self.last_dt = dt;
         if let (DensityMethod::Continuity, Some(k)) = (self.cfg.density, self.cfg.shepard_every) {
             if self.step.is_multiple_of(u64::from(k.max(1))) {
-                self.update_density()?;
+                self.update_density(cancel)?;
                 self.apply_eos();
                 if self.p.n_wall > 0 {
                     // Wall densities enter the Shepard sums: bring them up to date first.
@@ -356,9 +381,11 @@ impl<const D: usize> Simulation<D> {
                 add_since(&mut self.timing.density, t);
             }
         }
+        cancel.check(self.step - 1)?;
         let t = Instant::now();
         let diagnostics = self.end_of_step()?;
         add_since(&mut self.timing.diagnostics, t);
+        diagnostics::check_finite(&diagnostics)?;
         // Integration is the rest of the step: what the other phases did not account for.
         let inner = self.timing.since(&before).total();
         self.timing.integration += started.elapsed().saturating_sub(inner);
@@ -372,15 +399,20 @@ impl<const D: usize> Simulation<D> {
     /// Recomputes density, pressure and sound speed at the current positions, for output at the
     /// end of a step (the integrators leave the half-step densities otherwise).
     pub fn refresh_state(&mut self) -> Result<(), EngineError> {
+        self.refresh_state_cancellable(Cancel::NEVER)
+    }
+
+    /// [`Self::refresh_state`], polling `cancel` inside the density pass.
+    pub fn refresh_state_cancellable(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
         if self.cfg.density != DensityMethod::Continuity {
-            self.update_density()?;
+            self.update_density(cancel)?;
         }
         self.apply_eos();
         Ok(())
     }
 
     /// Builds ghosts and the grid, then the density and h of every fluid particle.
-    pub(crate) fn update_density(&mut self) -> Result<(), EngineError> {
+    pub(crate) fn update_density(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
         let d = D as f64;
         let zeta = self.cfg.kernel.support();
         if let DensityMethod::Continuity = self.cfg.density {
@@ -417,6 +449,7 @@ impl<const D: usize> Simulation<D> {
                 tolerance,
                 cap,
                 self.step,
+                cancel,
             );
             self.grid = Some(grid);
             add_since(&mut self.timing.density, t);
@@ -541,7 +574,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// EOS, wall states, ghost refresh and the pair forces with velocities `vel`.
-    pub(crate) fn update_forces(&mut self, vel: &[Vector<D>]) {
+    /// A cancelled evaluation skips the rest of its pair loop: the caller checks `cancel` next.
+    pub(crate) fn update_forces(&mut self, vel: &[Vector<D>], cancel: Cancel<'_>) {
         self.apply_eos();
         if self.p.n_wall > 0 {
             let t = Instant::now();
@@ -559,7 +593,14 @@ impl<const D: usize> Simulation<D> {
         add_since(&mut self.timing.neighbour_search, t);
         let t = Instant::now();
         let grid = self.grid.as_ref().expect("grid built by update_density");
-        forces::compute(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+        forces::compute(
+            &mut self.p,
+            vel,
+            grid,
+            self.cfg.kernel,
+            &self.cfg.terms,
+            cancel,
+        );
         add_since(&mut self.timing.forces, t);
         let n = self.p.n_real;
         let within: u64 = self.p.neighbours[..n].iter().map(|&k| u64::from(k)).sum();

@@ -24,6 +24,9 @@ pub struct Limits {
     pub max_particles: usize,
     /// Largest `time.max_steps`. Default: 100 000 000.
     pub max_steps: u64,
+    /// Largest number of output frames a case may ask for: `⌈time.end / frame_interval⌉`
+    /// plus the frame at t = 0. Default: 100 000.
+    pub max_frames: u64,
 }
 
 impl Default for Limits {
@@ -31,6 +34,7 @@ impl Default for Limits {
         Limits {
             max_particles: 20_000_000,
             max_steps: 100_000_000,
+            max_frames: 100_000,
         }
     }
 }

@@ -8,6 +8,7 @@ mod check;
 mod initial_state;
 mod particles;
 mod reference;
+mod scales;
 
 pub(crate) use check::short;
 use check::Checker;
@@ -51,7 +52,7 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
     let physics = physics(&mut c, &spec.physics, dimension);
     let sph = sph(&mut c, &spec.sph, &spec.physics.eos);
     let time = time(&mut c, &spec.time, limits);
-    let output = output(&mut c, &spec.output, time.as_ref());
+    let output = output(&mut c, &spec.output, time.as_ref(), limits);
     let reference = match &spec.reference {
         Some(r) => reference::reference(&mut c, r, dimension, domain.as_ref()).map(Some),
         None => Some(None),
@@ -82,6 +83,7 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
                 reference,
             };
             derived_sound_speed(&mut c, &case);
+            scales::derived_scales(&mut c, &case);
             reference::kelvin_helmholtz_needs(&mut c, &case);
             if c.errors.is_empty() {
                 Ok(case)
@@ -540,10 +542,39 @@ fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {
     })
 }
 
-fn output(c: &mut Checker, spec: &OutputSpec, time: Option<&Time>) -> Option<Output> {
+fn output(
+    c: &mut Checker,
+    spec: &OutputSpec,
+    time: Option<&Time>,
+    limits: &Limits,
+) -> Option<Output> {
+    let pointer = "/output/frame_interval";
     let frame_interval = match spec.frame_interval {
-        Some(f) => c.positive("/output/frame_interval", f)?,
+        Some(f) => c.positive(pointer, f)?,
         None => time?.end / 20.0,
     };
+    if let Some(end) = time.map(|t| t.end) {
+        // A frame every interval, and the frames at t = 0 and at the end.
+        let frames = (end / frame_interval).ceil() + 1.0;
+        if !(frames <= limits.max_frames as f64) {
+            let count = if frames.is_finite() {
+                short(frames)
+            } else {
+                "more than 1e308".to_string()
+            };
+            c.push(
+                pointer,
+                format!(
+                    "asks for {count} frames (time.end {} / frame_interval {}, and the frame at \
+                     t = 0), more than the limit {}: give a frame_interval of at least {}",
+                    short(end),
+                    short(frame_interval),
+                    limits.max_frames,
+                    short(end / (limits.max_frames.max(2) - 1) as f64)
+                ),
+            );
+            return None;
+        }
+    }
     Some(Output { frame_interval })
 }

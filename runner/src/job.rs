@@ -52,6 +52,12 @@ impl Observer for Tee<'_> {
         }
         self.inner.on_frame(f)
     }
+    fn on_boundary(&mut self, f: &Frame) -> Result<(), ObserverError> {
+        if let Some(r) = self.recorder.as_deref_mut() {
+            r.boundary(f)?;
+        }
+        self.inner.on_boundary(f)
+    }
     fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
         if let Some(r) = self.recorder.as_deref_mut() {
             r.status(s)?;

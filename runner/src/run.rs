@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 use sph_engine::reference::{ShockTube, ShockTubeErrors};
-use sph_engine::{AnySimulation, Diagnostics, EngineError, Frame, PhaseTimes};
+use sph_engine::{AnySimulation, Cancel, Diagnostics, EngineError, Frame, PhaseTimes};
 use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
 
 use crate::records::diagnostics_record;
@@ -15,8 +15,9 @@ use crate::scene::{reference_from_case, scene_from_case};
 /// Why an observer could not take what it was given (a full disk, say); it stops the run.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 
-/// Receives what a run produces, in order.
-pub trait Observer {
+/// Receives what a run produces, in order. `Sync`, because the engine polls
+/// [`Observer::cancelled`] from its worker threads inside a step.
+pub trait Observer: Sync {
     /// Every step's diagnostics, from step 0 (the initial state), steps contiguous.
     fn on_diagnostics(&mut self, _d: &DiagnosticsRecord) -> Result<(), ObserverError> {
         Ok(())
@@ -25,11 +26,19 @@ pub trait Observer {
     fn on_frame(&mut self, _f: &Frame) -> Result<(), ObserverError> {
         Ok(())
     }
+    /// The wall particles (the layers of `solid` faces and wall blocks; none for mirror walls),
+    /// with their velocities: at t = 0, and again with the next output frame whenever their
+    /// positions changed since they were last given.
+    fn on_boundary(&mut self, _f: &Frame) -> Result<(), ObserverError> {
+        Ok(())
+    }
     /// Status changes of the job (`running`, then the terminal status), from [`crate::run_job`].
     fn on_status(&mut self, _s: &StatusRecord) -> Result<(), ObserverError> {
         Ok(())
     }
-    /// Polled every step: `true` stops the run (cancellation).
+    /// Polled between the passes of a step, inside its long passes (once per task of the
+    /// density and pair loops, from any thread), in the set-up and around output: `true` stops
+    /// the run (cancellation). Keep it cheap: an atomic load.
     fn cancelled(&self) -> bool {
         false
     }
@@ -94,6 +103,92 @@ pub enum RunError {
     Output(ObserverError),
 }
 
+impl RunError {
+    /// The engine's cancellation is the run's.
+    fn from_engine(e: EngineError) -> RunError {
+        match e {
+            EngineError::Cancelled { step } => RunError::Cancelled { step },
+            e => RunError::Engine(e),
+        }
+    }
+}
+
+/// When output frames are due: frame k at `t0 + k·interval`, each time computed from k rather
+/// than accumulated (an accumulated `next += interval` stops growing once the interval is
+/// below the rounding step of t, and the run never leaves its frame loop).
+#[derive(Debug, Clone, Copy)]
+struct FrameClock {
+    t0: f64,
+    interval: f64,
+    /// The index of the next frame; a float so that it never overflows (past 2^53 frames
+    /// `k + 1 == k` and every step gets a frame, which validation's frame limit rules out).
+    next: f64,
+}
+
+impl FrameClock {
+    /// Relative slack of the comparisons, so that a step landing on a frame time up to rounding
+    /// counts as reaching it.
+    const SLACK: f64 = 1e-12;
+
+    fn new(t0: f64, interval: f64) -> Self {
+        FrameClock {
+            t0,
+            interval,
+            next: 1.0,
+        }
+    }
+
+    fn time_of(&self, k: f64) -> f64 {
+        self.t0 + k * self.interval
+    }
+
+    /// Whether a frame is due at time `t`.
+    fn due(&self, t: f64) -> bool {
+        t >= self.time_of(self.next) * (1.0 - Self::SLACK)
+    }
+
+    /// After a frame at `t`: the first frame time beyond `t`.
+    fn passed(&mut self, t: f64) {
+        let beyond = t * (1.0 + Self::SLACK);
+        let k = ((beyond - self.t0) / self.interval).floor() + 1.0;
+        let mut k = if k.is_finite() {
+            k.max(self.next)
+        } else {
+            self.next
+        };
+        // Rounding of the division may leave k one short; at most a few corrections.
+        for _ in 0..4 {
+            if self.time_of(k) > beyond || k + 1.0 == k {
+                break;
+            }
+            k += 1.0;
+        }
+        self.next = k;
+    }
+}
+
+/// Gives the observer the wall particles at the start and whenever they moved since.
+#[derive(Debug, Default)]
+struct BoundaryWatch {
+    /// Positions last given; `None` before the first.
+    given: Option<Vec<[f64; 3]>>,
+}
+
+impl BoundaryWatch {
+    fn offer(&mut self, sim: &AnySimulation, observer: &mut dyn Observer) -> Result<(), RunError> {
+        if sim.wall_count() == 0 {
+            return Ok(());
+        }
+        let frame = sim.boundary_frame();
+        if self.given.as_ref() == Some(&frame.x) {
+            return Ok(());
+        }
+        observer.on_boundary(&frame).map_err(RunError::Output)?;
+        self.given = Some(frame.x);
+        Ok(())
+    }
+}
+
 /// Runs `case` to its end time.
 pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunError> {
     run_steps(case, observer, None)
@@ -107,7 +202,13 @@ pub fn run_steps(
 ) -> Result<RunSummary, RunError> {
     let reference: Option<ShockTube> = reference_from_case(case).map_err(RunError::Reference)?;
     let started = Instant::now();
-    let mut sim = AnySimulation::new(&scene_from_case(case))?;
+    let scene = scene_from_case(case);
+    let mut sim = {
+        let watching: &dyn Observer = observer;
+        let poll = || watching.cancelled();
+        AnySimulation::new_cancellable(&scene, Cancel::new(&poll)).map_err(RunError::from_engine)?
+    };
+    drop(scene);
     let setup = started.elapsed();
     let phases_before = sim.phase_times();
     let first = sim.diagnostics();
@@ -116,13 +217,14 @@ pub fn run_steps(
         .map_err(RunError::Output)?;
     let mut recording = Duration::ZERO;
     let mut case_reference = crate::reference::RunReference::new(case);
+    let mut walls = BoundaryWatch::default();
     let t = Instant::now();
-    let frame = output_frame(&sim)?;
+    let frame = output_frame(&sim, observer)?;
     case_reference.observe(&frame);
     observer.on_frame(&frame).map_err(RunError::Output)?;
+    walls.offer(&sim, observer)?;
     recording += t.elapsed();
-    let interval = case.output.frame_interval;
-    let mut next_frame = interval;
+    let mut clock = FrameClock::new(sim.time(), case.output.frame_interval);
     let mut last = first;
     let limit = steps.unwrap_or(u64::MAX);
     while !sim.finished() && sim.step_count() < limit {
@@ -131,28 +233,33 @@ pub fn run_steps(
                 step: sim.step_count(),
             });
         }
-        last = sim.step()?;
+        last = {
+            let watching: &dyn Observer = observer;
+            let poll = || watching.cancelled();
+            sim.step_cancellable(Cancel::new(&poll))
+                .map_err(RunError::from_engine)?
+        };
         observer
             .on_diagnostics(&diagnostics_record(&last))
             .map_err(RunError::Output)?;
         if sim.finished() || sim.step_count() >= limit {
             break;
         }
-        if sim.time() >= next_frame * (1.0 - 1e-12) {
+        if clock.due(sim.time()) {
             let t = Instant::now();
-            let frame = output_frame(&sim)?;
+            let frame = output_frame(&sim, observer)?;
             case_reference.observe(&frame);
             observer.on_frame(&frame).map_err(RunError::Output)?;
+            walls.offer(&sim, observer)?;
             recording += t.elapsed();
-            while next_frame <= sim.time() * (1.0 + 1e-12) {
-                next_frame += interval;
-            }
+            clock.passed(sim.time());
         }
     }
     let t = Instant::now();
-    let final_frame = output_frame(&sim)?;
+    let final_frame = output_frame(&sim, observer)?;
     case_reference.observe(&final_frame);
     observer.on_frame(&final_frame).map_err(RunError::Output)?;
+    walls.offer(&sim, observer)?;
     recording += t.elapsed();
     let wall = started.elapsed();
     Ok(RunSummary {
@@ -172,7 +279,64 @@ pub fn run_steps(
 }
 
 /// A frame with densities and pressures at the frame's own positions (the integrator keeps
-/// half-step values), computed without changing the run.
-fn output_frame(sim: &AnySimulation) -> Result<Frame, EngineError> {
-    sim.refreshed_frame()
+/// half-step values), computed without changing the run; cancelled like a step.
+fn output_frame(sim: &AnySimulation, observer: &dyn Observer) -> Result<Frame, RunError> {
+    let poll = || observer.cancelled();
+    sim.refreshed_frame_cancellable(Cancel::new(&poll))
+        .map_err(RunError::from_engine)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FrameClock;
+
+    /// The frame times a clock gives over steps of `dt` up to `end`.
+    fn frames(interval: f64, dt: f64, end: f64) -> Vec<u64> {
+        let mut clock = FrameClock::new(0.0, interval);
+        let mut out = Vec::new();
+        let mut t = 0.0;
+        for step in 1..=((end / dt).round() as u64) {
+            t = if step as f64 * dt >= end { end } else { t + dt };
+            if clock.due(t) {
+                out.push(step);
+                clock.passed(t);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn frames_every_interval() {
+        // dt 1e-3, a frame every 0.0025: at steps 3, 5, 8, 10 (t ≥ 0.0025 k).
+        assert_eq!(frames(0.0025, 1e-3, 0.01), vec![3, 5, 8, 10]);
+        // A frame interval below dt: one frame per step, never more.
+        assert_eq!(frames(1e-5, 1e-3, 0.005), vec![1, 2, 3, 4, 5]);
+    }
+
+    #[test]
+    fn an_interval_below_the_rounding_of_t_still_moves_on() {
+        // 1e-300 is far below the rounding step of t ~ 1e-3: the old accumulated sum stayed
+        // there; the computed index jumps past t at once.
+        let mut clock = FrameClock::new(0.0, 1e-300);
+        assert!(clock.due(1e-3));
+        clock.passed(1e-3);
+        assert!(clock.time_of(clock.next) > 1e-3);
+        assert!(clock.due(2e-3));
+        // When t / interval overflows, every later time is due: a frame per step, never a loop.
+        let mut clock = FrameClock::new(0.0, 1e-320);
+        clock.passed(1.0);
+        assert!(clock.due(1.0 + 1e-9));
+    }
+
+    #[test]
+    fn frame_times_are_computed_not_accumulated() {
+        // 0.1 added 1000 times drifts from 100 by 1.4e-12; k·0.1 is within one rounding.
+        let mut clock = FrameClock::new(0.0, 0.1);
+        for k in 1..=1000 {
+            let t = k as f64 * 0.1;
+            assert!(clock.due(t), "frame {k}");
+            clock.passed(t);
+            assert_eq!(clock.next, (k + 1) as f64);
+        }
+    }
 }

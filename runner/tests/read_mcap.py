@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Interop check of a job's MCAP recording with the reference Python readers.
 
-Usage: read_mcap.py FILE.mcap [--particles N]
+Usage: read_mcap.py FILE.mcap [--particles N] [--boundary N]
 
 Reads FILE with PyPI's `mcap` (and `mcap-protobuf-support` for the point clouds), checks the
 layout of DESIGN.md section 2 (topics, encodings, schemas, the case attachment and metadata,
 log_time never decreasing, contiguous diagnostics steps, a terminal last status), prints the
 message count of every topic and one decoded `/particles` point cloud, and exits 1 on any
-mismatch (2 on usage errors).
+mismatch (2 on usage errors). With --boundary N, every `/boundary` point cloud is decoded too: it
+must hold N wall particles, the first at t = 0 (none at all when N is 0).
 
 Needs: pip install mcap mcap-protobuf-support
 """
@@ -43,7 +44,7 @@ def check(condition, what):
         raise Mismatch(what)
 
 
-def read(path, particles):
+def read(path, particles, boundary):
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
@@ -122,6 +123,23 @@ def read(path, particles):
         )
         first = dict(zip(POINT_FIELDS, struct.unpack_from("<11d", cloud.data, 0)))
 
+        # The wall particles, each point cloud decoded.
+        walls = []
+        for _schema, _channel, message, decoded in reader.iter_decoded_messages(
+            topics=["/boundary"], log_time_order=False
+        ):
+            check(decoded.point_stride == STRIDE, f"/boundary stride {decoded.point_stride}")
+            check([f.name for f in decoded.fields] == POINT_FIELDS, "/boundary fields")
+            walls.append((message.sequence, message.log_time, len(decoded.data) // STRIDE))
+        if boundary is not None:
+            if boundary == 0:
+                check(not walls, f"{len(walls)} /boundary messages, expected none")
+            else:
+                check(walls, "no /boundary message")
+                check(walls[0][:2] == (0, LOG_TIME_OFFSET_NS), f"first /boundary {walls[0]}")
+                for sequence, _, n_walls in walls:
+                    check(n_walls == boundary, f"/boundary step {sequence}: {n_walls} points")
+
     for topic in sorted(EXPECTED_CHANNELS):
         print(f"{topic} {counts[topic]}")
     print(
@@ -129,6 +147,8 @@ def read(path, particles):
         f"frame_id {cloud.frame_id}"
     )
     print("  point 0: " + " ".join(f"{k}={v:.6g}" for k, v in first.items()))
+    for sequence, log_time, n_walls in walls:
+        print(f"/boundary: step {sequence}, log_time {log_time}, {n_walls} points")
     print(f"steps 0..{steps[-1]}, last status {statuses[-1]['status']}")
 
 
@@ -136,9 +156,10 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("file")
     parser.add_argument("--particles", type=int, help="expected number of points per frame")
+    parser.add_argument("--boundary", type=int, help="expected number of wall particles")
     args = parser.parse_args()
     try:
-        read(args.file, args.particles)
+        read(args.file, args.particles, args.boundary)
     except Mismatch as e:
         print(f"MISMATCH: {e}", file=sys.stderr)
         return 1

@@ -246,7 +246,11 @@ fn a_run_is_recorded_as_specified() {
         assert_eq!(at(7, 6), frame.rho[7]);
         assert_eq!(at(7, 10), frame.m[7]);
     }
-    assert_eq!(on(&messages, "/boundary").count(), 0, "no caller yet");
+    assert_eq!(
+        on(&messages, "/boundary").count(),
+        0,
+        "a periodic gas has no wall particles"
+    );
 
     // Status: running first, succeeded last, and the last message of the file.
     let statuses: Vec<(u32, StatusRecord)> = on(&messages, "/status")
@@ -291,6 +295,104 @@ fn a_run_is_recorded_as_specified() {
     })
     .unwrap();
     assert_eq!((tail, count), (Tail::Stopped, 3));
+}
+
+/// Runs `runner/tests/read_mcap.py` (PyPI's `mcap` and `mcap-protobuf-support`) on `path`
+/// with `args`; required when `SPH_REQUIRE_PYTHON` is set, skipped with a note otherwise.
+fn python_reads(path: &Path, args: &[String]) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
+    let required = std::env::var_os("SPH_REQUIRE_PYTHON").is_some();
+    let python = std::env::var("SPH_PYTHON").unwrap_or_else(|_| "python3".into());
+    let run = std::process::Command::new(&python)
+        .arg(&script)
+        .arg(path)
+        .args(args)
+        .output();
+    match run {
+        Ok(o) if o.status.success() => println!("{}", String::from_utf8_lossy(&o.stdout)),
+        Ok(o) if required => panic!(
+            "python reader failed: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ),
+        Err(e) if required => panic!("{python}: {e}"),
+        _ => eprintln!("note: python mcap readers not available; interop check skipped"),
+    }
+}
+
+/// A preset of `cases/`, as submitted.
+fn preset(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../cases/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// Records `steps` steps of `case_json` at `path`; returns the outcome's wall particle count.
+fn record_steps(path: &Path, case_json: &str, steps: u64) -> usize {
+    let case = sph_proto::parse_case(case_json, &Default::default()).expect("valid case");
+    let outcome = run_job(
+        JobSpec {
+            stop_after_steps: Some(steps),
+            case: &case,
+            case_json,
+            recording: Some(path),
+        },
+        &mut sph_runner::Quiet,
+    );
+    assert_eq!(outcome.status.status, JobStatus::Succeeded, "{outcome:?}");
+    outcome.summary.unwrap().wall_particles
+}
+
+#[test]
+fn the_wall_particles_are_recorded_at_t0_with_their_velocity() {
+    let dir = tempfile::tempdir().unwrap();
+
+    // The tank of the dam break: the layers its `solid` faces generate.
+    let path = dir.path().join("dam_break.mcap");
+    let walls = record_steps(&path, &preset("dam_break_2d"), 3);
+    assert_eq!(walls, 1620, "the tank's wall particles");
+    let messages = raw_messages(&std::fs::read(&path).unwrap());
+    let boundary: Vec<&Raw> = on(&messages, "/boundary").collect();
+    assert_eq!(boundary.len(), 1, "walls that never move are recorded once");
+    assert_eq!(
+        (boundary[0].sequence, boundary[0].log_time),
+        (0, log_time(0.0))
+    );
+    let cloud = PointCloud::decode(&boundary[0].data[..]).unwrap();
+    assert_eq!(cloud.data.len(), walls * 88);
+    let r = recording::read(&path).unwrap();
+    assert_eq!(r.boundary.len(), 1);
+    let tank = &r.boundary[0];
+    assert_eq!((tank.step, tank.t, tank.x.len()), (0, 0.0, walls));
+    let dx = 1.0 / 33.0;
+    for i in 0..walls {
+        let [x, y, z] = tank.x[i];
+        // Outside the tank [0, 4]², within its ⌈2 × 1.3⌉ = 3 layers, in the plane.
+        let outside = !(0.0..=4.0).contains(&x) || !(0.0..=4.0).contains(&y);
+        assert!(outside && x > -3.0 * dx && y > -3.0 * dx && z == 0.0, "{i}");
+        assert_eq!(tank.v[i], [0.0; 3]);
+        assert_eq!(tank.rho[i], 1000.0);
+        assert!((tank.m[i] - 1000.0 * dx * dx).abs() < 1e-9, "{i}");
+    }
+    python_reads(&path, &["--boundary".into(), walls.to_string()]);
+
+    // The lid-driven cavity: wall blocks, the lid sliding along itself at 1 m/s.
+    let path = dir.path().join("cavity.mcap");
+    let walls = record_steps(&path, &preset("lid_driven_cavity_2d"), 2);
+    let r = recording::read(&path).unwrap();
+    assert_eq!(r.boundary.len(), 1);
+    let cavity = &r.boundary[0];
+    assert_eq!(cavity.x.len(), walls);
+    let lid = (0..walls).filter(|&i| cavity.x[i][1] > 1.0).count();
+    assert_eq!(lid, 56 * 3, "the lid block's particles");
+    for i in 0..walls {
+        let moving = cavity.x[i][1] > 1.0;
+        let v = if moving { [1.0, 0.0, 0.0] } else { [0.0; 3] };
+        assert_eq!(cavity.v[i], v, "wall particle {i} at {:?}", cavity.x[i]);
+    }
+    python_reads(&path, &["--boundary".into(), walls.to_string()]);
 }
 
 fn diagnostics(step: u64, t: f64) -> DiagnosticsRecord {

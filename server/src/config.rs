@@ -43,6 +43,11 @@ pub struct Config {
     #[arg(long, env = "SPHD_MAX_STEPS", default_value_t = 10_000_000)]
     pub max_steps: u64,
 
+    /// Largest number of output frames a case may ask for, ⌈time.end / frame_interval⌉ + 1
+    /// (422 at /output/frame_interval beyond).
+    #[arg(long, env = "SPHD_MAX_FRAMES", default_value_t = 100_000)]
+    pub max_frames: u64,
+
     /// Largest recording in bytes: a job whose MCAP file grows past it fails.
     #[arg(long, env = "SPHD_MAX_RECORDING_BYTES", default_value_t = 8 << 30)]
     pub max_recording_bytes: u64,
@@ -70,6 +75,7 @@ impl Config {
         Limits {
             max_particles: self.max_particles,
             max_steps: self.max_steps,
+            max_frames: self.max_frames,
         }
     }
 }
