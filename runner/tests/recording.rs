@@ -373,7 +373,9 @@ fn the_wall_particles_are_recorded_at_t0_with_their_velocity() {
         let outside = !(0.0..=4.0).contains(&x) || !(0.0..=4.0).contains(&y);
         assert!(outside && x > -3.0 * dx && y > -3.0 * dx && z == 0.0, "{i}");
         assert_eq!(tank.v[i], [0.0; 3]);
-        assert_eq!(tank.rho[i], 1000.0);
+        // The state Adami's extrapolation gave them: a wall pushes, never pulls.
+        assert!(tank.rho[i] >= 1000.0 && tank.rho[i] < 1001.0, "{i}");
+        assert!(tank.p[i] >= 0.0, "{i}");
         assert!((tank.m[i] - 1000.0 * dx * dx).abs() < 1e-9, "{i}");
     }
     python_reads(&path, &["--boundary".into(), walls.to_string()]);
