@@ -96,9 +96,19 @@ pub(crate) fn derived_scales(c: &mut Checker, case: &Case) {
         } else {
             "/physics/eos/tait"
         };
+        let from = if c0.is_some() {
+            ""
+        } else {
+            " (c0 = 10 × the expected maximum speed)"
+        };
         if let Some(c0) = case.sound_speed().filter(|&s| s > 0.0) {
-            let _ = range(c, pointer, "sound speed c0", c0)
-                && range(c, pointer, "stiffness B = ρ0·c0²/γ", rho0 * c0 * c0 / gamma);
+            let _ = range(c, pointer, &format!("sound speed c0{from}"), c0)
+                && range(
+                    c,
+                    pointer,
+                    &format!("stiffness B = ρ0·c0²/γ{from}"),
+                    rho0 * c0 * c0 / gamma,
+                );
         }
     }
 }
