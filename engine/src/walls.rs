@@ -85,13 +85,22 @@ pub fn update<const D: usize>(
             }
             Eos::IdealGas(gas) => {
                 // A gas next to wall particles: the wall takes the local gas state.
-                if sums.w > 0.0 {
-                    let pw = sums.pressure(&g).unwrap_or(0.0).max(0.0);
+                let pw = if sums.w > 0.0 {
+                    sums.pressure(&g).unwrap_or(0.0).max(0.0)
+                } else {
+                    0.0
+                };
+                if pw > 0.0 {
                     let u = u_sum / sums.w;
                     let rho = (pw / ((gas.gamma - 1.0) * u.max(f64::MIN_POSITIVE)))
                         .max(f64::MIN_POSITIVE);
                     let (_, c) = gas.pressure_and_sound_speed(rho, u);
                     (pw, Some(rho), c, u, v_wall)
+                } else if sums.w > 0.0 {
+                    // An extrapolated tension (under gravity, at the top of a box), held at
+                    // P = 0: the wall keeps its density, as the density of a gas at P = 0
+                    // would be 0 and its P/ρ² in the pair loop 0/0 (every such case gave NaN).
+                    (0.0, None, 0.0, u_sum / sums.w, v_wall)
                 } else {
                     // No gas in reach: the wall keeps its density.
                     (0.0, None, 0.0, 0.0, v_wall)
