@@ -96,7 +96,7 @@ pub fn summation<const D: usize>(
     let solved: Vec<Result<Solved, EngineError>> = (0..n)
         .into_par_iter()
         .map(|a| {
-            if a % CANCEL_POLL == 0 && cancel.requested() {
+            if a.is_multiple_of(CANCEL_POLL) && cancel.requested() {
                 stopped.store(true, Ordering::Relaxed);
             }
             if stopped.load(Ordering::Relaxed) {

@@ -288,7 +288,7 @@ impl Scene {
             let total: usize = block.counts.iter().product();
             let mut idx = [0usize; D];
             for made in 0..total {
-                if made % SETUP_POLL == 0 {
+                if made.is_multiple_of(SETUP_POLL) {
                     cancel.check(0)?;
                 }
                 let mut x = min;
@@ -417,7 +417,7 @@ impl Scene {
             }
             let mut idx = [0usize; D];
             'slab: loop {
-                if init.wall_x.len() % SETUP_POLL == 0 {
+                if init.wall_x.len().is_multiple_of(SETUP_POLL) {
                     cancel.check(0)?;
                 }
                 let mut x = Vector::<D>::zeros();

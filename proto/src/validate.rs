@@ -556,7 +556,7 @@ fn output(
     if let Some(end) = time.map(|t| t.end) {
         // A frame every interval, and the frames at t = 0 and at the end.
         let frames = (end / frame_interval).ceil() + 1.0;
-        if !(frames <= limits.max_frames as f64) {
+        if frames.is_nan() || frames > limits.max_frames as f64 {
             let count = if frames.is_finite() {
                 short(frames)
             } else {

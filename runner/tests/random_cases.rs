@@ -2,7 +2,7 @@
 //! and liquid, 1D/2D/3D, the four kernels, every viscosity, the switches, mirror and solid walls,
 //! open and periodic axes, EDAC, δ-SPH, XSPH, the transport velocity — writes each as JSON and
 //! passes it through the real parser and validator, so only valid cases reach the run. Each
-//! runs 20 steps (a few hundred particles) and either succeeds with finite diagnostics in every
+//! of 64 runs 20 steps (at most 1,000 particles) and either succeeds with finite diagnostics in every
 //! record, or fails with an error that names the quantity and the step. No panic (proptest
 //! reports one as a failure), no hang: an observer cancels a run that outlives its deadline,
 //! which fails the test.
@@ -317,7 +317,7 @@ fn names_a_quantity(error: &str) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
     fn random_valid_cases_succeed_finite_or_fail_named(d in draw()) {
