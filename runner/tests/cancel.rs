@@ -59,8 +59,9 @@ impl Observer for Watch {
 enum Moment {
     /// `delay` after the job started, before its step 0 (the set-up).
     SetUp { delay: Duration },
-    /// `delay` after the diagnostics of `step` arrived.
-    AfterStep { step: u64, delay: Duration },
+    /// After the diagnostics of `step` arrived, by `fraction` of the time since the previous
+    /// step's: half way through the next step when steps take about as long.
+    AfterStep { step: u64, fraction: f64 },
 }
 
 /// Runs the big case, flips the flag at `moment` and returns (the job's status, the steps
@@ -85,14 +86,15 @@ fn cancel_at(case_json: &str, moment: Moment) -> (JobStatus, Option<u64>, Durati
             let mut times = Vec::new();
             let flip_at = match moment {
                 Moment::SetUp { delay } => started + delay,
-                Moment::AfterStep { step, delay } => loop {
+                Moment::AfterStep { step, fraction } => loop {
                     let (s, at) = rx
                         .recv_timeout(Duration::from_secs(600))
                         .expect("the job reaches the step");
+                    let previous = times.last().copied().unwrap_or(at);
                     times.push(at);
                     seen = Some(s);
                     if s == step {
-                        break at + delay;
+                        break at + (at - previous).mul_f64(fraction);
                     }
                 },
             };
@@ -162,7 +164,7 @@ fn cancel_takes_effect_within_a_second_anywhere() {
         &big_case(0.5),
         Moment::AfterStep {
             step: 1,
-            delay: Duration::from_millis(300),
+            fraction: 0.5,
         },
     );
     println!("step: cancelled {latency:?} after the flip; a step takes {step:?}");
@@ -177,7 +179,7 @@ fn cancel_takes_effect_within_a_second_anywhere() {
         &big_case(1e-4),
         Moment::AfterStep {
             step: 1,
-            delay: Duration::ZERO,
+            fraction: 0.0,
         },
     );
     println!("frame output: cancelled {latency:?} after the flip");

@@ -339,7 +339,9 @@ proptest! {
         let status = &outcome.status;
         match status.status {
             JobStatus::Succeeded => {
-                prop_assert_eq!(status.step, STEPS.min(status.step));
+                // 20 steps, unless the end time came first.
+                let t_last = watch.diagnostics.last().map_or(0.0, |d| d.t);
+                prop_assert!(status.step == STEPS || (t_last - 1.0).abs() < 1e-9, "{status:?}");
                 prop_assert_eq!(watch.diagnostics.len() as u64, status.step + 1);
                 for r in &watch.diagnostics {
                     // A non-finite number would serialise as null.
