@@ -2,15 +2,25 @@
 //! the MCAP recording stores on `/diagnostics` and `/status` (the same objects without `type`).
 
 use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::job::JobStatus;
+
+/// A number, or `null` read as NaN. serde_json writes a NaN as `null`; recordings made before a
+/// non-finite diagnostic failed its run hold such values, and must stay readable (by `sph
+/// replay`, `sph watch`, the server's readers).
+fn number_or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
 
 /// A 3-vector; absent axes are 0.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 pub struct Vec3 {
+    #[serde(deserialize_with = "number_or_null")]
     pub x: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub y: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub z: f64,
 }
 
@@ -31,19 +41,27 @@ pub struct DiagnosticsRecord {
     /// Step number; 0 is the initial state.
     pub step: u64,
     /// Simulation time.
+    #[serde(deserialize_with = "number_or_null")]
     pub t: f64,
     /// The time step that led to `t` (0 at step 0).
+    #[serde(deserialize_with = "number_or_null")]
     pub dt: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub kinetic_energy: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub internal_energy: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub potential_energy: f64,
+    #[serde(deserialize_with = "number_or_null")]
     pub total_energy: f64,
     /// Total linear momentum.
     pub momentum: Vec3,
     /// Total angular momentum about the origin.
     pub angular_momentum: Vec3,
+    #[serde(deserialize_with = "number_or_null")]
     pub mass: f64,
     /// Mean number of neighbours within a particle's support (itself included).
+    #[serde(deserialize_with = "number_or_null")]
     pub mean_neighbours: f64,
     pub max_neighbours: u32,
 }
@@ -89,4 +107,25 @@ pub enum StreamMessage {
     Lagged {
         skipped: u64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn null_numbers_of_old_recordings_read_as_nan() {
+        let line = r#"{"type":"diagnostics","step":3,"t":0.1,"dt":0.01,"kinetic_energy":1.0,
+            "internal_energy":null,"potential_energy":0.0,"total_energy":null,
+            "momentum":{"x":0.0,"y":null,"z":0.0},"angular_momentum":{"x":0.0,"y":0.0,"z":0.0},
+            "mass":1.0,"mean_neighbours":4.0,"max_neighbours":5}"#;
+        let StreamMessage::Diagnostics(d) = serde_json::from_str(line).unwrap() else {
+            panic!("not diagnostics");
+        };
+        assert!(d.internal_energy.is_nan() && d.total_energy.is_nan() && d.momentum.y.is_nan());
+        assert_eq!((d.step, d.kinetic_energy, d.momentum.x), (3, 1.0, 0.0));
+        // A missing number is still an error, and so is a string.
+        assert!(serde_json::from_str::<Vec3>(r#"{"x":0.0,"y":0.0}"#).is_err());
+        assert!(serde_json::from_str::<Vec3>(r#"{"x":"a","y":0.0,"z":0.0}"#).is_err());
+    }
 }
