@@ -23,8 +23,13 @@ impl FieldError {
 }
 
 impl fmt::Display for FieldError {
+    /// `pointer: detail`, or the detail alone for the document root (no dangling `: `).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.pointer, self.detail)
+        if self.pointer.is_empty() {
+            write!(f, "{}", self.detail)
+        } else {
+            write!(f, "{}: {}", self.pointer, self.detail)
+        }
     }
 }
 
@@ -95,8 +100,25 @@ fn at(pointer: &str) -> String {
     }
 }
 
-/// Turns a serde_path_to_error path into an RFC 6901 pointer (`~` → `~0`, `/` → `~1`).
-pub(crate) fn pointer_of(path: &serde_path_to_error::Path) -> String {
+/// Turns a serde_path_to_error path into an RFC 6901 pointer (`~` → `~0`, `/` → `~1`). serde
+/// reports a missing key at the object that lacks it, so the key named in serde's message
+/// ``missing field `end` `` (`detail`) is appended: the pointer names the field itself.
+pub(crate) fn pointer_of(path: &serde_path_to_error::Path, detail: &str) -> String {
+    let mut pointer = parent_pointer(path);
+    if let Some(field) = missing_field(detail) {
+        pointer.push('/');
+        pointer.push_str(&escape_token(field));
+    }
+    pointer
+}
+
+/// The key of serde's ``missing field `key` `` message, if that is what `detail` says.
+fn missing_field(detail: &str) -> Option<&str> {
+    let rest = detail.strip_prefix("missing field `")?;
+    rest.split_once('`').map(|(field, _)| field)
+}
+
+fn parent_pointer(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut pointer = String::new();
     for segment in path.iter() {

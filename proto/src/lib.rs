@@ -80,11 +80,13 @@ pub use validate::validate_case;
 /// or an unknown key, pointing at where serde stopped.
 pub fn parse_case_spec(json: &str) -> Result<CaseSpec, CaseError> {
     let mut de = serde_json::Deserializer::from_str(json);
-    let spec: CaseSpec =
-        serde_path_to_error::deserialize(&mut de).map_err(|e| CaseError::Json {
-            pointer: error::pointer_of(e.path()),
-            detail: e.inner().to_string(),
-        })?;
+    let spec: CaseSpec = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let detail = e.inner().to_string();
+        CaseError::Json {
+            pointer: error::pointer_of(e.path(), &detail),
+            detail,
+        }
+    })?;
     // Trailing characters after the document are a syntax error too.
     de.end().map_err(|e| CaseError::Json {
         pointer: String::new(),

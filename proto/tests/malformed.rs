@@ -42,7 +42,13 @@ fn unknown_variant_and_wrong_type() {
 fn missing_keys_and_broken_syntax() {
     let mut c = sod_1d();
     c["time"].as_object_mut().unwrap().remove("end");
-    malformed(&c.to_string(), "/time", "missing field `end`");
+    malformed(&c.to_string(), "/time/end", "missing field `end`");
+    let mut c = sod_1d();
+    c.as_object_mut().unwrap().remove("time");
+    malformed(&c.to_string(), "/time", "missing field `time`");
+    let mut c = sod_1d();
+    c["particles"][1].as_object_mut().unwrap().remove("box");
+    malformed(&c.to_string(), "/particles/1/box", "missing field `box`");
     malformed(r#"{"name": "x", "dimension": "#, "/dimension", "EOF");
 }
 
@@ -51,4 +57,13 @@ fn keys_needing_escapes_make_valid_pointers() {
     let mut c = sod_1d();
     c["output"]["a/b~c"] = json!(1);
     malformed(&c.to_string(), "/output/a~1b~0c", "unknown field `a/b~c`");
+}
+
+#[test]
+fn a_problem_at_the_root_reads_without_an_empty_pointer() {
+    let e = sph_proto::parse_case("1", &sph_proto::Limits::default()).unwrap_err();
+    let one = &e.errors()[0];
+    assert_eq!(one.pointer, "");
+    assert!(!one.to_string().starts_with(':'), "{one}");
+    assert!(!e.to_string().contains(": :"), "{e}");
 }
