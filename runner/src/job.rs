@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use sph_engine::Frame;
 use sph_proto::{Case, DiagnosticsRecord, JobStatus, StatusRecord};
 
-use crate::recorder::Recorder;
+use crate::recorder::{is_storage_full, RecordError, Recorder, NO_SPACE};
 use crate::run::{run_steps, Observer, ObserverError, RunError, RunSummary};
 
 /// What to run.
@@ -61,6 +61,9 @@ impl Observer for Tee<'_> {
     fn cancelled(&self) -> bool {
         self.inner.cancelled()
     }
+    fn stop_reason(&self) -> Option<String> {
+        self.inner.stop_reason()
+    }
 }
 
 /// Runs a job to its terminal status. Never panics on bad input; every failure ends up in the
@@ -76,7 +79,12 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         Some(path) => match Recorder::create(path, spec.case_json) {
             Ok(r) => Some(r),
             Err(e) => {
-                let status = failed(0, 0.0, format!("cannot create the recording: {e}"));
+                let reason = if is_storage_full(&e) {
+                    NO_SPACE.to_string()
+                } else {
+                    format!("cannot create the recording: {e}")
+                };
+                let status = failed(0, 0.0, reason);
                 let _ = observer.on_status(&status);
                 return JobOutcome {
                     status,
@@ -113,27 +121,31 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
             },
             Some(s),
         ),
-        Err(RunError::Cancelled { step }) => (
-            StatusRecord {
-                status: JobStatus::Cancelled,
-                step,
-                t,
-                error: Some("cancelled".into()),
-            },
-            None,
-        ),
+        Err(RunError::Cancelled { step }) => match tee.stop_reason() {
+            Some(reason) => (failed(step, t, reason), None),
+            None => (
+                StatusRecord {
+                    status: JobStatus::Cancelled,
+                    step,
+                    t,
+                    error: Some("cancelled".into()),
+                },
+                None,
+            ),
+        },
+        // The recorder's io error lies under the mcap/zstd layers: name a full disk plainly.
+        Err(RunError::Output(e)) if is_storage_full(&*e) => {
+            (failed(step, t, NO_SPACE.to_string()), None)
+        }
         Err(e) => (failed(step, t, e.to_string()), None),
     };
     let mut status = status;
     let mut recording = None;
     if let Some(mut r) = recorder {
-        let finished = r
-            .status(&status)
-            .map_err(|e| e.to_string())
-            .and_then(|()| r.finish().map_err(|e| e.to_string()));
+        let finished = r.status(&status).and_then(|()| r.finish());
         match finished {
             Ok(path) => recording = Some(path),
-            Err(e) => status = failed(status.step, status.t, format!("recording failed: {e}")),
+            Err(e) => status = failed(status.step, status.t, recording_failed(&e)),
         }
     }
     let _ = observer.on_status(&status);
@@ -141,5 +153,14 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         status,
         summary,
         recording,
+    }
+}
+
+/// The error of a job whose recording could not be finished.
+fn recording_failed(e: &RecordError) -> String {
+    if is_storage_full(e) {
+        NO_SPACE.to_string()
+    } else {
+        format!("recording failed: {e}")
     }
 }

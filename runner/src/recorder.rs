@@ -60,9 +60,44 @@ pub enum RecordError {
 }
 
 impl From<mcap::McapError> for RecordError {
+    /// An io error stays one, so that its kind (a full disk) can still be told.
     fn from(e: mcap::McapError) -> Self {
-        RecordError::Mcap(e.to_string())
+        match e {
+            mcap::McapError::Io(e) => RecordError::Io(e),
+            e => RecordError::Mcap(e.to_string()),
+        }
     }
+}
+
+/// The error of a job stopped by a full disk (or an exhausted quota).
+pub const NO_SPACE: &str = "no space left on device while writing the recording";
+
+/// `ENOSPC` and `EDQUOT`: Linux's numbers (std names the first `StorageFull`).
+const ENOSPC: i32 = 28;
+#[cfg(target_os = "linux")]
+const EDQUOT: i32 = 122;
+#[cfg(not(target_os = "linux"))]
+const EDQUOT: i32 = 69;
+
+/// Whether `e`, or any error it wraps, is a full disk or an exhausted quota. The io error may
+/// sit under other errors (the recorder's, mcap's, anyhow's context) or inside another
+/// `io::Error` (zstd wraps the writer's), so the whole chain is searched.
+pub fn is_storage_full(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut next = Some(e);
+    while let Some(e) = next {
+        if let Some(io) = e.downcast_ref::<std::io::Error>() {
+            if io.kind() == std::io::ErrorKind::StorageFull
+                || matches!(io.raw_os_error(), Some(ENOSPC | EDQUOT))
+            {
+                return true;
+            }
+            if io.get_ref().is_some_and(|inner| is_storage_full(inner)) {
+                return true;
+            }
+        }
+        next = e.source();
+    }
+    false
 }
 
 /// `{path}.partial`, where a recording is written until it is finished.
@@ -189,7 +224,7 @@ struct State {
     last_flush: Instant,
     stop: bool,
     /// A failure of the flusher, reported by the next call of the recorder.
-    error: Option<String>,
+    error: Option<RecordError>,
 }
 
 struct Shared {
@@ -218,7 +253,7 @@ fn flusher(shared: Arc<Shared>, file: File) {
             st.last_flush = now;
             let flushed = st.writer.as_mut().map(|w| w.flush());
             if let Some(Err(e)) = flushed {
-                st.error = Some(format!("flushing the recording: {e}"));
+                st.error = Some(e.into());
                 st.writer = None;
                 return;
             }
@@ -226,7 +261,7 @@ fn flusher(shared: Arc<Shared>, file: File) {
             let synced = file.sync_data();
             st = shared.lock();
             if let Err(e) = synced {
-                st.error = Some(format!("syncing the recording: {e}"));
+                st.error = Some(e.into());
                 return;
             }
             continue;
@@ -375,7 +410,7 @@ impl Recorder {
         let time = log_time(t).max(self.last_log_time);
         let mut st = self.shared.lock();
         if let Some(e) = st.error.take() {
-            return Err(RecordError::Mcap(e));
+            return Err(e);
         }
         let w = st
             .writer
@@ -438,7 +473,7 @@ impl Recorder {
     pub fn flush(&mut self) -> Result<(), RecordError> {
         let mut st = self.shared.lock();
         if let Some(e) = st.error.take() {
-            return Err(RecordError::Mcap(e));
+            return Err(e);
         }
         let w = st
             .writer
@@ -459,7 +494,7 @@ impl Recorder {
         }
         let mut st = self.shared.lock();
         if let Some(e) = st.error.take() {
-            return Err(RecordError::Mcap(e));
+            return Err(e);
         }
         Ok(st.writer.take())
     }
@@ -505,6 +540,29 @@ pub(crate) fn sync_dir(path: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_full_disk_is_found_under_the_wrappers() {
+        let full = std::io::Error::from_raw_os_error(ENOSPC);
+        assert!(is_storage_full(&full));
+        let quota = std::io::Error::from_raw_os_error(EDQUOT);
+        assert!(is_storage_full(&quota));
+        // mcap's io error, then ours (the conversion keeps it an io error).
+        let ours = RecordError::from(mcap::McapError::Io(std::io::Error::from_raw_os_error(
+            ENOSPC,
+        )));
+        assert!(is_storage_full(&ours));
+        assert_ne!(
+            ours.to_string(),
+            "I/O error from writing, or reading a compression stream"
+        );
+        // An io error inside an io error (zstd's writer), boxed as an observer's error.
+        let wrapped = std::io::Error::other(std::io::Error::from(std::io::ErrorKind::StorageFull));
+        let boxed: crate::ObserverError = Box::new(RecordError::Io(wrapped));
+        assert!(is_storage_full(&*boxed));
+        let other = RecordError::Io(std::io::Error::from(std::io::ErrorKind::PermissionDenied));
+        assert!(!is_storage_full(&other));
+    }
 
     #[test]
     fn partial_names() {

@@ -373,6 +373,7 @@ pub fn recover_partial(partial: &Path, reason: &str) -> Result<PathBuf, RecordEr
 /// terminal status, by a `/status` `failed` with `error = reason` at the last diagnostics'
 /// step and time. The new file is written as `{final}.recovering`, synced and renamed to the
 /// final name; then the partial is removed.
+/// A failed recovery (a full disk, say) leaves no `.recovering` file behind.
 pub fn recover(partial: &Path, reason: &str) -> Result<Recovered, RecordError> {
     let path = final_path(partial).ok_or_else(|| {
         RecordError::Format(format!("{} is not a .partial file", partial.display()))
@@ -380,7 +381,20 @@ pub fn recover(partial: &Path, reason: &str) -> Result<Recovered, RecordError> {
     let mut tmp = path.clone().into_os_string();
     tmp.push(".recovering");
     let tmp = PathBuf::from(tmp);
-    let mut out = write_options().create(BufWriter::new(File::create(&tmp)?))?;
+    let recovered = recover_into(partial, reason, path, &tmp);
+    if recovered.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    recovered
+}
+
+fn recover_into(
+    partial: &Path,
+    reason: &str,
+    path: PathBuf,
+    tmp: &Path,
+) -> Result<Recovered, RecordError> {
+    let mut out = write_options().create(BufWriter::new(File::create(tmp)?))?;
 
     let mut decoder = Decoder::default();
     let mut status_channel = None;
@@ -475,7 +489,7 @@ pub fn recover(partial: &Path, reason: &str) -> Result<Recovered, RecordError> {
         .map_err(|e| RecordError::Io(e.into_error()))?;
     file.sync_all()?;
     drop(file);
-    std::fs::rename(&tmp, &path)?;
+    std::fs::rename(tmp, &path)?;
     std::fs::remove_file(partial)?;
     sync_dir(&path);
     Ok(Recovered {

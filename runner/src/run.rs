@@ -33,6 +33,11 @@ pub trait Observer {
     fn cancelled(&self) -> bool {
         false
     }
+    /// Why a stop asked by [`Observer::cancelled`] is not a cancellation: with `Some(reason)`
+    /// the job ends `failed` with that error (a server shutting down) instead of `cancelled`.
+    fn stop_reason(&self) -> Option<String> {
+        None
+    }
 }
 
 /// An observer that ignores everything.
