@@ -47,9 +47,61 @@ pub struct Config {
     #[arg(long, env = "SPHD_MAX_RECORDING_BYTES", default_value_t = 8 << 30)]
     pub max_recording_bytes: u64,
 
-    /// Bearer token required by every mutating endpoint (POST, DELETE); none if unset.
-    #[arg(long, env = "SPHD_TOKEN", hide_env_values = true)]
+    /// Bearer token required by every endpoint but /v1/health (reads too, unless
+    /// --public-read); none if unset. Letters, digits and `-._~+` only.
+    #[arg(
+        long,
+        env = "SPHD_TOKEN",
+        hide_env_values = true,
+        conflicts_with = "token_file"
+    )]
     pub token: Option<String>,
+
+    /// File holding the bearer token (surrounding whitespace ignored), so that it stays out
+    /// of `ps` and the environment.
+    #[arg(long, env = "SPHD_TOKEN_FILE")]
+    pub token_file: Option<PathBuf>,
+
+    /// A second token that allows reads only (GET: jobs, cases, recordings, streams).
+    #[arg(
+        long,
+        env = "SPHD_READ_TOKEN",
+        hide_env_values = true,
+        conflicts_with = "read_token_file"
+    )]
+    pub read_token: Option<String>,
+
+    /// File holding the read-only token.
+    #[arg(long, env = "SPHD_READ_TOKEN_FILE")]
+    pub read_token_file: Option<PathBuf>,
+
+    /// With a token, leave every read (GET) open to anyone; only changes need the token.
+    #[arg(long, env = "SPHD_PUBLIC_READ")]
+    pub public_read: bool,
+
+    /// Submissions are refused (507) while the data directory has less free space than this.
+    #[arg(long, env = "SPHD_MIN_FREE_BYTES", default_value_t = 64 << 20)]
+    pub min_free_bytes: u64,
+
+    /// On SIGTERM or SIGINT: seconds the running jobs and open requests get to finish
+    /// (running jobs stop at their next step, their recordings are closed) before sphd exits.
+    #[arg(long, env = "SPHD_SHUTDOWN_GRACE_SECONDS", default_value_t = 10)]
+    pub shutdown_grace_seconds: u64,
+
+    /// Seconds a client has to send a request's headers; the connection is closed after.
+    #[arg(long, env = "SPHD_HEADER_TIMEOUT_SECONDS", default_value_t = 10,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub header_timeout_seconds: u64,
+
+    /// Seconds a client has to send a request's body (408 after).
+    #[arg(long, env = "SPHD_BODY_TIMEOUT_SECONDS", default_value_t = 10,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub body_timeout_seconds: u64,
+
+    /// Connections served at once (WebSockets included); more are answered 503 and closed.
+    #[arg(long, env = "SPHD_MAX_CONNECTIONS", default_value_t = 256,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_connections: u32,
 
     /// Live messages buffered per job for each watcher before it gets `lagged`.
     #[arg(long, env = "SPHD_STREAM_BUFFER", default_value_t = 4096,

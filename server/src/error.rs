@@ -28,6 +28,9 @@ pub enum ApiError {
     PayloadTooLarge { limit: usize },
     #[error("missing or wrong bearer token")]
     Unauthorized,
+    /// A valid token that does not allow this (403).
+    #[error("{0}")]
+    Forbidden(String),
     #[error("no job {0}")]
     NoSuchJob(String),
     #[error("{0}")]
@@ -37,6 +40,19 @@ pub enum ApiError {
     Conflict(String),
     #[error("the queue is full ({0} jobs waiting)")]
     QueueFull(usize),
+    /// The server is stopping (SIGTERM): it takes no new jobs (503).
+    #[error("the server is shutting down: it accepts no new jobs")]
+    ShuttingDown,
+    /// The data directory has too little free space for another job (507).
+    #[error("{0}")]
+    InsufficientStorage(String),
+    /// The client did not send its request (body) in time (408).
+    #[error("{0}")]
+    RequestTimeout(String),
+    /// An answer made outside the handlers (the router's 405, a bad path's 400, a Range's
+    /// 416…), turned into a problem with the same status.
+    #[error("{detail}")]
+    Status { status: StatusCode, detail: String },
     /// A failure of the server itself: logged, never shown.
     #[error("internal error")]
     Internal(#[from] anyhow::Error),
@@ -53,9 +69,13 @@ impl ApiError {
             ApiError::InvalidCase(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::Forbidden(_) => StatusCode::FORBIDDEN,
             ApiError::NoSuchJob(_) | ApiError::NotFound(_) => StatusCode::NOT_FOUND,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
-            ApiError::QueueFull(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::QueueFull(_) | ApiError::ShuttingDown => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::InsufficientStorage(_) => StatusCode::INSUFFICIENT_STORAGE,
+            ApiError::RequestTimeout(_) => StatusCode::REQUEST_TIMEOUT,
+            ApiError::Status { status, .. } => *status,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -68,6 +88,19 @@ impl From<CaseError> for ApiError {
             CaseError::Invalid(_) => ApiError::InvalidCase(e.errors()),
         }
     }
+}
+
+/// The problem+json body of `status` with `detail` (no `errors`), for answers written
+/// outside axum (the connection limit's 503).
+pub fn problem_body(status: StatusCode, detail: &str) -> Vec<u8> {
+    let problem = Problem {
+        kind: "about:blank",
+        title: status.canonical_reason().unwrap_or("error"),
+        status: status.as_u16(),
+        detail: detail.to_string(),
+        errors: Vec::new(),
+    };
+    serde_json::to_vec(&problem).unwrap_or_default()
 }
 
 /// One entry of a problem's `errors`.
@@ -122,8 +155,11 @@ impl IntoResponse for ApiError {
         let headers = response.headers_mut();
         headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
         match self {
-            ApiError::QueueFull(_) => {
+            ApiError::QueueFull(_) | ApiError::ShuttingDown => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_SECONDS));
+            }
+            ApiError::RequestTimeout(_) => {
+                headers.insert(header::CONNECTION, HeaderValue::from_static("close"));
             }
             ApiError::Unauthorized => {
                 headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));

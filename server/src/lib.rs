@@ -19,18 +19,24 @@
 //! | `GET /v1/jobs/{id}/replay?speed=X&every=N` | WebSocket: the recording paced by sim time / X (0: no pauses); 409 until finished |
 //! | `GET /v1/health`, `GET /v1/schema/case` | `{status, running, queued}`; the case's JSON Schema |
 //!
-//! Every error is `application/problem+json` ([`ApiError`]). With `--token`, every request
-//! other than GET/HEAD/OPTIONS needs `Authorization: Bearer TOKEN` (401 otherwise).
+//! Every error is `application/problem+json` ([`ApiError`]). With `--token` (or
+//! `--token-file`), every request but `GET /v1/health` needs `Authorization: Bearer TOKEN`
+//! (401 otherwise); `--read-token` allows reads only, `--public-read` leaves reads open
+//! ([`auth`]). WebSocket clients may offer the token as the subprotocol `bearer.TOKEN`
+//! beside `sph.v1`.
 //!
 //! A live stream starts with the job's `queued` status, then `running`, every step's
 //! diagnostics and the terminal status, then a normal close; a recording (and so a replay)
 //! starts at `running`. At start-up a job that was queued or running takes the final status
 //! of its recovered partial recording (`failed`, "interrupted", at the last recorded step, or
 //! the terminal status the file already held when the crash came while closing it), or is
-//! failed "interrupted" when it has no recording.
+//! failed "interrupted" when it has no recording; a job that was queued is queued again, in
+//! its original order. On SIGTERM/SIGINT the running jobs are stopped at their next step and
+//! their recordings closed ([`serve_until`]).
 
-mod auth;
+pub mod auth;
 pub mod config;
+mod connections;
 pub mod error;
 pub mod ids;
 pub mod jobs;
@@ -41,12 +47,16 @@ pub mod stream;
 
 use std::future::Future;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use axum::Router;
 
+pub use auth::Auth;
 pub use config::Config;
+use connections::ConnectionLimits;
 pub use error::ApiError;
+pub use routes::MAX_URI_BYTES;
 pub use state::AppState;
 
 use jobs::{Manager, Settings, Store};
@@ -56,8 +66,10 @@ pub fn app(state: AppState) -> Router {
     routes::router(state)
 }
 
-/// Opens the data directory (loading its jobs), builds the rayon pool and the shared state.
+/// Opens the data directory (loading its jobs and queuing again those that were waiting),
+/// builds the rayon pool and the shared state. Bad tokens are refused here.
 pub fn state(config: &Config) -> anyhow::Result<AppState> {
+    let auth = Auth::from_config(config)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.threads)
         .thread_name(|i| format!("sph-rayon-{i}"))
@@ -70,16 +82,15 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         max_queue: config.queue,
         max_recording_bytes: config.max_recording_bytes,
         stream_buffer: usize::try_from(config.stream_buffer).unwrap_or(usize::MAX),
+        min_free_bytes: config.min_free_bytes,
     };
-    let jobs = Manager::open(store, pool, settings)?;
+    let jobs = Arc::new(Manager::open(store, pool, settings)?);
+    jobs.start();
     Ok(AppState {
-        jobs: Arc::new(jobs),
-        token: config
-            .token
-            .clone()
-            .filter(|t| !t.is_empty())
-            .map(Arc::from),
+        jobs,
+        auth,
         max_body: config.max_body,
+        body_timeout: Duration::from_secs(config.body_timeout_seconds),
     })
 }
 
@@ -112,21 +123,43 @@ async fn shutdown_signal() {
     tracing::info!("shutting down");
 }
 
-/// Serves until `shutdown` resolves (then finishes the requests in flight). Running jobs are
-/// not waited for: a job still running when the process exits is failed as "interrupted" at
-/// the next start-up.
+/// Serves until `shutdown` resolves. Then it stops accepting connections and jobs, stops
+/// each running job at its next step (failed "interrupted: the server shut down", its
+/// recording finished and closed), lets the requests in flight finish, and returns once all
+/// that is done or `--shutdown-grace-seconds` have passed, whichever comes first. Queued jobs
+/// stay queued on disk and run after the next start.
 pub async fn serve_until(
     listener: tokio::net::TcpListener,
     config: Config,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
+    let grace = Duration::from_secs(config.shutdown_grace_seconds);
+    let limits = ConnectionLimits {
+        max_connections: config.max_connections,
+        header_timeout: Duration::from_secs(config.header_timeout_seconds),
+    };
     let state = tokio::task::spawn_blocking(move || state(&config))
         .await
         .context("loading the jobs")??;
     let address = listener.local_addr().context("reading the bound address")?;
     tracing::info!(%address, "sphd serving");
-    axum::serve(listener, app(state))
-        .with_graceful_shutdown(shutdown)
-        .await
-        .context("serving")
+    let jobs = Arc::clone(&state.jobs);
+    let connections = connections::serve(listener, app(state), limits, shutdown).await;
+    let started = Instant::now();
+    jobs.shut_down();
+    connections.stop();
+    let jobs_done = tokio::task::spawn_blocking(move || jobs.wait_idle(grace));
+    let jobs_done = jobs_done.await.unwrap_or(false);
+    let left = grace.saturating_sub(started.elapsed());
+    let drained = connections.drained(left).await;
+    if !(jobs_done && drained) {
+        tracing::warn!(
+            jobs_done,
+            connections_closed = drained,
+            grace_seconds = grace.as_secs(),
+            "exiting at the end of the grace period"
+        );
+    }
+    tracing::info!(seconds = started.elapsed().as_secs_f64(), "stopped");
+    Ok(())
 }

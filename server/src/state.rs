@@ -1,14 +1,18 @@
 //! `AppState`: what every handler shares.
 
 use std::sync::Arc;
+use std::time::Duration;
 
+use crate::auth::Auth;
 use crate::jobs::Manager;
 
 #[derive(Debug, Clone)]
 pub struct AppState {
     pub jobs: Arc<Manager>,
-    /// The bearer token of mutating endpoints, if any.
-    pub token: Option<Arc<str>>,
+    /// Who may read and change what.
+    pub auth: Auth,
     /// Largest request body in bytes.
     pub max_body: usize,
+    /// How long a client has to send a request body (408 after).
+    pub body_timeout: Duration,
 }

@@ -238,7 +238,7 @@ async fn a_full_queue_answers_503_with_retry_after() {
 }
 
 #[tokio::test]
-async fn a_token_guards_the_mutating_endpoints() {
+async fn a_token_guards_every_endpoint_but_health() {
     let data = tempfile::tempdir().unwrap();
     let mut cfg = config(data.path());
     cfg.token = Some("s3cret".into());
@@ -253,13 +253,82 @@ async fn a_token_guards_the_mutating_endpoints() {
     let r = post().bearer_auth("s3cret").send().await.unwrap();
     assert_eq!(r.status(), StatusCode::ACCEPTED);
     let job: JobInfo = r.json().await.unwrap();
-    // Reading needs no token; cancelling does.
-    server.wait_finished(&job.id).await;
-    assert_eq!(
-        server.cancel(&job.id).await.status(),
-        StatusCode::UNAUTHORIZED
+    let id = &job.id;
+
+    // Reads need the token too; the health check does not.
+    let reads = [
+        "/v1/jobs".to_string(),
+        format!("/v1/jobs/{id}"),
+        format!("/v1/jobs/{id}/diagnostics"),
+        format!("/v1/jobs/{id}/recording"),
+        "/v1/schema/case".to_string(),
+    ];
+    for path in &reads {
+        let r = server.http.get(server.url(path)).send().await.unwrap();
+        assert_eq!(r.status(), StatusCode::UNAUTHORIZED, "{path}");
+        problem_of(&r);
+    }
+    let health = server.http.get(server.url("/v1/health")).send().await;
+    assert_eq!(health.unwrap().status(), StatusCode::OK);
+    let get = |path: &str, value: &str| {
+        server
+            .http
+            .get(server.url(path))
+            .header("authorization", value.to_string())
+            .send()
+    };
+    let path = format!("/v1/jobs/{id}");
+    // The scheme is case-insensitive; whitespace around the field value is not part of it
+    // (the HTTP parser drops it, RFC 9110 §5.5); anything else after the token is refused.
+    for (value, expected) in [
+        ("Bearer s3cret", StatusCode::OK),
+        ("bearer s3cret", StatusCode::OK),
+        ("Bearer s3cret ", StatusCode::OK),
+        ("Bearer s3cret x", StatusCode::UNAUTHORIZED),
+        ("Bearer s3cret\tx", StatusCode::UNAUTHORIZED),
+        ("Bearer s3cre", StatusCode::UNAUTHORIZED),
+        ("Basic s3cret", StatusCode::UNAUTHORIZED),
+    ] {
+        assert_eq!(
+            get(&path, value).await.unwrap().status(),
+            expected,
+            "{value:?}"
+        );
+    }
+
+    // A WebSocket without the token is refused; with it, as a header or as the subprotocol
+    // `bearer.TOKEN` beside `sph.v1`, it streams and the server answers `sph.v1`.
+    let stream = server.ws(&format!("/v1/jobs/{id}/stream"));
+    let refused = tokio_tungstenite::connect_async(stream.as_str()).await;
+    match refused {
+        Err(tokio_tungstenite::tungstenite::Error::Http(r)) => {
+            assert_eq!(r.status(), StatusCode::UNAUTHORIZED.as_u16())
+        }
+        other => panic!("a WebSocket without a token got {other:?}"),
+    }
+    let wrong = common::ws_request(
+        &stream,
+        &[("sec-websocket-protocol", "sph.v1, bearer.nope")],
     );
-    let url = server.url(&format!("/v1/jobs/{}", job.id));
+    assert!(tokio_tungstenite::connect_async(wrong).await.is_err());
+    let offered = common::ws_request(
+        &stream,
+        &[("sec-websocket-protocol", "sph.v1, bearer.s3cret")],
+    );
+    let (ws, response) = tokio_tungstenite::connect_async(offered).await.unwrap();
+    assert_eq!(response.headers()["sec-websocket-protocol"], "sph.v1");
+    let (messages, closed) = common::read_socket(ws).await;
+    assert!(closed);
+    assert_eq!(common::final_status(&messages), JobStatus::Succeeded);
+    let header = common::ws_request(&stream, &[("authorization", "Bearer s3cret")]);
+    let (ws, _) = tokio_tungstenite::connect_async(header).await.unwrap();
+    assert_eq!(
+        common::final_status(&common::read_socket(ws).await.0),
+        JobStatus::Succeeded
+    );
+
+    assert_eq!(server.cancel(id).await.status(), StatusCode::UNAUTHORIZED);
+    let url = server.url(&format!("/v1/jobs/{id}"));
     let r = server
         .http
         .delete(&url)
@@ -268,6 +337,171 @@ async fn a_token_guards_the_mutating_endpoints() {
         .await
         .unwrap();
     assert_eq!(r.status(), StatusCode::NO_CONTENT);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn a_read_token_reads_and_public_read_opens_reads() {
+    let data = tempfile::tempdir().unwrap();
+    let mut cfg = config(data.path());
+    cfg.token = Some("w".into());
+    cfg.read_token = Some("r".into());
+    let server = Server::start(cfg).await;
+    let r = server
+        .http
+        .post(server.url("/v1/jobs"))
+        .bearer_auth("r")
+        .body(SMALL_CASE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::FORBIDDEN);
+    problem_of(&r);
+    let r = server
+        .http
+        .get(server.url("/v1/jobs"))
+        .bearer_auth("r")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    server.stop().await;
+
+    let mut cfg = config(data.path());
+    cfg.token = Some("w".into());
+    cfg.public_read = true;
+    let server = Server::start(cfg).await;
+    let r = server
+        .http
+        .get(server.url("/v1/jobs"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    let r = server
+        .http
+        .post(server.url("/v1/jobs"))
+        .body(SMALL_CASE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn an_empty_token_is_refused_at_start_up() {
+    let data = tempfile::tempdir().unwrap();
+    let mut cfg = config(data.path());
+    cfg.token = Some(String::new());
+    let e = sph_server::state(&cfg).unwrap_err().to_string();
+    assert!(e.contains("--token") && e.contains("empty"), "{e}");
+}
+
+#[tokio::test]
+async fn every_error_is_problem_json_and_points_at_its_field() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    let job = server.submit(SMALL_CASE).await;
+    server.wait_finished(&job.id).await;
+    let send = |method: reqwest::Method, path: String| {
+        server.http.request(method, server.url(&path)).send()
+    };
+
+    // A path that does not decode to UTF-8.
+    let r = send(reqwest::Method::GET, "/v1/jobs/%FF".into())
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    problem_of(&r);
+    // A request target beyond the limit.
+    let long = format!("/v1/jobs/{}", "A".repeat(sph_server::MAX_URI_BYTES));
+    let r = send(reqwest::Method::GET, long).await.unwrap();
+    assert_eq!(r.status(), StatusCode::URI_TOO_LONG);
+    problem_of(&r);
+    // A method a resource does not take, OPTIONS included: 405 with its Allow.
+    for method in [reqwest::Method::OPTIONS, reqwest::Method::PUT] {
+        let r = send(method.clone(), "/v1/jobs".into()).await.unwrap();
+        assert_eq!(r.status(), StatusCode::METHOD_NOT_ALLOWED, "{method}");
+        assert!(r.headers().contains_key("allow"));
+        problem_of(&r);
+        let problem: Value = r.json().await.unwrap();
+        assert_eq!(problem["status"], 405);
+        assert!(problem["detail"].as_str().is_some_and(|d| !d.is_empty()));
+    }
+    // A range beyond the recording.
+    let r = server
+        .http
+        .get(server.url(&format!("/v1/jobs/{}/recording", job.id)))
+        .header("range", "bytes=999999999-")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::RANGE_NOT_SATISFIABLE);
+    assert!(r.headers().contains_key("content-range"));
+    problem_of(&r);
+
+    // A missing field is pointed at itself, and the detail has no empty pointer.
+    let mut case: Value = serde_json::from_str(SMALL_CASE).unwrap();
+    case.as_object_mut().unwrap().remove("time");
+    let r = server
+        .http
+        .post(server.url("/v1/jobs"))
+        .body(case.to_string())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let problem: Value = r.json().await.unwrap();
+    assert_eq!(problem["errors"][0]["pointer"], "/time", "{problem}");
+    let detail = problem["detail"].as_str().unwrap();
+    assert!(
+        detail.starts_with("malformed case JSON: /time: missing field `time`"),
+        "{detail}"
+    );
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn deleting_a_job_whose_files_are_already_gone_succeeds() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    let job = server.submit(SMALL_CASE).await;
+    server.wait_finished(&job.id).await;
+    std::fs::remove_dir_all(data.path().join("jobs").join(&job.id)).unwrap();
+    let url = server.url(&format!("/v1/jobs/{}", job.id));
+    let r = server.http.delete(&url).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::NO_CONTENT);
+    let r = server.http.get(&url).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::NOT_FOUND);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn too_little_free_space_refuses_jobs_with_507() {
+    let data = tempfile::tempdir().unwrap();
+    let mut cfg = config(data.path());
+    cfg.min_free_bytes = u64::MAX;
+    let server = Server::start(cfg).await;
+    let r = server
+        .http
+        .post(server.url("/v1/jobs"))
+        .body(SMALL_CASE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::INSUFFICIENT_STORAGE);
+    problem_of(&r);
+    let problem: Value = r.json().await.unwrap();
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("--min-free-bytes"),
+        "{problem}"
+    );
+    let left = std::fs::read_dir(data.path().join("jobs")).unwrap().count();
+    assert_eq!(left, 0, "nothing is stored for a refused job");
     server.stop().await;
 }
 

@@ -7,7 +7,7 @@ use std::fs;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use common::{config, final_status, steps, watch, Server, SMALL_CASE};
 use reqwest::StatusCode;
@@ -68,7 +68,7 @@ fn pretend_unfinished(dir: &Path, status: JobStatus) {
 }
 
 #[tokio::test]
-async fn jobs_left_queued_or_running_are_failed_interrupted() {
+async fn jobs_left_running_are_failed_interrupted_and_queued_ones_run() {
     let data = tempfile::tempdir().unwrap();
     let server = Server::start(config(data.path())).await;
     let (a, b, c) = (
@@ -96,15 +96,22 @@ async fn jobs_left_queued_or_running_are_failed_interrupted() {
     .unwrap();
 
     let server = Server::start(config(data.path())).await;
-    for job in [&a, &b] {
-        let after = server.job(&job.id).await;
-        assert_eq!(after.status, JobStatus::Failed);
-        assert_eq!(after.error.as_deref(), Some("interrupted"));
-        assert!(after.finished.is_some());
-        let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", job.id))).await;
-        assert!(closed);
-        assert_eq!(final_status(&messages), JobStatus::Failed);
-    }
+    let after = server.job(&a.id).await;
+    assert_eq!(after.status, JobStatus::Failed);
+    assert_eq!(after.error.as_deref(), Some("interrupted"));
+    assert!(after.finished.is_some());
+    let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", a.id))).await;
+    assert!(closed);
+    assert_eq!(final_status(&messages), JobStatus::Failed);
+    // The queued job was queued again and runs, streamed from its queued status.
+    let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", b.id))).await;
+    assert!(closed);
+    assert_eq!(final_status(&messages), JobStatus::Succeeded);
+    assert_eq!(
+        server.wait_finished(&b.id).await.status,
+        JobStatus::Succeeded
+    );
+    assert!(dir(&b.id).join("recording.mcap").exists());
     let after = server.job(&c.id).await;
     assert_eq!(
         after.status,
@@ -123,10 +130,135 @@ async fn jobs_left_queued_or_running_are_failed_interrupted() {
     server.stop().await;
 }
 
+/// An RFC 3339 UTC time as (date, seconds of the day), which orders correctly (the fraction
+/// of a second has as many digits as it needs, so the strings do not).
+fn instant(rfc3339: &str) -> (String, f64) {
+    let (date, time) = rfc3339.trim_end_matches('Z').split_once('T').unwrap();
+    let parts: Vec<f64> = time.split(':').map(|p| p.parse().unwrap()).collect();
+    (
+        date.to_string(),
+        parts[0] * 3600.0 + parts[1] * 60.0 + parts[2],
+    )
+}
+
+fn started_at(info: &JobInfo) -> (String, f64) {
+    instant(info.started.as_deref().expect("started"))
+}
+
+fn finished_at(info: &JobInfo) -> (String, f64) {
+    instant(info.finished.as_deref().expect("finished"))
+}
+
+#[tokio::test]
+async fn a_stopped_server_closes_its_running_job_and_requeues_the_waiting_ones_in_order() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    let running = server.submit(&common::case_until(1000.0)).await;
+    let waiting = [
+        server.submit(SMALL_CASE).await,
+        server.submit(SMALL_CASE).await,
+        server.submit(SMALL_CASE).await,
+    ];
+    server
+        .wait_until(&running.id, |j| {
+            j.status == JobStatus::Running && j.step > 50
+        })
+        .await;
+    server.stop().await;
+
+    let dir = data.path().join("jobs").join(&running.id);
+    let stored: JobInfo =
+        serde_json::from_slice(&fs::read(dir.join("status.json")).unwrap()).unwrap();
+    assert_eq!(stored.status, JobStatus::Failed);
+    assert_eq!(
+        stored.error.as_deref(),
+        Some("interrupted: the server shut down")
+    );
+    assert!(dir.join("recording.mcap").exists());
+    assert!(!dir.join("recording.mcap.partial").exists());
+    for job in &waiting {
+        let path = data.path().join("jobs").join(&job.id).join("status.json");
+        let stored: JobInfo = serde_json::from_slice(&fs::read(path).unwrap()).unwrap();
+        assert_eq!(stored.status, JobStatus::Queued, "{stored:?}");
+    }
+
+    let server = Server::start(config(data.path())).await;
+    let mut done = Vec::new();
+    for job in &waiting {
+        let info = server.wait_finished(&job.id).await;
+        assert_eq!(info.status, JobStatus::Succeeded, "{info:?}");
+        done.push(info);
+    }
+    // One slot: each started after the one before it had finished, in submission order.
+    for pair in done.windows(2) {
+        assert!(started_at(&pair[1]) >= finished_at(&pair[0]), "{pair:?}");
+    }
+    let after = server.job(&running.id).await;
+    assert_eq!(after, stored_after_restart(&data, &running.id));
+    server.stop().await;
+}
+
+fn stored_after_restart(data: &tempfile::TempDir, id: &str) -> JobInfo {
+    let path = data.path().join("jobs").join(id).join("status.json");
+    serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
+}
+
+#[tokio::test]
+async fn jobs_whose_status_is_broken_are_listed_failed_and_can_be_deleted() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    let (torn, missing) = (
+        server.submit(SMALL_CASE).await,
+        server.submit(SMALL_CASE).await,
+    );
+    for job in [&torn, &missing] {
+        server.wait_finished(&job.id).await;
+    }
+    server.stop().await;
+    let dir = |id: &str| data.path().join("jobs").join(id);
+    fs::write(dir(&torn.id).join("status.json"), b"{\"id\": ").unwrap();
+    fs::remove_file(dir(&missing.id).join("status.json")).unwrap();
+
+    let server = Server::start(config(data.path())).await;
+    let list: JobList = server
+        .http
+        .get(server.url("/v1/jobs"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(list.jobs.len(), 2, "{list:?}");
+    for job in [&torn, &missing] {
+        let info = server.job(&job.id).await;
+        assert_eq!(info.status, JobStatus::Failed);
+        assert_eq!(info.name, "small_1d", "named from its case.json");
+        let why = info.error.unwrap();
+        assert!(why.contains("status could not be read"), "{why}");
+        let r = server
+            .http
+            .delete(server.url(&format!("/v1/jobs/{}", job.id)))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), StatusCode::NO_CONTENT);
+        assert!(!dir(&job.id).exists());
+    }
+    server.stop().await;
+}
+
 /// Runs the real `sphd` binary; returns it and its address (read from its log).
 fn spawn_sphd(data: &Path) -> (Child, String) {
+    spawn_sphd_with(data, &[])
+}
+
+/// `spawn_sphd` with more flags.
+fn spawn_sphd_with(data: &Path, flags: &[&str]) -> (Child, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_sphd"))
-        .args(["--bind", "127.0.0.1:0", "--threads", "1", "--data"])
+        .args(["--bind", "127.0.0.1:0", "--threads", "1"])
+        .args(flags)
+        .arg("--data")
         .arg(data)
         .env("RUST_LOG", "info")
         .stdout(Stdio::piped())
@@ -208,6 +340,88 @@ async fn a_killed_server_recovers_the_recording_of_its_running_job() {
         after.step,
         *recovered.last().unwrap(),
         "the job shows the last recorded step"
+    );
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn sigterm_closes_the_running_job_within_the_grace_period_and_keeps_the_queue() {
+    let grace = Duration::from_secs(30);
+    let data = tempfile::tempdir().unwrap();
+    let (mut sphd, address) = spawn_sphd_with(
+        data.path(),
+        &["--shutdown-grace-seconds", &grace.as_secs().to_string()],
+    );
+    let http = reqwest::Client::new();
+    let submit = |case: String| {
+        let http = http.clone();
+        let url = format!("http://{address}/v1/jobs");
+        async move {
+            let r = http.post(url).body(case).send().await.unwrap();
+            assert_eq!(r.status(), StatusCode::ACCEPTED);
+            r.json::<JobInfo>().await.unwrap()
+        }
+    };
+    let running = submit(common::case_until(1000.0)).await;
+    let queued = submit(SMALL_CASE.to_string()).await;
+    let url = format!("http://{address}/v1/jobs/{}", running.id);
+    for _ in 0..6000 {
+        let info: JobInfo = http.get(&url).send().await.unwrap().json().await.unwrap();
+        if info.step >= 2000 {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    let term = Command::new("kill")
+        .args(["-TERM", &sphd.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(term.success());
+    let sent = Instant::now();
+    let exit = loop {
+        if let Some(exit) = sphd.try_wait().unwrap() {
+            break exit;
+        }
+        if sent.elapsed() > 2 * grace {
+            let _ = sphd.kill();
+            panic!("sphd still runs {:?} after SIGTERM", sent.elapsed());
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let took = sent.elapsed();
+    assert!(exit.success(), "{exit:?}");
+    assert!(took < grace, "sphd took {took:?} to stop");
+
+    let dir = data.path().join("jobs").join(&running.id);
+    let stored: JobInfo =
+        serde_json::from_slice(&fs::read(dir.join("status.json")).unwrap()).unwrap();
+    assert_eq!(stored.status, JobStatus::Failed);
+    assert_eq!(
+        stored.error.as_deref(),
+        Some("interrupted: the server shut down")
+    );
+    assert!(!dir.join("recording.mcap.partial").exists());
+    let recording = sph_runner::recording::read(&dir.join("recording.mcap")).unwrap();
+    let recorded: Vec<u64> = recording.diagnostics.iter().map(|d| d.step).collect();
+    assert!(recorded.len() > 2000, "{} steps recorded", recorded.len());
+    assert_eq!(recorded, (0..=stored.step).collect::<Vec<_>>());
+    let end = recording.statuses.last().unwrap();
+    assert_eq!(
+        (end.status, end.error.as_deref(), end.step),
+        (JobStatus::Failed, stored.error.as_deref(), stored.step)
+    );
+    let waiting = data
+        .path()
+        .join("jobs")
+        .join(&queued.id)
+        .join("status.json");
+    let waiting: JobInfo = serde_json::from_slice(&fs::read(waiting).unwrap()).unwrap();
+    assert_eq!(waiting.status, JobStatus::Queued);
+
+    let server = Server::start(config(data.path())).await;
+    assert_eq!(
+        server.wait_finished(&queued.id).await.status,
+        JobStatus::Succeeded
     );
     server.stop().await;
 }

@@ -3,12 +3,16 @@
 
 use std::collections::BTreeMap;
 use std::ops::Bound;
-use std::sync::{Arc, Mutex, MutexGuard, RwLock};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, RwLock};
+use std::time::{Duration, Instant};
 
 use sph_proto::{parse_case, JobInfo, JobList, JobStatus, Limits, StatusRecord, StreamMessage};
 
 use super::queue::{Pending, Queue, QueueFull};
 use super::{runner, Job, Store};
+use sph_runner::recorder::is_storage_full;
+
 use crate::error::ApiError;
 use crate::ids::{new_id, now_rfc3339};
 use crate::stream::Hub;
@@ -21,32 +25,106 @@ pub struct Settings {
     pub max_queue: usize,
     pub max_recording_bytes: u64,
     pub stream_buffer: usize,
+    /// Submissions are refused (507) while the data directory has less free space than this.
+    pub min_free_bytes: u64,
 }
 
 #[derive(Debug)]
 pub struct Manager {
     jobs: RwLock<BTreeMap<String, Arc<Job>>>,
     queue: Mutex<Queue>,
+    /// Signalled (with the queue's lock) whenever a running job ends.
+    job_ended: Condvar,
+    /// Set once the server shuts down: no job starts, running ones stop at their next step.
+    pub(super) stopping: Arc<AtomicBool>,
     pub(super) store: Store,
     pub(super) pool: rayon::ThreadPool,
     pub(super) settings: Settings,
 }
 
 impl Manager {
-    /// Loads every job of `store` (failing those that were interrupted), ready to accept more.
+    /// Loads every job of `store` (failing those that were interrupted while running, queuing
+    /// again, in their original order, those that were waiting); [`Manager::start`] starts them.
     pub fn open(store: Store, pool: rayon::ThreadPool, settings: Settings) -> anyhow::Result<Self> {
-        let jobs = store
-            .load_all(crate::recorded::recover)?
-            .into_iter()
-            .map(|info| (info.id.clone(), Arc::new(Job::new(info, None))))
-            .collect();
+        let mut queue = Queue::new(settings.max_jobs, settings.max_queue);
+        let mut jobs = BTreeMap::new();
+        // By id, that is in creation order.
+        for mut info in store.load_all(crate::recorded::recover)? {
+            if info.status == JobStatus::Queued {
+                match requeue(&store, &info, &settings) {
+                    Ok((case, case_json)) => {
+                        let queued = Arc::new(Hub::new(settings.stream_buffer));
+                        queued.publish(&StreamMessage::Status(queued_status()));
+                        let job = Arc::new(Job::new(info.clone(), Some(Arc::clone(&queued))));
+                        tracing::info!(job = info.id, "queued again");
+                        queue.requeue(Pending {
+                            job: Arc::clone(&job),
+                            case,
+                            case_json,
+                        });
+                        jobs.insert(info.id.clone(), job);
+                        continue;
+                    }
+                    Err(why) => {
+                        tracing::warn!(job = info.id, error = why, "queued job not run");
+                        super::job::apply_status(
+                            &mut info,
+                            &StatusRecord {
+                                status: JobStatus::Failed,
+                                step: 0,
+                                t: 0.0,
+                                error: Some(why),
+                            },
+                        );
+                        if let Err(e) = store.write_status(&info) {
+                            tracing::warn!(error = format!("{e:#}"), "status not written");
+                        }
+                    }
+                }
+            }
+            jobs.insert(info.id.clone(), Arc::new(Job::new(info, None)));
+        }
         Ok(Manager {
             jobs: RwLock::new(jobs),
-            queue: Mutex::new(Queue::new(settings.max_jobs, settings.max_queue)),
+            queue: Mutex::new(queue),
+            job_ended: Condvar::new(),
+            stopping: Arc::new(AtomicBool::new(false)),
             store,
             pool,
             settings,
         })
+    }
+
+    /// Starts the jobs queued at start-up while run slots are free.
+    pub fn start(self: &Arc<Self>) {
+        self.dispatch();
+    }
+
+    /// The server is shutting down: submissions are refused, no queued job starts (they stay
+    /// queued on disk for the next start), and each running job stops at its next step,
+    /// failed "interrupted: the server shut down", its recording finished.
+    pub fn shut_down(&self) {
+        self.stopping.store(true, Ordering::Relaxed);
+        let (running, queued) = self.load();
+        tracing::info!(running, queued, "stopping the jobs");
+    }
+
+    /// Waits until no job runs, at most `timeout`; whether none does.
+    pub fn wait_idle(&self, timeout: Duration) -> bool {
+        let deadline = Instant::now() + timeout;
+        let mut queue = self.lock_queue();
+        while queue.running() > 0 {
+            let now = Instant::now();
+            if now >= deadline {
+                return false;
+            }
+            queue = self
+                .job_ended
+                .wait_timeout(queue, deadline - now)
+                .unwrap_or_else(|p| p.into_inner())
+                .0;
+        }
+        true
     }
 
     pub fn store(&self) -> &Store {
@@ -55,7 +133,11 @@ impl Manager {
 
     /// Validates `case_json`, stores the job and queues it.
     pub fn submit(self: &Arc<Self>, case_json: String) -> Result<JobInfo, ApiError> {
+        if self.stopping.load(Ordering::Relaxed) {
+            return Err(ApiError::ShuttingDown);
+        }
         let case = parse_case(&case_json, &self.settings.limits)?;
+        self.check_free_space()?;
         let info = JobInfo {
             id: new_id(),
             name: case.name.clone(),
@@ -70,12 +152,7 @@ impl Manager {
             error: None,
         };
         let hub = Arc::new(Hub::new(self.settings.stream_buffer));
-        hub.publish(&StreamMessage::Status(StatusRecord {
-            status: JobStatus::Queued,
-            step: 0,
-            t: 0.0,
-            error: None,
-        }));
+        hub.publish(&StreamMessage::Status(queued_status()));
         let job = Arc::new(Job::new(info.clone(), Some(hub)));
         {
             // Under the queue lock, so that a full queue refuses before anything is stored.
@@ -83,9 +160,15 @@ impl Manager {
             queue
                 .check_room()
                 .map_err(|QueueFull(n)| ApiError::QueueFull(n))?;
-            self.store
-                .create(&info, &case_json)
-                .map_err(ApiError::Internal)?;
+            self.store.create(&info, &case_json).map_err(|e| {
+                if is_storage_full(e.as_ref()) {
+                    ApiError::InsufficientStorage(
+                        "no space left on device for the job's files".into(),
+                    )
+                } else {
+                    ApiError::Internal(e)
+                }
+            })?;
             self.write_jobs().insert(info.id.clone(), Arc::clone(&job));
             queue
                 .push(Pending {
@@ -174,6 +257,23 @@ impl Manager {
         Ok(())
     }
 
+    /// 507 while the data directory has less free space than the margin.
+    fn check_free_space(&self) -> Result<(), ApiError> {
+        let margin = self.settings.min_free_bytes;
+        match self.store.free_bytes() {
+            Ok(free) if free < margin => Err(ApiError::InsufficientStorage(format!(
+                "the data directory has {free} bytes free, less than the server's margin of \
+                 {margin} bytes (--min-free-bytes): delete finished jobs to make room"
+            ))),
+            Ok(_) => Ok(()),
+            Err(e) => {
+                // Not knowing is no reason to refuse: a full disk still fails cleanly.
+                tracing::warn!(error = %e, "free space unknown");
+                Ok(())
+            }
+        }
+    }
+
     /// `(running, waiting)` job counts.
     pub fn load(&self) -> (usize, usize) {
         let queue = self.lock_queue();
@@ -183,6 +283,9 @@ impl Manager {
     /// Starts waiting jobs while run slots are free.
     fn dispatch(self: &Arc<Self>) {
         loop {
+            if self.stopping.load(Ordering::Relaxed) {
+                return;
+            }
             let next = self.lock_queue().start_next();
             match next {
                 Some(pending) => runner::spawn(Arc::clone(self), pending),
@@ -194,6 +297,7 @@ impl Manager {
     /// Called by a driver thread when its job has ended.
     pub(super) fn job_ended(self: &Arc<Self>) {
         self.lock_queue().finished();
+        self.job_ended.notify_all();
         self.dispatch();
     }
 
@@ -208,4 +312,33 @@ impl Manager {
     fn write_jobs(&self) -> std::sync::RwLockWriteGuard<'_, BTreeMap<String, Arc<Job>>> {
         self.jobs.write().unwrap_or_else(|p| p.into_inner())
     }
+}
+
+/// The first message of a queued job's stream.
+fn queued_status() -> StatusRecord {
+    StatusRecord {
+        status: JobStatus::Queued,
+        step: 0,
+        t: 0.0,
+        error: None,
+    }
+}
+
+/// The case of a job found queued at start-up, validated again (the limits may have changed);
+/// the reason it cannot run otherwise.
+fn requeue(
+    store: &Store,
+    info: &JobInfo,
+    settings: &Settings,
+) -> Result<(sph_proto::Case, String), String> {
+    let path = store.case(&info.id);
+    let case_json = std::fs::read_to_string(&path).map_err(|e| {
+        format!(
+            "not run after a restart: cannot read {}: {e}",
+            path.display()
+        )
+    })?;
+    let case = parse_case(&case_json, &settings.limits)
+        .map_err(|e| format!("not run after a restart: {e}"))?;
+    Ok((case, case_json))
 }

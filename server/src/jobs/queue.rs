@@ -54,6 +54,12 @@ impl Queue {
         Ok(())
     }
 
+    /// Appends a job found queued at start-up, whatever the queue's length: it was accepted
+    /// once and is not refused now.
+    pub fn requeue(&mut self, job: Pending) {
+        self.waiting.push_back(job);
+    }
+
     /// The next job to start, if a slot is free; it then counts as running.
     pub fn start_next(&mut self) -> Option<Pending> {
         if self.running >= self.max_running {

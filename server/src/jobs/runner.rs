@@ -3,6 +3,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use sph_engine::Frame;
@@ -15,6 +16,9 @@ use crate::stream::Hub;
 
 /// The recording's size is checked at every frame and at least every this many steps.
 const SIZE_CHECK_STEPS: u64 = 1000;
+
+/// The error of a job stopped because the server shut down.
+pub const SHUT_DOWN: &str = "interrupted: the server shut down";
 
 /// Starts the job's driver thread; the job's run slot is released when it ends.
 pub(super) fn spawn(manager: Arc<Manager>, pending: Pending) {
@@ -97,6 +101,7 @@ struct JobObserver {
     hub: Option<Arc<Hub>>,
     store: Store,
     partial: PathBuf,
+    stopping: Arc<AtomicBool>,
     max_recording_bytes: u64,
     next_size_check: u64,
 }
@@ -108,6 +113,7 @@ impl JobObserver {
             hub: job.hub(),
             store: manager.store.clone(),
             partial: manager.store.partial(&job.id),
+            stopping: Arc::clone(&manager.stopping),
             max_recording_bytes: manager.settings.max_recording_bytes,
             next_size_check: SIZE_CHECK_STEPS,
         }
@@ -151,6 +157,9 @@ impl Observer for JobObserver {
     /// The info and `status.json` are updated before watchers hear of the change, so that a
     /// watcher who sees the terminal status and asks for the job sees it finished.
     fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
+        if s.status.is_terminal() {
+            self.recover_unfinished_recording(s);
+        }
         let info = self.job.apply(s);
         if let Err(e) = self.store.write_status(&info) {
             tracing::error!(error = format!("{e:#}"), "cannot write the job status");
@@ -159,7 +168,33 @@ impl Observer for JobObserver {
         Ok(())
     }
 
+    /// A user's cancel, or the server shutting down.
     fn cancelled(&self) -> bool {
-        self.job.cancel_requested()
+        self.job.cancel_requested() || self.stopping.load(Ordering::Relaxed)
+    }
+
+    /// A stop that is not the user's cancel is the server's shutdown.
+    fn stop_reason(&self) -> Option<String> {
+        (!self.job.cancel_requested() && self.stopping.load(Ordering::Relaxed))
+            .then(|| SHUT_DOWN.to_string())
+    }
+}
+
+impl JobObserver {
+    /// A recording the runner could not finish (its writes failed) is recovered into a
+    /// readable file before anyone hears the job ended; on a full disk that fails too, and the
+    /// `.partial` stays (served as it is, recovered at the next start, freed by DELETE).
+    fn recover_unfinished_recording(&self, end: &StatusRecord) {
+        let recording = self.store.recording(&self.job.id);
+        if !self.partial.exists() || recording.exists() {
+            return;
+        }
+        let reason = end.error.as_deref().unwrap_or("failed");
+        if let Err(e) = crate::recorded::recover(&self.partial, reason) {
+            tracing::warn!(
+                error = format!("{e:#}"),
+                "unfinished recording kept as .partial"
+            );
+        }
     }
 }

@@ -62,12 +62,17 @@ pub async fn recording(
             status.as_str()
         )));
     }
-    let path = state.jobs.store().recording(&job.id);
+    let mut path = state.jobs.store().recording(&job.id);
     if !tokio::fs::try_exists(&path).await.unwrap_or(false) {
-        return Err(ApiError::NotFound(format!(
-            "job {} has no recording",
-            job.id
-        )));
+        // A recording that could not be finished (a full disk) is served as it stands: every
+        // complete chunk reads, with a lenient reader.
+        path = state.jobs.store().partial(&job.id);
+        if !tokio::fs::try_exists(&path).await.unwrap_or(false) {
+            return Err(ApiError::NotFound(format!(
+                "job {} has no recording",
+                job.id
+            )));
+        }
     }
     let response = ServeFile::new(&path)
         .oneshot(request)

@@ -1,11 +1,14 @@
 //! Submitting, listing, inspecting, cancelling and deleting jobs.
 
-use axum::body::Bytes;
-use axum::extract::rejection::{BytesRejection, QueryRejection};
+use std::time::Duration;
+
+use axum::body::Body;
+use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
-use axum::http::{header, StatusCode};
+use axum::http::{header, HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
+use futures_util::StreamExt;
 use serde::Deserialize;
 use sph_proto::{JobInfo, JobList};
 
@@ -21,18 +24,11 @@ const MAX_PAGE: usize = 1000;
 /// `POST /v1/jobs`: 202 with `Location` and the queued job.
 pub async fn submit(
     State(state): State<AppState>,
-    body: Result<Bytes, BytesRejection>,
+    headers: HeaderMap,
+    body: Body,
 ) -> Result<Response, ApiError> {
-    let body = body.map_err(|e| {
-        if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
-            ApiError::PayloadTooLarge {
-                limit: state.max_body,
-            }
-        } else {
-            ApiError::BadRequest(e.body_text())
-        }
-    })?;
-    let text = String::from_utf8(body.to_vec())
+    let body = read_body(&headers, body, state.max_body, state.body_timeout).await?;
+    let text = String::from_utf8(body)
         .map_err(|_| ApiError::BadRequest("the body is not UTF-8".into()))?;
     let jobs = state.jobs.clone();
     let info = blocking(move || jobs.submit(text)).await?;
@@ -43,6 +39,51 @@ pub async fn submit(
         Json(info),
     )
         .into_response())
+}
+
+/// The whole body, at most `limit` bytes (413 beyond, at once when `Content-Length` says so),
+/// arriving within `timeout` (408 after: a client that declares a body and sends less does
+/// not hold the connection).
+async fn read_body(
+    headers: &HeaderMap,
+    body: Body,
+    limit: usize,
+    timeout: Duration,
+) -> Result<Vec<u8>, ApiError> {
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    if declared.is_some_and(|n| n > limit as u64) {
+        return Err(ApiError::PayloadTooLarge { limit });
+    }
+    let deadline = tokio::time::Instant::now() + timeout;
+    let mut stream = body.into_data_stream();
+    let mut out = Vec::with_capacity(declared.map_or(0, |n| n as usize));
+    loop {
+        match tokio::time::timeout_at(deadline, stream.next()).await {
+            Err(_) => {
+                return Err(ApiError::RequestTimeout(format!(
+                    "the request body did not arrive within {} s ({} of {} bytes received)",
+                    timeout.as_secs(),
+                    out.len(),
+                    declared.map_or_else(|| "?".to_string(), |n| n.to_string())
+                )))
+            }
+            Ok(None) => return Ok(out),
+            Ok(Some(Err(e))) => {
+                return Err(ApiError::BadRequest(format!(
+                    "the request body could not be read: {e}"
+                )))
+            }
+            Ok(Some(Ok(chunk))) => {
+                if out.len() + chunk.len() > limit {
+                    return Err(ApiError::PayloadTooLarge { limit });
+                }
+                out.extend_from_slice(&chunk);
+            }
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]

@@ -5,17 +5,27 @@ mod jobs;
 mod meta;
 mod watch;
 
-use axum::extract::DefaultBodyLimit;
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::http::{header, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{middleware, Router};
 use tower_http::trace::{DefaultMakeSpan, DefaultOnResponse, TraceLayer};
 use tracing::Level;
 
-use crate::error::ApiError;
+use crate::error::{ApiError, PROBLEM_JSON};
 use crate::ids;
 use crate::state::AppState;
 
-/// The application: every route, the token guard, the body limit and a tracing span per request.
+/// Longest request target (path and query) accepted, in bytes (414 beyond).
+pub const MAX_URI_BYTES: usize = 8 * 1024;
+
+/// The most of a bare error's body kept as the problem's detail.
+const MAX_BARE_DETAIL: usize = 1024;
+
+/// The application: every route, the token guard, the body limit, problem+json for every
+/// error and a tracing span per request.
 pub fn router(state: AppState) -> Router {
     Router::new()
         .route("/v1/health", get(meta::health))
@@ -32,6 +42,7 @@ pub fn router(state: AppState) -> Router {
             state.clone(),
             crate::auth::require_token,
         ))
+        .layer(middleware::from_fn(problem_details))
         .layer(DefaultBodyLimit::max(state.max_body))
         .layer(
             TraceLayer::new_for_http()
@@ -57,4 +68,56 @@ async fn blocking<T: Send + 'static>(
     tokio::task::spawn_blocking(f)
         .await
         .map_err(ApiError::internal)?
+}
+
+/// Every error as problem+json: 414 for a request target longer than [`MAX_URI_BYTES`], and
+/// the bare answers made outside the handlers (a path that does not decode, 400; a method a
+/// route lacks, OPTIONS included, 405 with its `Allow`; a bad `Range`, 416 with its
+/// `Content-Range`) rewritten with the same status, their text as the detail.
+async fn problem_details(request: Request, next: Next) -> Response {
+    let target = request
+        .uri()
+        .path_and_query()
+        .map_or(0, |p| p.as_str().len());
+    if target > MAX_URI_BYTES {
+        return ApiError::Status {
+            status: StatusCode::URI_TOO_LONG,
+            detail: format!("the request target is {target} bytes long, beyond {MAX_URI_BYTES}"),
+        }
+        .into_response();
+    }
+    let response = next.run(request).await;
+    let status = response.status();
+    let is_problem = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(PROBLEM_JSON.as_bytes()));
+    if !(status.is_client_error() || status.is_server_error()) || is_problem {
+        return response;
+    }
+    let (parts, body) = response.into_parts();
+    let text = axum::body::to_bytes(body, MAX_BARE_DETAIL)
+        .await
+        .map(|b| String::from_utf8_lossy(&b).trim().to_string())
+        .unwrap_or_default();
+    let detail = if text.is_empty() {
+        match status {
+            StatusCode::METHOD_NOT_ALLOWED => "this resource does not take that method".into(),
+            StatusCode::RANGE_NOT_SATISFIABLE => "the range is outside the file".into(),
+            _ => status.canonical_reason().unwrap_or("error").to_string(),
+        }
+    } else {
+        text
+    };
+    let mut problem = ApiError::Status { status, detail }.into_response();
+    // What the answer said besides its body stands: `Allow`, `Content-Range`…
+    for (name, value) in &parts.headers {
+        if name != header::CONTENT_TYPE && name != header::CONTENT_LENGTH {
+            problem
+                .headers_mut()
+                .entry(name)
+                .or_insert_with(|| value.clone());
+        }
+    }
+    problem
 }

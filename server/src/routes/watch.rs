@@ -39,7 +39,10 @@ fn every(every: Option<u64>) -> Result<u64, ApiError> {
 fn upgrade(
     ws: Result<WebSocketUpgrade, WebSocketUpgradeRejection>,
 ) -> Result<WebSocketUpgrade, ApiError> {
-    ws.map_err(|e| ApiError::BadRequest(format!("a WebSocket is needed here: {}", e.body_text())))
+    // `sph.v1` is answered when offered (a browser offering `bearer.TOKEN` must get one of its
+    // protocols back; see auth.rs).
+    ws.map(|ws| ws.protocols([crate::auth::SUBPROTOCOL]))
+        .map_err(|e| ApiError::BadRequest(format!("a WebSocket is needed here: {}", e.body_text())))
 }
 
 /// `GET /v1/jobs/{id}/stream?every=N`.

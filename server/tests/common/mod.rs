@@ -12,8 +12,12 @@ use sph_proto::{JobInfo, JobStatus, StreamMessage};
 use sph_server::Config;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
+use tokio_tungstenite::tungstenite::client::IntoClientRequest;
+use tokio_tungstenite::tungstenite::handshake::client::Request;
+use tokio_tungstenite::tungstenite::http::HeaderValue;
 use tokio_tungstenite::tungstenite::protocol::frame::coding::CloseCode;
 use tokio_tungstenite::tungstenite::Message;
+use tokio_tungstenite::{MaybeTlsStream, WebSocketStream};
 
 /// A 1D shock tube of 200 particles that ends after about 260 steps.
 pub const SMALL_CASE: &str = r#"{
@@ -174,7 +178,25 @@ impl Server {
 /// Everything a WebSocket watcher of `url` receives, and whether the stream ended with a
 /// normal close frame.
 pub async fn watch(url: &str) -> (Vec<StreamMessage>, bool) {
-    let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
+    let (ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
+    read_socket(ws).await
+}
+
+/// A WebSocket handshake request for `url` with extra `headers`.
+pub fn ws_request(url: &str, headers: &[(&'static str, &str)]) -> Request {
+    let mut request = url.into_client_request().unwrap();
+    for (name, value) in headers {
+        request
+            .headers_mut()
+            .insert(*name, HeaderValue::from_str(value).unwrap());
+    }
+    request
+}
+
+/// Everything an open WebSocket receives until it closes, and whether it closed normally.
+pub async fn read_socket(
+    mut ws: WebSocketStream<MaybeTlsStream<tokio::net::TcpStream>>,
+) -> (Vec<StreamMessage>, bool) {
     let mut messages = Vec::new();
     while let Some(m) = ws.next().await {
         match m.unwrap() {
