@@ -130,3 +130,38 @@ fn sph_run_writes_the_same_layout_as_the_server() {
     assert_eq!(local.diagnostics, remote.diagnostics);
     assert_eq!(local.frames, remote.frames);
 }
+
+#[test]
+fn the_cli_sends_its_token_for_requests_and_streams() {
+    let server = common::Server::start_with(|c| c.token = Some("cli-s3cret".into()));
+    let case = common::repo().join("cases/sod_1d.json");
+    // Without the token even a read is refused: exit 1, one line naming the 401.
+    let o = sph(&server, &["list"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("401"), "{}", text(&o));
+    // With it, submit --follow reads the stream (WebSocket) to the end.
+    let o = sph(
+        &server,
+        &[
+            "--token",
+            "cli-s3cret",
+            "--json",
+            "submit",
+            case.to_str().unwrap(),
+            "--follow",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let last: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&o.stdout).lines().last().unwrap()).unwrap();
+    assert_eq!(last["status"], "succeeded");
+    let o = sph(&server, &["--token", "cli-s3cret", "--json", "list"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let job: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&o.stdout).lines().next().unwrap()).unwrap();
+    let id = job["id"].as_str().unwrap();
+    let o = sph(&server, &["--token", "cli-s3cret", "--json", "watch", id]);
+    assert!(o.status.success(), "{}", text(&o));
+    let o = sph(&server, &["watch", id]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+}

@@ -145,6 +145,10 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         let finished = r.status(&status).and_then(|()| r.finish());
         match finished {
             Ok(path) => recording = Some(path),
+            // A run that failed already keeps its reason (the recording's own failure, say,
+            // of which this is only the echo: "attempted another write after a write
+            // method failed").
+            Err(_) if status.status == JobStatus::Failed => {}
             Err(e) => status = failed(status.step, status.t, recording_failed(&e)),
         }
     }

@@ -117,7 +117,7 @@ async fn a_full_disk_fails_the_job_plainly_and_loses_nothing() {
     cfg.min_free_bytes = 1 << 20;
     let server = Server::start(cfg.clone()).await;
 
-    // 2000 particles, a frame every ~20 steps: megabytes within a second.
+    // 4000 particles, a frame every few steps: megabytes within a second.
     let big =
         refined_case(10, 1000.0).replace(r#""frame_interval": 0.05"#, r#""frame_interval": 0.002"#);
     let job = server.submit(&big).await;

@@ -21,8 +21,21 @@ impl Server {
     }
 
     pub fn start_in(data: tempfile::TempDir) -> Server {
+        Self::start_configured(data, |_| {})
+    }
+
+    /// A server whose configuration `configure` changes first (a token, say).
+    pub fn start_with(configure: impl FnOnce(&mut sph_server::Config)) -> Server {
+        Self::start_configured(tempfile::tempdir().unwrap(), configure)
+    }
+
+    fn start_configured(
+        data: tempfile::TempDir,
+        configure: impl FnOnce(&mut sph_server::Config),
+    ) -> Server {
         let mut config = sph_server::Config::with_data(data.path());
         config.threads = 2;
+        configure(&mut config);
         let (tx, rx) = tokio::sync::oneshot::channel::<()>();
         let (addr_tx, addr_rx) = std::sync::mpsc::channel();
         let thread = std::thread::spawn(move || {
