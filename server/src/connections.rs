@@ -1,8 +1,8 @@
 //! Accepting connections: at most `--max-connections` at once (a WebSocket counts until it
-//! closes; beyond the limit a connection is answered 503 problem+json and closed), headers
-//! within `--header-timeout-seconds` (hyper closes a connection whose request head is late,
-//! without an answer: it has no request to answer yet), and a graceful stop that lets the
-//! requests in flight finish.
+//! closes; beyond the limit a connection is answered 503 problem+json and closed), request
+//! headers within `--header-timeout-seconds` (408 problem+json for the first request of a
+//! connection, whose head is read here; hyper closes a connection whose later request is late,
+//! without an answer), and a graceful stop that lets the requests in flight finish.
 
 use std::future::Future;
 use std::io;
@@ -108,11 +108,24 @@ pub async fn serve(
 /// Serves one connection (HTTP/1.1, upgrades to WebSocket allowed) until it closes or the
 /// server stops (then after its request in flight).
 async fn connection(
-    io: Counted,
+    mut io: Counted,
     app: Router,
     limits: ConnectionLimits,
     mut stop: watch::Receiver<bool>,
 ) {
+    let head = match first_head(&mut io, limits.header_timeout).await {
+        Ok(head) => head,
+        Err(Some((status, detail))) => {
+            answer_and_close(&mut io.stream, status, &detail).await;
+            return;
+        }
+        Err(None) => return,
+    };
+    let io = Prefixed {
+        prefix: head,
+        at: 0,
+        inner: io,
+    };
     let mut builder = hyper::server::conn::http1::Builder::new();
     builder
         .timer(TokioTimer::new())
@@ -133,15 +146,82 @@ async fn connection(
     }
 }
 
+/// Longest request head read before hyper takes over (431 beyond), and longest request line
+/// (414 beyond: hyper's own limit, 64 KiB, would answer with an empty body).
+const MAX_HEAD_BYTES: usize = 64 * 1024;
+const MAX_REQUEST_LINE_BYTES: usize = crate::routes::MAX_URI_BYTES + 64;
+
+/// The first request's head, read here rather than by hyper so that a late or oversized one
+/// gets a problem+json answer (408, 414, 431); later requests on the connection are hyper's,
+/// which closes a connection whose head is late without an answer. `Err(None)`: the client
+/// went away, or sent nothing at all in time (there is nothing to answer).
+async fn first_head(
+    io: &mut Counted,
+    timeout: Duration,
+) -> Result<Vec<u8>, Option<(StatusCode, String)>> {
+    let deadline = tokio::time::Instant::now() + timeout;
+    let mut head = Vec::with_capacity(1024);
+    let mut buf = [0u8; 4096];
+    loop {
+        if head.windows(4).any(|w| w == b"\r\n\r\n") {
+            return Ok(head);
+        }
+        let line = head
+            .windows(2)
+            .position(|w| w == b"\r\n")
+            .unwrap_or(head.len());
+        if line > MAX_REQUEST_LINE_BYTES {
+            return Err(Some((
+                StatusCode::URI_TOO_LONG,
+                format!("the request line is longer than {MAX_REQUEST_LINE_BYTES} bytes"),
+            )));
+        }
+        if head.len() > MAX_HEAD_BYTES {
+            return Err(Some((
+                StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+                format!("the request head is longer than {MAX_HEAD_BYTES} bytes"),
+            )));
+        }
+        match tokio::time::timeout_at(deadline, io.stream.read(&mut buf)).await {
+            Ok(Ok(0)) | Ok(Err(_)) => return Err(None),
+            Ok(Ok(n)) => head.extend_from_slice(&buf[..n]),
+            Err(_) if head.is_empty() => return Err(None),
+            Err(_) => {
+                return Err(Some((
+                    StatusCode::REQUEST_TIMEOUT,
+                    format!(
+                        "the request headers did not arrive within {} s",
+                        timeout.as_secs()
+                    ),
+                )))
+            }
+        }
+    }
+}
+
 /// Answers a connection beyond the limit with 503 and closes it.
 async fn refuse(mut stream: TcpStream, max: u32) {
-    let body = problem_body(
+    answer_and_close(
+        &mut stream,
         StatusCode::SERVICE_UNAVAILABLE,
         &format!("the server is serving its limit of {max} connections; try again shortly"),
-    );
+    )
+    .await;
+}
+
+/// Writes one problem+json answer outside hyper, then closes the connection.
+async fn answer_and_close(stream: &mut TcpStream, status: StatusCode, detail: &str) {
+    let body = problem_body(status, detail);
+    let retry = if status == StatusCode::SERVICE_UNAVAILABLE {
+        "retry-after: 1\r\n"
+    } else {
+        ""
+    };
     let head = format!(
-        "HTTP/1.1 503 Service Unavailable\r\ncontent-type: {PROBLEM_JSON}\r\n\
-         content-length: {}\r\nretry-after: 1\r\nconnection: close\r\n\r\n",
+        "HTTP/1.1 {} {}\r\ncontent-type: {PROBLEM_JSON}\r\n\
+         content-length: {}\r\n{retry}connection: close\r\n\r\n",
+        status.as_u16(),
+        status.canonical_reason().unwrap_or("Error"),
         body.len()
     );
     let _ = tokio::time::timeout(REFUSAL_TIMEOUT, async {
@@ -201,5 +281,63 @@ impl AsyncWrite for Counted {
 
     fn is_write_vectored(&self) -> bool {
         self.stream.is_write_vectored()
+    }
+}
+
+/// The connection with the bytes already read from it put back in front, for hyper.
+struct Prefixed {
+    prefix: Vec<u8>,
+    at: usize,
+    inner: Counted,
+}
+
+impl AsyncRead for Prefixed {
+    fn poll_read(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &mut ReadBuf<'_>,
+    ) -> Poll<io::Result<()>> {
+        let this = &mut *self;
+        if this.at < this.prefix.len() {
+            let n = buf.remaining().min(this.prefix.len() - this.at);
+            buf.put_slice(&this.prefix[this.at..this.at + n]);
+            this.at += n;
+            if this.at == this.prefix.len() {
+                this.prefix = Vec::new();
+                this.at = 0;
+            }
+            return Poll::Ready(Ok(()));
+        }
+        Pin::new(&mut this.inner).poll_read(cx, buf)
+    }
+}
+
+impl AsyncWrite for Prefixed {
+    fn poll_write(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &[u8],
+    ) -> Poll<io::Result<usize>> {
+        Pin::new(&mut self.inner).poll_write(cx, buf)
+    }
+
+    fn poll_flush(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.inner).poll_flush(cx)
+    }
+
+    fn poll_shutdown(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.inner).poll_shutdown(cx)
+    }
+
+    fn poll_write_vectored(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        bufs: &[io::IoSlice<'_>],
+    ) -> Poll<io::Result<usize>> {
+        Pin::new(&mut self.inner).poll_write_vectored(cx, bufs)
+    }
+
+    fn is_write_vectored(&self) -> bool {
+        self.inner.is_write_vectored()
     }
 }

@@ -54,7 +54,7 @@ async fn a_body_that_does_not_arrive_gets_408_problem_json() {
 }
 
 #[tokio::test]
-async fn headers_that_never_end_close_the_connection() {
+async fn headers_that_never_end_get_408_problem_json() {
     let data = tempfile::tempdir().unwrap();
     let mut cfg = config(data.path());
     cfg.header_timeout_seconds = 1;
@@ -64,10 +64,21 @@ async fn headers_that_never_end_close_the_connection() {
         .write_all(b"GET /v1/health HTTP/1.1\r\nhost: x\r\nx-slow: ")
         .await
         .unwrap();
-    assert!(
-        read_to_close(&mut stream).await.is_some(),
-        "the connection is still open after {LIVENESS:?}"
-    );
+    let answer = read_to_close(&mut stream)
+        .await
+        .expect("the server answers and closes");
+    assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+    assert!(answer.contains("application/problem+json"), "{answer}");
+    // A later request of a kept-alive connection that stalls is closed (by hyper).
+    let mut stream = TcpStream::connect(server.addr).await.unwrap();
+    stream
+        .write_all(b"GET /v1/health HTTP/1.1\r\nhost: x\r\n\r\nGET /v1/health HTTP/1.1\r\n")
+        .await
+        .unwrap();
+    let answer = read_to_close(&mut stream)
+        .await
+        .expect("the server closes the connection");
+    assert!(answer.starts_with("HTTP/1.1 200"), "{answer}");
     // The server still serves others.
     let r = server
         .http
@@ -76,6 +87,37 @@ async fn headers_that_never_end_close_the_connection() {
         .await
         .unwrap();
     assert_eq!(r.status(), StatusCode::OK);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn an_overlong_request_line_or_head_gets_problem_json() {
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    // Beyond hyper's own 64 KiB limit too, where it would answer 414 with an empty body.
+    for (request, status) in [
+        (
+            format!(
+                "GET /v1/jobs/{} HTTP/1.1\r\nhost: x\r\n\r\n",
+                "A".repeat(70_000)
+            ),
+            "HTTP/1.1 414",
+        ),
+        (
+            format!(
+                "GET /v1/health HTTP/1.1\r\nhost: x\r\nx-big: {}\r\n\r\n",
+                "b".repeat(70_000)
+            ),
+            "HTTP/1.1 431",
+        ),
+    ] {
+        let mut stream = TcpStream::connect(server.addr).await.unwrap();
+        // The server may answer before it has read everything: a failed write is fine.
+        let _ = stream.write_all(request.as_bytes()).await;
+        let answer = read_to_close(&mut stream).await.expect("an answer");
+        assert!(answer.starts_with(status), "{status}: {answer}");
+        assert!(answer.contains("application/problem+json"), "{answer}");
+    }
     server.stop().await;
 }
 
