@@ -136,6 +136,20 @@ impl Api {
     }
 }
 
+/// The token in `path` (surrounding whitespace, such as the final newline, ignored).
+pub fn read_token_file(path: &Path) -> Result<String, ApiError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ApiError::Other(format!("--token-file {}: {e}", path.display())))?;
+    let token = text.trim();
+    if token.is_empty() {
+        return Err(ApiError::Other(format!(
+            "--token-file {}: the file holds no token",
+            path.display()
+        )));
+    }
+    Ok(token.to_string())
+}
+
 /// One line from a problem+json body: `422 Unprocessable Entity: /pointer: detail; …`.
 pub fn problem_line(status: u16, body: &str) -> String {
     let Ok(v) = serde_json::from_str::<serde_json::Value>(body) else {

@@ -28,6 +28,9 @@ struct Cli {
     /// Bearer token for a server started with --token.
     #[arg(long, global = true, env = "SPH_TOKEN", hide_env_values = true)]
     token: Option<String>,
+    /// File holding the bearer token (keeps it out of `ps` and the environment).
+    #[arg(long, global = true, env = "SPH_TOKEN_FILE", conflicts_with = "token")]
+    token_file: Option<PathBuf>,
     /// Machine output: one JSON object per line.
     #[arg(long, global = true)]
     json: bool,
@@ -154,7 +157,13 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let json = cli.json;
-    let api = || Api::new(&cli.server, cli.token.clone());
+    let api = || {
+        let token = match &cli.token_file {
+            Some(path) => Some(sph_client::api::read_token_file(path)?),
+            None => cli.token.clone(),
+        };
+        Api::new(&cli.server, token)
+    };
     let result = match cli.command {
         Command::Run {
             case,

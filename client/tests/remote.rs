@@ -164,4 +164,19 @@ fn the_cli_sends_its_token_for_requests_and_streams() {
     assert!(o.status.success(), "{}", text(&o));
     let o = sph(&server, &["watch", id]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    // The token from a file, its newline ignored.
+    let file = server.data.path().join("token");
+    std::fs::write(&file, "cli-s3cret\n").unwrap();
+    let o = sph(
+        &server,
+        &["--token-file", file.to_str().unwrap(), "status", id],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    std::fs::write(&file, "").unwrap();
+    let o = sph(
+        &server,
+        &["--token-file", file.to_str().unwrap(), "status", id],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("holds no token"), "{}", text(&o));
 }

@@ -294,7 +294,11 @@ fn tait_parameters() {
         .as_object_mut()
         .unwrap()
         .remove("rho0");
-    malformed(&c.to_string(), "/physics/eos/tait/rho0", "missing field `rho0`");
+    malformed(
+        &c.to_string(),
+        "/physics/eos/tait/rho0",
+        "missing field `rho0`",
+    );
 }
 
 #[test]
