@@ -372,6 +372,10 @@ async fn sigterm_closes_the_running_job_within_the_grace_period_and_keeps_the_qu
         }
         tokio::time::sleep(Duration::from_millis(10)).await;
     }
+    // A watcher of the running job hears its end before sphd exits.
+    let url = format!("ws://{address}/v1/jobs/{}/stream?every=1000", running.id);
+    let (ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
+    let watcher = tokio::spawn(common::read_socket(ws));
     let term = Command::new("kill")
         .args(["-TERM", &sphd.id().to_string()])
         .status()
@@ -410,6 +414,14 @@ async fn sigterm_closes_the_running_job_within_the_grace_period_and_keeps_the_qu
         (end.status, end.error.as_deref(), end.step),
         (JobStatus::Failed, stored.error.as_deref(), stored.step)
     );
+    let (messages, closed) = watcher.await.unwrap();
+    assert!(closed, "the stream was closed normally");
+    match messages.last() {
+        Some(StreamMessage::Status(s)) => {
+            assert_eq!((s.status, s.step), (JobStatus::Failed, stored.step))
+        }
+        other => panic!("the stream ends with {other:?}"),
+    }
     let waiting = data
         .path()
         .join("jobs")
