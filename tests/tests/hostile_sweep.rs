@@ -175,26 +175,86 @@ fn refused_cases() -> Vec<(&'static str, Vec<u8>, u16)> {
         ("not JSON", b"{".to_vec(), 400),
         ("an array", b"[]".to_vec(), 400),
         ("null", b"null".to_vec(), 400),
-        ("trailing garbage", [preset("sod_1d").as_bytes(), b" x"].concat(), 400),
+        (
+            "trailing garbage",
+            [preset("sod_1d").as_bytes(), b" x"].concat(),
+            400,
+        ),
         ("not UTF-8", b"{\"name\": \"\xff\xfe\"}".to_vec(), 400),
         ("nested 10,000 deep", deep.into_bytes(), 400),
         ("a number beyond f64", beyond_f64(), 400),
-        ("an unknown key", sod_with("/time", json!({"end": 0.2, "ende": 1})), 400),
+        (
+            "an unknown key",
+            sod_with("/time", json!({"end": 0.2, "ende": 1})),
+            400,
+        ),
         ("a missing key", sod_with("/time", json!({})), 400),
-        ("a string for a number", sod_with("/time/end", json!("0.2")), 400),
+        (
+            "a string for a number",
+            sod_with("/time/end", json!("0.2")),
+            400,
+        ),
         ("dimension 4", sod_with("/dimension", json!(4)), 422),
-        ("negative spacing", sod_with("/particles/0/spacing", json!(-0.01)), 422),
-        ("zero spacing", sod_with("/particles/0/spacing", json!(0.0)), 422),
-        ("a denormal density", sod_with("/particles/0/density", json!(5e-324)), 422),
-        ("a vanishing spacing", sod_with("/particles/0/spacing", json!(1e-300)), 422),
-        ("frame interval 1e-300", sod_with("/output/frame_interval", json!(1e-300)), 422),
-        ("frame interval 1e-12", sod_with("/output/frame_interval", json!(1e-12)), 422),
-        ("a negative end time", sod_with("/time/end", json!(-1.0)), 422),
-        ("too many boundaries", sod_with("/domain/boundaries", json!(["wall", "wall"])), 422),
-        ("a block outside the domain", sod_with("/particles/0/box/min", json!([-5.0])), 422),
-        ("a 1,000-character name", sod_with("/name", json!("x".repeat(1000))), 422),
-        ("a name with a path", sod_with("/name", json!("../../etc/passwd")), 422),
-        ("gamma 1", sod_with("/physics/eos/ideal_gas/gamma", json!(1.0)), 422),
+        (
+            "negative spacing",
+            sod_with("/particles/0/spacing", json!(-0.01)),
+            422,
+        ),
+        (
+            "zero spacing",
+            sod_with("/particles/0/spacing", json!(0.0)),
+            422,
+        ),
+        (
+            "a denormal density",
+            sod_with("/particles/0/density", json!(5e-324)),
+            422,
+        ),
+        (
+            "a vanishing spacing",
+            sod_with("/particles/0/spacing", json!(1e-300)),
+            422,
+        ),
+        (
+            "frame interval 1e-300",
+            sod_with("/output/frame_interval", json!(1e-300)),
+            422,
+        ),
+        (
+            "frame interval 1e-12",
+            sod_with("/output/frame_interval", json!(1e-12)),
+            422,
+        ),
+        (
+            "a negative end time",
+            sod_with("/time/end", json!(-1.0)),
+            422,
+        ),
+        (
+            "too many boundaries",
+            sod_with("/domain/boundaries", json!(["wall", "wall"])),
+            422,
+        ),
+        (
+            "a block outside the domain",
+            sod_with("/particles/0/box/min", json!([-5.0])),
+            422,
+        ),
+        (
+            "a 1,000-character name",
+            sod_with("/name", json!("x".repeat(1000))),
+            422,
+        ),
+        (
+            "a name with a path",
+            sod_with("/name", json!("../../etc/passwd")),
+            422,
+        ),
+        (
+            "gamma 1",
+            sod_with("/physics/eos/ideal_gas/gamma", json!(1.0)),
+            422,
+        ),
         ("too large a body", vec![b' '; 2 << 20], 413),
     ]
 }
@@ -205,7 +265,12 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
     let mut checked = 0;
     for (name, body, status) in refused_cases() {
         let a = send(&server, &submit(&body));
-        assert_eq!(a.status, status, "{name}: {}", String::from_utf8_lossy(&a.body));
+        assert_eq!(
+            a.status,
+            status,
+            "{name}: {}",
+            String::from_utf8_lossy(&a.body)
+        );
         assert_problem(name, &a);
         checked += 1;
     }
@@ -218,20 +283,32 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
     let requests: Vec<(&str, Vec<u8>)> = vec![
         ("an unknown job", get(&format!("/v1/jobs/{unknown}"))),
         ("a job id that is not one", get("/v1/jobs/not-an-id")),
-        ("traversal in the id", get("/v1/jobs/..%2F..%2Fetc%2Fpasswd")),
+        (
+            "traversal in the id",
+            get("/v1/jobs/..%2F..%2Fetc%2Fpasswd"),
+        ),
         ("a raw traversal", get("/v1/jobs/../../etc/passwd")),
         ("%FF in the path", get("/v1/jobs/%FF")),
         ("an unknown resource", get("/v2/anything")),
         ("a 20,000-byte path", get(&long_path)),
         ("OPTIONS", request("OPTIONS", "/v1/jobs", "", b"")),
         ("PUT on jobs", request("PUT", "/v1/jobs", "", b"{}")),
-        ("PATCH on a job", request("PATCH", &format!("/v1/jobs/{id}"), "", b"{}")),
+        (
+            "PATCH on a job",
+            request("PATCH", &format!("/v1/jobs/{id}"), "", b"{}"),
+        ),
         ("a bad limit", get("/v1/jobs?limit=abc")),
         ("a zero limit", get("/v1/jobs?limit=0")),
         ("an unknown query key", get("/v1/jobs?limits=3")),
-        ("a stream without an upgrade", get(&format!("/v1/jobs/{id}/stream"))),
+        (
+            "a stream without an upgrade",
+            get(&format!("/v1/jobs/{id}/stream")),
+        ),
         ("every=0", get(&format!("/v1/jobs/{id}/stream?every=0"))),
-        ("a negative replay speed", get(&format!("/v1/jobs/{id}/replay?speed=-1"))),
+        (
+            "a negative replay speed",
+            get(&format!("/v1/jobs/{id}/replay?speed=-1")),
+        ),
         (
             "a Range beyond the file",
             request(
@@ -241,12 +318,26 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
                 b"",
             ),
         ),
-        ("cancel of a finished job", request("POST", &format!("/v1/jobs/{id}/cancel"), "", b"")),
-        ("cancel of an unknown job", request("POST", &format!("/v1/jobs/{unknown}/cancel"), "", b"")),
-        ("delete of an unknown job", request("DELETE", &format!("/v1/jobs/{unknown}"), "", b"")),
+        (
+            "cancel of a finished job",
+            request("POST", &format!("/v1/jobs/{id}/cancel"), "", b""),
+        ),
+        (
+            "cancel of an unknown job",
+            request("POST", &format!("/v1/jobs/{unknown}/cancel"), "", b""),
+        ),
+        (
+            "delete of an unknown job",
+            request("DELETE", &format!("/v1/jobs/{unknown}"), "", b""),
+        ),
         (
             "a case of the wrong media type",
-            request("POST", "/v1/jobs", "Content-Type: text/plain\r\n", preset("sod_1d").as_bytes()),
+            request(
+                "POST",
+                "/v1/jobs",
+                "Content-Type: text/plain\r\n",
+                preset("sod_1d").as_bytes(),
+            ),
         ),
     ];
     for (name, raw) in &requests {
