@@ -11,7 +11,9 @@ services:
       SPHD_BIND: 0.0.0.0:8080
       SPHD_DATA: /data
       SPHD_MAX_JOBS: "1"
-      # SPHD_TOKEN: change-me   # require a bearer token on mutating endpoints
+      # A bearer token for every request but /v1/health (docs/security.md); better as a file:
+      # SPHD_TOKEN_FILE: /run/secrets/sphd_token
+      SPHD_SHUTDOWN_GRACE_SECONDS: "10"
     volumes:
       - sph-data:/data
     healthcheck:
@@ -20,6 +22,9 @@ services:
       timeout: 3s
       retries: 3
     restart: unless-stopped
+    # Longer than SPHD_SHUTDOWN_GRACE_SECONDS, so that running jobs close their recordings
+    # before Docker sends SIGKILL.
+    stop_grace_period: 30s
 
 volumes:
   sph-data:

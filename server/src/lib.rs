@@ -40,6 +40,7 @@ mod connections;
 pub mod error;
 pub mod ids;
 pub mod jobs;
+mod origin;
 pub mod recorded;
 mod routes;
 pub mod state;

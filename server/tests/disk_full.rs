@@ -107,6 +107,10 @@ async fn post(server: &Server, case: &str) -> reqwest::Response {
 async fn a_full_disk_fails_the_job_plainly_and_loses_nothing() {
     let mount = match Tmpfs::mount("4m") {
         Ok(m) => m,
+        // CI runs as root and sets SPH_REQUIRE_TMPFS: there a missing mount is a failure.
+        Err(why) if std::env::var_os("SPH_REQUIRE_TMPFS").is_some() => {
+            panic!("SPH_REQUIRE_TMPFS is set but a tmpfs cannot be mounted: {why}")
+        }
         Err(why) => {
             println!("SKIPPED: needs a tmpfs mount (root): {why}");
             return;

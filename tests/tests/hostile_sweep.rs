@@ -33,9 +33,24 @@ fn send(server: &Server, request: &[u8]) -> Answer {
     stream
         .set_read_timeout(Some(Duration::from_secs(30)))
         .unwrap();
-    stream.write_all(request).unwrap();
+    // A server may answer (414, 413, 431) and close before the whole request is sent: the
+    // write then fails, and the answer is what counts.
+    let _ = stream.write_all(request);
     let mut raw = Vec::new();
-    stream.read_to_end(&mut raw).unwrap();
+    let mut buf = [0u8; 8192];
+    loop {
+        match stream.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => raw.extend_from_slice(&buf[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            // A reset after the answer (the rest of our request unread) ends it too.
+            Err(e) if !raw.is_empty() => {
+                println!("read ended by {e} after {} bytes", raw.len());
+                break;
+            }
+            Err(e) => panic!("no answer: {e}"),
+        }
+    }
     let split = raw
         .windows(4)
         .position(|w| w == b"\r\n\r\n")
@@ -90,7 +105,11 @@ fn dechunk(mut body: &[u8]) -> Vec<u8> {
 }
 
 fn get(path: &str) -> Vec<u8> {
-    format!("GET {path} HTTP/1.1\r\nHost: sweep\r\nConnection: close\r\n\r\n").into_bytes()
+    get_with(path, "")
+}
+
+fn get_with(path: &str, extra: &str) -> Vec<u8> {
+    format!("GET {path} HTTP/1.1\r\nHost: sweep\r\nConnection: close\r\n{extra}\r\n").into_bytes()
 }
 
 fn request(method: &str, path: &str, extra: &str, body: &[u8]) -> Vec<u8> {
@@ -331,12 +350,29 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
             request("DELETE", &format!("/v1/jobs/{unknown}"), "", b""),
         ),
         (
-            "a case of the wrong media type",
+            "a cross-site page's text/plain submission",
             request(
                 "POST",
                 "/v1/jobs",
-                "Content-Type: text/plain\r\n",
+                "Content-Type: text/plain\r\nOrigin: http://evil.example\r\n",
                 preset("sod_1d").as_bytes(),
+            ),
+        ),
+        (
+            "a cross-site page's cancel",
+            request(
+                "POST",
+                &format!("/v1/jobs/{id}/cancel"),
+                "Origin: http://evil.example\r\n",
+                b"",
+            ),
+        ),
+        (
+            "a cross-site page's WebSocket",
+            get_with(
+                &format!("/v1/jobs/{id}/stream"),
+                "Origin: http://evil.example\r\nUpgrade: websocket\r\n\
+                 Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n",
             ),
         ),
     ];

@@ -26,8 +26,8 @@ pub const MAX_URI_BYTES: usize = 8 * 1024;
 /// The most of a bare error's body kept as the problem's detail.
 const MAX_BARE_DETAIL: usize = 1024;
 
-/// The application: every route, the token guard, the body limit, problem+json for every
-/// error and a tracing span per request.
+/// The application: every route, the token guard, the cross-origin guard, the body limit,
+/// problem+json for every error and a tracing span per request.
 pub fn router(state: AppState) -> Router {
     Router::new()
         .route("/v1/health", get(meta::health))
@@ -44,6 +44,7 @@ pub fn router(state: AppState) -> Router {
             state.clone(),
             crate::auth::require_token,
         ))
+        .layer(middleware::from_fn(crate::origin::same_origin))
         .layer(middleware::from_fn(problem_details))
         .layer(DefaultBodyLimit::max(state.max_body))
         .layer(
