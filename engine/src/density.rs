@@ -1,5 +1,5 @@
-//! Summation density with the smoothing length from the density (Price 2012, §2.7; NUMERICS.md
-//! "Interpolation"):
+//! Summation density with the smoothing length from the density (Price 2012, §2.7; docs/numerics.md
+//! "Density and smoothing length"):
 //!
 //! `ρ_a = Σ_b m_b W_ab(h_a)` (the sum includes `b = a`), `h_a = η (m_a/ρ_a)^{1/d}`,
 //! solved together per particle by Newton–Raphson on `f(h) = Σ_b m_b W_ab(h) − m_a (η/h)^d`,

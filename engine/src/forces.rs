@@ -1,6 +1,6 @@
 //! The pair loop: symmetric momentum equation with grad-h terms, the internal-energy equation,
 //! the continuity equation, and whichever viscosity, conductivity and body force the scene
-//! enables (NUMERICS.md, "Equations of motion"; Price 2012 eq. 35 and 38):
+//! enables (docs/numerics.md, "Equations of motion"; Price 2012 eq. 35 and 38):
 //!
 //! `dv_a/dt = −Σ_b m_b [P_a/(Ω_a ρ_a²) ∇_a W_ab(h_a) + P_b/(Ω_b ρ_b²) ∇_a W_ab(h_b) + Π_ab ∇_a W̄_ab] + g`
 //! `du_a/dt = P_a/(Ω_a ρ_a²) Σ_b m_b v_ab·∇_a W_ab(h_a) + ½ Σ_b m_b Π_ab v_ab·∇_a W̄_ab + conductivity`

@@ -1,4 +1,4 @@
-//! The time step: the minimum over particles of the CFL and acceleration limits (NUMERICS.md,
+//! The time step: the minimum over particles of the CFL and acceleration limits (docs/numerics.md,
 //! "Time integration"; Monaghan 1992 §10):
 //!
 //! `Δt_CFL = C h_a / v_sig,a`, `v_sig,a = max_b ½(c_a + c_b) − min(0, v_ab·r̂_ab)` (the notes'

@@ -1,4 +1,4 @@
-//! The MCAP layout of a job's recording (DESIGN.md §2): topics, encodings, schema names, the
+//! The MCAP layout of a job's recording (docs/design.md §2): topics, encodings, schema names, the
 //! point-cloud fields, and how simulation time maps to `log_time`.
 
 /// Per-step diagnostics, JSON with the jsonschema of [`crate::DiagnosticsRecord`].

@@ -1,4 +1,4 @@
-//! The MCAP recorder of a job (DESIGN.md §2, layout in [`sph_proto::mcap_layout`]).
+//! The MCAP recorder of a job (docs/design.md §2, layout in [`sph_proto::mcap_layout`]).
 //!
 //! A recording is written to `{path}.partial` and renamed to `path` by [`Recorder::finish`], so
 //! a file under the final name is always complete. What it holds, in file order:

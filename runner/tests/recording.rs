@@ -1,4 +1,4 @@
-//! The MCAP recording of a job (DESIGN.md §2), checked with the `mcap` crate's own reader and
+//! The MCAP recording of a job (docs/design.md §2), checked with the `mcap` crate's own reader and
 //! with `sph_runner::recording`; and recovery of `.partial` files cut at arbitrary points.
 
 use std::collections::BTreeMap;

@@ -1,6 +1,6 @@
 //! `sph-server`: `sphd`, the HTTP/WebSocket server of the SPH simulation service.
 //!
-//! [`app`] builds the axum application (the routes of DESIGN.md §2) from an [`AppState`];
+//! [`app`] builds the axum application (the routes of docs/design.md §2) from an [`AppState`];
 //! [`serve`] runs it on a bound listener until SIGINT or SIGTERM, so that tests can bind
 //! 127.0.0.1:0. Jobs run one driver thread each on a shared rayon pool (never on tokio's
 //! threads), wait in a FIFO queue for one of `--max-jobs` slots, stream their messages to any

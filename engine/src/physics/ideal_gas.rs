@@ -1,4 +1,5 @@
-//! Ideal-gas equation of state: `P = (γ − 1) ρ u`, `c = sqrt(γ P / ρ)` (NUMERICS.md, EOS).
+//! Ideal-gas equation of state: `P = (γ − 1) ρ u`, `c = sqrt(γ P / ρ)` (docs/numerics.md,
+//! "Equations of state").
 //! Units: P in the case's pressure unit, u specific (per unit mass), c a speed.
 
 /// An ideal gas with adiabatic index γ > 1.

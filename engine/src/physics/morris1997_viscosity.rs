@@ -1,4 +1,4 @@
-//! Laminar viscosity of Morris, Fox & Zhu 1997 (JCP 136:214, eq. 8; NUMERICS.md):
+//! Laminar viscosity of Morris, Fox & Zhu 1997 (JCP 136:214, eq. 8; docs/numerics.md):
 //!
 //! `(ν∇²v)_a = Σ_b m_b (μ_a + μ_b) r_ab·∇_a W_ab / (ρ_a ρ_b (r_ab² + ε h̄²)) v_ab`, `μ = ρ ν`.
 //!

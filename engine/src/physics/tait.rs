@@ -1,4 +1,4 @@
-//! Tait / Cole equation of state for weakly compressible liquids (Monaghan 1994; NUMERICS.md,
+//! Tait / Cole equation of state for weakly compressible liquids (Monaghan 1994; docs/numerics.md,
 //! "Equations of state"):
 //!
 //! `P = B [(ρ/ρ0)^γ − 1] + P_b`, `B = ρ0 c0² / γ`, `c = c0 (ρ/ρ0)^{(γ−1)/2}`,

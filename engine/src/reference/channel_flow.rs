@@ -1,5 +1,5 @@
 //! Plane channel flows started from rest, with their series solutions (Morris, Fox & Zhu 1997,
-//! JCP 136:214, eq. 21–22; NUMERICS.md "Reference solutions"), y the distance from the plate at
+//! JCP 136:214, eq. 21–22; docs/numerics.md "Reference solutions"), y the distance from the plate at
 //! rest, L the distance between the plates:
 //!
 //! - **Poiseuille**, plates at rest, body force F along the flow:

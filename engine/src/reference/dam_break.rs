@@ -1,6 +1,6 @@
 //! The collapse of a liquid column against a wall (dam break over a dry bed): the surge front
 //! against the measurements of Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, 312, for a
-//! column of width a and height 2a (NUMERICS.md, "Dam break").
+//! column of width a and height 2a (docs/numerics.md, "Reference solutions").
 //!
 //! Martin & Moyce scale the front position Z (distance of the leading edge from the wall the
 //! column stood against) by the column width, `Z/a`, and time by the free-fall scale,

@@ -1,7 +1,7 @@
 //! The lid-driven cavity against Ghia, Ghia & Shin (1982), "High-Re solutions for
 //! incompressible flow using the Navier–Stokes equations and a multigrid method", J. Comput.
 //! Phys. 48, 387–411, Table I: the u-velocity on the vertical centre line of a square cavity
-//! whose top wall (the lid) slides along +x, at Re = U L/ν = 100 (NUMERICS.md, "Reference
+//! whose top wall (the lid) slides along +x, at Re = U L/ν = 100 (docs/numerics.md, "Reference
 //! solutions").
 //!
 //! **The centre line of a frame** ([`LidDrivenCavity::centre_line`]) is measured on the fluid

@@ -1,4 +1,4 @@
-//! The decaying Taylor–Green vortex in a periodic square box of side L (NUMERICS.md, "Reference
+//! The decaying Taylor–Green vortex in a periodic square box of side L (docs/numerics.md, "Reference
 //! solutions"; Taylor & Green 1937), an exact solution of the incompressible Navier–Stokes
 //! equations:
 //!

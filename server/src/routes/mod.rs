@@ -1,4 +1,4 @@
-//! The REST and WebSocket routes of DESIGN.md §2.
+//! The REST and WebSocket routes of docs/design.md §2.
 
 mod data;
 mod jobs;
