@@ -116,10 +116,10 @@ fn null_energies_pass_through_and_time_comes_from_the_message() {
     d.total_energy = f64::INFINITY;
     recorder.diagnostics(&d).unwrap();
     recorder.finish().unwrap();
-    assert!(
-        sph_runner::recording::read(&path).is_err(),
-        "a DiagnosticsRecord cannot hold null"
-    );
+    // The typed reader takes a null for NaN (an infinity was written as null too).
+    let typed = sph_runner::recording::read(&path).unwrap();
+    assert!(typed.diagnostics[0].kinetic_energy.is_nan());
+    assert!(typed.diagnostics[0].total_energy.is_nan());
     let mut seen = Vec::new();
     let tail = for_each_logged(File::open(&path).unwrap(), ReadMode::default(), |logged| {
         if let Logged::Diagnostics { step, t, json } = logged {

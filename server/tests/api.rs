@@ -63,15 +63,7 @@ async fn a_small_case_runs_to_success_and_serves_its_data() {
     assert_eq!(r.status(), StatusCode::PARTIAL_CONTENT);
     assert_eq!(&r.bytes().await.unwrap()[..], &whole[1..5]);
 
-    let list: JobList = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let list = server.list().await;
     assert_eq!(list.jobs, [done]);
     let r = server
         .http

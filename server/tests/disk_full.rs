@@ -14,7 +14,7 @@ use std::process::Command;
 use common::{config, refined_case, Server, SMALL_CASE};
 use reqwest::StatusCode;
 use serde_json::Value;
-use sph_proto::{JobInfo, JobList, JobStatus};
+use sph_proto::{JobInfo, JobStatus};
 
 /// A tmpfs mounted on a temporary directory, unmounted when dropped (even after a panic).
 struct Tmpfs {
@@ -119,6 +119,8 @@ async fn a_full_disk_fails_the_job_plainly_and_loses_nothing() {
     let data = mount.path();
     let mut cfg = config(data);
     cfg.min_free_bytes = 1 << 20;
+    // The case asks for 500,001 frames (it fills the disk long before its end).
+    cfg.max_frames = 1_000_000;
     let server = Server::start(cfg.clone()).await;
 
     // 4000 particles, a frame every few steps: megabytes within a second.
@@ -177,15 +179,7 @@ async fn a_full_disk_fails_the_job_plainly_and_loses_nothing() {
     assert_eq!(temporary_files(data), Vec::<PathBuf>::new());
 
     // After the restart on the full disk the job is listed, and DELETE frees its space.
-    let list: JobList = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let list = server.list().await;
     assert_eq!(list.jobs.len(), 1);
     assert_eq!(list.jobs[0].status, JobStatus::Failed);
     let r = server

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use common::{config, final_status, steps, watch, Server, SMALL_CASE};
 use reqwest::StatusCode;
-use sph_proto::{JobInfo, JobList, JobStatus, StreamMessage};
+use sph_proto::{JobInfo, JobStatus, StreamMessage};
 
 #[tokio::test]
 async fn jobs_survive_a_restart() {
@@ -31,15 +31,7 @@ async fn jobs_survive_a_restart() {
     server.stop().await;
 
     let server = Server::start(config(data.path())).await;
-    let list: JobList = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let list = server.list().await;
     assert_eq!(list.jobs, std::slice::from_ref(&before));
     assert_eq!(server.job(&job.id).await, before);
     assert_eq!(server.diagnostics(&job.id).await, diagnostics);
@@ -220,15 +212,7 @@ async fn jobs_whose_status_is_broken_are_listed_failed_and_can_be_deleted() {
     fs::remove_file(dir(&missing.id).join("status.json")).unwrap();
 
     let server = Server::start(config(data.path())).await;
-    let list: JobList = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let list = server.list().await;
     assert_eq!(list.jobs.len(), 2, "{list:?}");
     for job in [&torn, &missing] {
         let info = server.job(&job.id).await;

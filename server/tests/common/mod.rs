@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use futures_util::StreamExt;
 use reqwest::StatusCode;
-use sph_proto::{JobInfo, JobStatus, StreamMessage};
+use sph_proto::{JobInfo, JobList, JobStatus, StreamMessage};
 use sph_server::Config;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
@@ -120,6 +120,13 @@ impl Server {
             "{}",
             r.text().await.unwrap()
         );
+        r.json().await.unwrap()
+    }
+
+    /// `GET /v1/jobs`: the first page of jobs, newest first.
+    pub async fn list(&self) -> JobList {
+        let r = self.http.get(self.url("/v1/jobs")).send().await.unwrap();
+        assert_eq!(r.status(), StatusCode::OK);
         r.json().await.unwrap()
     }
 
