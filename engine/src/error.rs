@@ -62,12 +62,14 @@ pub enum EngineError {
     },
     #[error(
         "step {step}: particle {particle} left the domain along axis {axis} (at {position}): \
-         it crossed a wall"
+         {how}"
     )]
     Leak {
         step: u64,
         particle: usize,
         axis: usize,
+        /// Through what: the axis's wall particles, or an open face.
+        how: &'static str,
         position: f64,
     },
     /// A sum over the particles (an energy, a momentum, the mass) overflowed or became NaN

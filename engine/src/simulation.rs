@@ -725,10 +725,18 @@ impl<const D: usize> Simulation<D> {
             for k in 0..D {
                 let open = matches!(dom.boundaries[k], Boundary::Solid | Boundary::None);
                 if open && (p.x[i][k] < dom.min[k] || p.x[i][k] > dom.max[k]) {
+                    let how = match dom.boundaries[k] {
+                        Boundary::Solid => "it crossed the wall particles",
+                        _ => {
+                            "the axis is open (\"none\"): nothing holds the fluid there but \
+                             wall blocks"
+                        }
+                    };
                     return Err(EngineError::Leak {
                         step,
                         particle: i,
                         axis: k,
+                        how,
                         position: p.x[i][k],
                     });
                 }

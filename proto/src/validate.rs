@@ -97,6 +97,11 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
 
 /// A tait case without `c0` needs something to derive it from.
 fn derived_sound_speed(c: &mut Checker, case: &Case) {
+    // A gravity whose magnitude overflows is named by the derived scales' check instead.
+    let g = case.physics.gravity.as_deref().unwrap_or(&[]);
+    if !g.iter().map(|x| x * x).sum::<f64>().is_finite() {
+        return;
+    }
     if let Eos::Tait { c0: None, .. } = case.physics.eos {
         if case.expected_max_speed() <= 0.0 {
             c.push(

@@ -139,3 +139,12 @@ fn more_frames_than_the_limit() {
         )]
     );
 }
+
+#[test]
+fn a_gravity_whose_magnitude_overflows() {
+    // Each component is a finite float; |g|² is not. Before, the case was told that without
+    // gravity c0 could not be derived.
+    let mut c = liquid();
+    c["physics"]["gravity"] = json!([0.0, -1e300]);
+    refused(c, "/physics/gravity", "the derived magnitude |g| overflows");
+}

@@ -1,7 +1,7 @@
 //! The quantities the engine derives from a case's inputs, each an ordinary float: a particle's
 //! volume and mass, its smoothing length and the kernel's scale `1/h^(d+1)`, an ideal gas's
 //! specific internal energy, sound speed and `P/ρ²`, a liquid's sound speed c0 and stiffness
-//! `B = ρ0 c0²/γ`. Every input can be finite and in range while one of these underflows to 0 (a
+//! `B = ρ0 c0²/γ`, the magnitude of gravity. Every input can be finite and in range while one of these underflows to 0 (a
 //! density of 5e-324 gives a mass of 0, then an h of 0 and NaN densities) or overflows to ∞; such
 //! a case is refused here, at the pointer of the input that causes it, naming the quantity.
 
@@ -84,6 +84,16 @@ pub(crate) fn derived_scales(c: &mut Checker, case: &Case) {
                     "pressure term P/ρ²",
                     pressure / (b.density * b.density),
                 );
+        }
+    }
+    if let Some(g) = case.physics.gravity.as_deref() {
+        let magnitude = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !magnitude.is_finite() {
+            c.push(
+                "/physics/gravity",
+                "the derived magnitude |g| overflows (its square is beyond the float range)",
+            );
+            return;
         }
     }
     if let Eos::Tait {
