@@ -65,12 +65,7 @@ async fn a_small_case_runs_to_success_and_serves_its_data() {
 
     let list = server.list().await;
     assert_eq!(list.jobs, [done]);
-    let r = server
-        .http
-        .get(server.url("/v1/schema/case"))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get("/v1/schema/case").await;
     let schema: Value = r.json().await.unwrap();
     assert!(schema["properties"]["dimension"].is_object(), "{schema}");
     server.stop().await;
@@ -114,18 +109,13 @@ async fn bad_input_is_refused_with_problem_details() {
         "/v1/jobs/..%2F..%2Fetc".to_string(),
         "/v1/nothing".to_string(),
     ] {
-        let r = server.http.get(server.url(&path)).send().await.unwrap();
+        let r = server.get(&path).await;
         assert_eq!(r.status(), StatusCode::NOT_FOUND, "{path}");
         problem_of(&r);
     }
     let r = server.cancel(&unknown).await;
     assert_eq!(r.status(), StatusCode::NOT_FOUND);
-    let r = server
-        .http
-        .get(server.url("/v1/jobs?limit=0"))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get("/v1/jobs?limit=0").await;
     assert_eq!(r.status(), StatusCode::BAD_REQUEST);
 
     let job = server.submit(SMALL_CASE).await;
@@ -161,12 +151,7 @@ async fn a_running_job_is_cancelled_and_its_recording_finished() {
     let r = server.cancel(&job.id).await;
     assert_eq!(r.status(), StatusCode::CONFLICT);
 
-    let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{}/recording", job.id)))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&format!("/v1/jobs/{}/recording", job.id)).await;
     assert_eq!(r.status(), StatusCode::OK);
     let (messages, closed) =
         common::watch(&server.ws(&format!("/v1/jobs/{}/stream", job.id))).await;
@@ -256,7 +241,7 @@ async fn a_token_guards_every_endpoint_but_health() {
         "/v1/schema/case".to_string(),
     ];
     for path in &reads {
-        let r = server.http.get(server.url(path)).send().await.unwrap();
+        let r = server.get(path).await;
         assert_eq!(r.status(), StatusCode::UNAUTHORIZED, "{path}");
         problem_of(&r);
     }
@@ -349,13 +334,7 @@ async fn a_read_token_reads_and_public_read_opens_reads() {
         .unwrap();
     assert_eq!(r.status(), StatusCode::FORBIDDEN);
     problem_of(&r);
-    let r = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .bearer_auth("r")
-        .send()
-        .await
-        .unwrap();
+    let r = server.get_as("/v1/jobs", "r").await;
     assert_eq!(r.status(), StatusCode::OK);
     server.stop().await;
 
@@ -363,12 +342,7 @@ async fn a_read_token_reads_and_public_read_opens_reads() {
     cfg.token = Some("w".into());
     cfg.public_read = true;
     let server = Server::start(cfg).await;
-    let r = server
-        .http
-        .get(server.url("/v1/jobs"))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get("/v1/jobs").await;
     assert_eq!(r.status(), StatusCode::OK);
     let r = server
         .http
@@ -509,12 +483,7 @@ async fn the_list_is_newest_first_and_paginated() {
     }
     let server = &server;
     let get = |query: String| async move {
-        let r = server
-            .http
-            .get(server.url(&format!("/v1/jobs{query}")))
-            .send()
-            .await
-            .unwrap();
+        let r = server.get(&format!("/v1/jobs{query}")).await;
         assert_eq!(r.status(), StatusCode::OK);
         r.json::<JobList>().await.unwrap()
     };

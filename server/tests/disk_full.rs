@@ -142,12 +142,7 @@ async fn a_full_disk_fails_the_job_plainly_and_loses_nothing() {
         (done.status, done.error.clone())
     );
     // The recording could not be finished (no room to copy it): what was written is served.
-    let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{}/recording", job.id)))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&format!("/v1/jobs/{}/recording", job.id)).await;
     assert_eq!(r.status(), StatusCode::OK);
     let bytes = r.bytes().await.unwrap();
     assert!(bytes.len() > 1 << 20 && bytes.starts_with(b"\x89MCAP0\r\n"));

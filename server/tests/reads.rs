@@ -120,12 +120,7 @@ fn raw_steps(messages: &[serde_json::Value]) -> Vec<u64> {
 /// The body of a `/diagnostics` answer read as far as it goes: its lines and whether it ended
 /// with an error (a transfer cut short) rather than normally.
 async fn diagnostics_body(server: &Server, id: &str) -> (Vec<serde_json::Value>, bool) {
-    let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{id}/diagnostics")))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&format!("/v1/jobs/{id}/diagnostics")).await;
     assert_eq!(r.status(), StatusCode::OK);
     let mut r = r;
     let mut body = Vec::new();
@@ -261,12 +256,7 @@ async fn a_recording_deleted_behind_the_servers_back_is_a_404() {
     let id = stored_job(data.path(), 10, None);
     let server = Server::start(config(data.path())).await;
     std::fs::remove_file(recording(data.path(), &id)).unwrap();
-    let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{id}/diagnostics")))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&format!("/v1/jobs/{id}/diagnostics")).await;
     problem(r, StatusCode::NOT_FOUND, "recording.mcap is missing").await;
     // The stream of the finished job still ends with its status.
     let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{id}/stream"))).await;

@@ -21,12 +21,7 @@ async fn jobs_survive_a_restart() {
     let before = server.wait_finished(&job.id).await;
     let diagnostics = server.diagnostics(&job.id).await;
     let recording_url = format!("/v1/jobs/{}/recording", job.id);
-    let recording = server
-        .http
-        .get(server.url(&recording_url))
-        .send()
-        .await
-        .unwrap();
+    let recording = server.get(&recording_url).await;
     let recording = recording.bytes().await.unwrap();
     server.stop().await;
 
@@ -35,12 +30,7 @@ async fn jobs_survive_a_restart() {
     assert_eq!(list.jobs, std::slice::from_ref(&before));
     assert_eq!(server.job(&job.id).await, before);
     assert_eq!(server.diagnostics(&job.id).await, diagnostics);
-    let r = server
-        .http
-        .get(server.url(&recording_url))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&recording_url).await;
     assert_eq!(r.status(), StatusCode::OK);
     assert_eq!(r.bytes().await.unwrap(), recording);
     let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", job.id))).await;
@@ -295,12 +285,7 @@ async fn a_killed_server_recovers_the_recording_of_its_running_job() {
     let after = server.job(&job.id).await;
     assert_eq!(after.status, JobStatus::Failed);
     assert_eq!(after.error.as_deref(), Some("interrupted"));
-    let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{}/recording", job.id)))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get(&format!("/v1/jobs/{}/recording", job.id)).await;
     assert_eq!(r.status(), StatusCode::OK);
     let (messages, closed) =
         watch(&server.ws(&format!("/v1/jobs/{}/replay?speed=0", job.id))).await;

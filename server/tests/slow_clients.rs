@@ -80,12 +80,7 @@ async fn headers_that_never_end_get_408_problem_json() {
         .expect("the server closes the connection");
     assert!(answer.starts_with("HTTP/1.1 200"), "{answer}");
     // The server still serves others.
-    let r = server
-        .http
-        .get(server.url("/v1/health"))
-        .send()
-        .await
-        .unwrap();
+    let r = server.get("/v1/health").await;
     assert_eq!(r.status(), StatusCode::OK);
     server.stop().await;
 }

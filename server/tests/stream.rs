@@ -91,11 +91,8 @@ async fn every_n_decimates_and_keeps_the_last_step() {
     assert_eq!(steps(&messages), expected);
     assert_eq!(final_status(&messages), JobStatus::Succeeded);
     let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{}/stream?every=0", job.id)))
-        .send()
-        .await
-        .unwrap();
+        .get(&format!("/v1/jobs/{}/stream?every=0", job.id))
+        .await;
     assert_eq!(r.status(), reqwest::StatusCode::BAD_REQUEST);
     server.stop().await;
 }
@@ -123,11 +120,8 @@ async fn finished_jobs_stream_and_replay_their_recording() {
         assert_eq!(final_status(&replayed), JobStatus::Succeeded);
     }
     let r = server
-        .http
-        .get(server.url(&format!("/v1/jobs/{}/replay?speed=-1", job.id)))
-        .send()
-        .await
-        .unwrap();
+        .get(&format!("/v1/jobs/{}/replay?speed=-1", job.id))
+        .await;
     assert_eq!(r.status(), reqwest::StatusCode::BAD_REQUEST);
     server.stop().await;
 }

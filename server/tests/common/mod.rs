@@ -123,9 +123,20 @@ impl Server {
         r.json().await.unwrap()
     }
 
+    /// `GET path`, the answer whatever its status.
+    pub async fn get(&self, path: &str) -> reqwest::Response {
+        self.http.get(self.url(path)).send().await.unwrap()
+    }
+
+    /// `GET path` with `Authorization: Bearer token`.
+    pub async fn get_as(&self, path: &str, token: &str) -> reqwest::Response {
+        let r = self.http.get(self.url(path)).bearer_auth(token);
+        r.send().await.unwrap()
+    }
+
     /// `GET /v1/jobs`: the first page of jobs, newest first.
     pub async fn list(&self) -> JobList {
-        let r = self.http.get(self.url("/v1/jobs")).send().await.unwrap();
+        let r = self.get("/v1/jobs").await;
         assert_eq!(r.status(), StatusCode::OK);
         r.json().await.unwrap()
     }
