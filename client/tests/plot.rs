@@ -3,10 +3,6 @@
 //! comparison's panels and series by their labels (present with the reference, absent
 //! without it), and the figures it shows against the engine's reference modules.
 
-mod common;
-
-use common::preset_json;
-
 use std::path::Path;
 
 use sph_client::plot::{self, PlotInput};
@@ -14,6 +10,11 @@ use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
 use sph_runner::reference::CaseReference;
 use sph_runner::{Observer, ObserverError};
+
+/// Preset `name` as JSON, for the tests that edit it (the e2e harness reads the file).
+fn preset_json(name: &str) -> serde_json::Value {
+    serde_json::from_str(&sph_e2e::preset(name)).unwrap()
+}
 
 /// Collects every step's diagnostics.
 #[derive(Debug, Default)]

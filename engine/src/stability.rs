@@ -6,7 +6,7 @@
 //! - **Energy growth.** A closed scene (ideal gas with its energy equation, no gravity, no wall
 //!   particles, no physical viscosity, no XSPH) conserves the total energy `Σ m (½v² + u)`
 //!   exactly in time-continuous SPH; the integrators keep it to `O(Δt²)`: ≲ 1e-3 on sod_1d up to
-//!   a Courant number of 0.8 (`client/tests/extreme_stability.rs`). An unstable step pumps
+//!   a Courant number of 0.8 (`validation/tests/extreme_stability.rs`). An unstable step pumps
 //!   energy in: the drift jumps twentyfold per 0.1 of Courant number beyond the edge
 //!   (1.3e-2 at 0.9, 6e-2 at 1.0, 0.64 at 1.2). A growth above [`ENERGY_GROWTH_LIMIT`] of the
 //!   initial energy stops the run. Losses are not flagged: artificial viscosity turns kinetic

@@ -15,9 +15,7 @@
 //! below 0.1 % of the peak), and the liquid stays weakly compressible (ρ within 0.1 % of ρ0;
 //! c0 = 0.01 m/s gives (v/c0)² ~ 1e-5). Each test prints its figures.
 
-mod common;
-
-use common::preset_json;
+use sph_validation::preset_json;
 
 use std::time::Instant;
 

@@ -1,8 +1,6 @@
 //! The lid-driven cavity at Re = 100 against Ghia, Ghia & Shin (1982) (issue #4).
 
-mod common;
-
-use common::preset_case;
+use sph_validation::preset_case;
 
 use sph_engine::reference::ghia::LidDrivenCavity;
 use sph_engine::Frame;

@@ -1,9 +1,7 @@
 //! The dam break (issue #4): the surge front of the 2D preset against Martin & Moyce (1952), and
 //! the 3D preset running without leaks.
 
-mod common;
-
-use common::preset_json;
+use sph_validation::preset_json;
 
 use std::time::Instant;
 

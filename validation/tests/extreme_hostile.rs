@@ -2,9 +2,7 @@
 //! a clear engine error naming the step and the cause, or (where the input is legitimate
 //! physics) a correct run. Never a panic, never a hang.
 
-mod common;
-
-use common::preset_json;
+use sph_validation::preset_json;
 
 use serde_json::{json, Value};
 use sph_engine::{EngineError, InitialParticles, Simulation};

@@ -2,9 +2,7 @@
 //! decay to t = 2, with EDAC's pressure (Ramachandran & Puri 2019) and the transport velocity
 //! (Adami et al. 2013) on a jittered lattice.
 
-mod common;
-
-use common::preset_case;
+use sph_validation::preset_case;
 
 use sph_engine::reference::TaylorGreen;
 use sph_engine::Frame;

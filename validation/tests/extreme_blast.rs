@@ -2,9 +2,7 @@
 //! similarity solution (ξ0 computed for γ in `engine/src/reference/sedov.rs`), and Noh's
 //! implosion in 2D.
 
-mod common;
-
-use common::{preset_case, reference_error as error};
+use sph_validation::{preset_case, reference_error as error};
 
 use sph_runner::{self as runner, Quiet};
 

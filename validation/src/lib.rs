@@ -1,5 +1,8 @@
-//! Loading the presets in `cases/`, shared by the client's tests.
-#![allow(dead_code)]
+//! `sph-validation`: the physics validation tests (`tests/`) — every preset and numerical
+//! option run through validation, the runner and the engine against its reference solution
+//! (exact, series or measured), the extreme presets and hostile parameters. This library is
+//! only what those tests share: loading the presets in `cases/` and reading a run's reference
+//! report.
 
 /// The path of preset `name` (e.g. `"sod_1d"` or `"extreme/toro_3"`).
 pub fn preset_path(name: &str) -> String {

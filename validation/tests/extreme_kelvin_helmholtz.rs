@@ -3,9 +3,7 @@
 //! A = 0.01). The mode grows at close to the linear rate of the tanh layer, computed with
 //! compressibility in `engine/src/reference/shear_layer_stability.rs` (σ = 1.659).
 
-mod common;
-
-use common::{preset_case, reference_error as error};
+use sph_validation::{preset_case, reference_error as error};
 
 use sph_runner::{self as runner, Quiet};
 

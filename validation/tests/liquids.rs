@@ -1,8 +1,6 @@
 //! Weakly compressible liquids against their references (issue #4).
 
-mod common;
-
-use common::preset_case;
+use sph_validation::preset_case;
 
 use sph_engine::reference::Hydrostatic;
 use sph_runner::{self as runner, Quiet};

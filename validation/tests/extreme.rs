@@ -3,9 +3,7 @@
 //! errors are reported, and where a shock runs right its position is within 3 h of the exact
 //! one (issue #6).
 
-mod common;
-
-use common::preset_case;
+use sph_validation::preset_case;
 
 use sph_runner::{self as runner, Quiet};
 

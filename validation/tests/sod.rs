@@ -1,9 +1,7 @@
 //! The Sod shock tube (Sod 1978) against the exact Riemann solution, through the same path as
 //! `sph run`: case JSON → validation → runner → engine.
 
-mod common;
-
-use common::preset_json;
+use sph_validation::preset_json;
 
 use serde_json::Value;
 use sph_engine::reference::ShockTube;
