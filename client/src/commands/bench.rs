@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::Args;
 use serde_json::Value;
 
 use super::child::run_json;
@@ -46,21 +47,31 @@ const QUICK: [(&str, &[f64]); 4] = [
 /// bounded to [10, 2000] steps (`--quick`: a tenth).
 const WORK: f64 = 2e7;
 
-/// What to benchmark and how.
-#[derive(Debug, Clone)]
-pub struct BenchOptions {
-    /// A preset name or a case file; `None` runs the suite.
+/// `sph bench`'s arguments: what to benchmark and how.
+#[derive(Debug, Clone, Args)]
+pub struct BenchArgs {
+    /// A preset (sod_1d, sod_3d, dam_break_2d, dam_break_3d) or a case file; default: the
+    /// suite (sod_1d 1e3–1e5, sod_3d 1e5–1e6, dam_break_2d 4e3–1e6, dam_break_3d 1e5–1e6).
     pub case: Option<String>,
-    /// Target particle counts (fluid + boundary); empty keeps the case's own resolution.
+    /// Target particle counts, fluid + boundary (the spacing is refined to reach them);
+    /// default: the suite's sizes, or the case's own resolution.
+    #[arg(long, value_delimiter = ',')]
     pub particles: Vec<f64>,
-    /// Steps per run; `None`: to the end time for a case at its own size, else about
-    /// `WORK / N`.
+    /// Steps per run; default: to the end time for a case at its own resolution, else
+    /// about 2e7 particle-steps.
+    #[arg(long)]
     pub steps: Option<u64>,
+    /// Thread counts to compare.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
+    /// Smaller suite sizes (seconds, not minutes).
+    #[arg(long)]
     pub quick: bool,
-    /// Runs per size and thread count; the median (by rate) is reported.
+    /// Runs per size and thread count; the median by rate is reported.
+    #[arg(long, default_value_t = 1)]
     pub repeat: usize,
-    /// Where the scaled cases are written.
+    /// Where the scaled case files go.
+    #[arg(long, default_value = "bench")]
     pub dir: PathBuf,
 }
 
@@ -261,7 +272,7 @@ fn row_from(name: &str, dimension: usize, threads: usize, s: &Value) -> Result<B
 }
 
 /// Runs the benchmark and prints one row per case, size and thread count.
-pub fn bench(opts: &BenchOptions, json: bool) -> Result<(), Failure> {
+pub fn bench(opts: &BenchArgs, json: bool) -> Result<(), Failure> {
     if opts.threads.is_empty() || opts.threads.contains(&0) {
         return Err(Failure::usage("--threads: give thread counts ≥ 1"));
     }

@@ -1,12 +1,34 @@
 //! `sph run` and `sph validate`: no server involved.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_proto::DiagnosticsRecord;
 use sph_runner::{run_job, JobSpec, Observer, ObserverError, RunSummary};
 
 use super::Failure;
+
+/// `sph run`'s arguments.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    pub case: PathBuf,
+    /// Write the MCAP recording (`.mcap`) or the final particle state (`.csv`).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Rayon threads (default: all cores).
+    #[arg(long, env = "SPH_THREADS")]
+    pub threads: Option<usize>,
+    /// Stop after this many steps, before the end time if need be.
+    #[arg(long)]
+    pub steps: Option<u64>,
+}
+
+/// `sph validate`'s argument.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    pub case: PathBuf,
+}
 
 /// A progress bar over simulation time.
 struct Progress {

@@ -1,19 +1,25 @@
-//! The subcommands of `sph`, each returning a [`Failure`] with its exit code.
+//! The subcommands of `sph`: each file holds a subcommand's `#[derive(Args)]` struct beside the
+//! code it runs, and each command returns a [`Failure`] with its exit code.
 
 mod bench;
 mod child;
+mod global;
 mod local;
 mod plot;
 mod remote;
 mod replay;
 mod study;
 
-pub use bench::{bench, BenchOptions, BenchRow};
-pub use local::{run, validate};
-pub use plot::plot;
-pub use remote::{cancel, delete, download, list, status, submit, watch};
-pub use replay::{replay_file, replay_job};
-pub use study::{study, Where};
+pub use bench::{bench, BenchArgs, BenchRow};
+pub use global::GlobalArgs;
+pub use local::{run, validate, RunArgs, ValidateArgs};
+pub use plot::{plot, PlotArgs};
+pub use remote::{
+    cancel, delete, download, list, status, submit, watch, DownloadArgs, JobArgs, ListArgs,
+    SubmitArgs, WatchArgs,
+};
+pub use replay::{replay, ReplayArgs};
+pub use study::{study, StudyArgs, Where};
 
 use crate::api::ApiError;
 

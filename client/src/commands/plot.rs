@@ -1,13 +1,24 @@
 //! `sph plot`: draws a recording, or a case run on the fly.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use clap::Args;
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
 use sph_runner::{Observer, ObserverError};
 
 use super::Failure;
 use crate::plot::PlotInput;
+
+/// `sph plot`'s arguments.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// An MCAP recording, or a case (.json) to run first (in memory, not recorded).
+    pub recording: PathBuf,
+    /// Output file, .svg or .png.
+    #[arg(short, long, default_value = "plot.svg")]
+    pub output: PathBuf,
+}
 
 /// Draws `source` — an MCAP recording, or a case (`.json`), which is run first without
 /// recording — into `output`.

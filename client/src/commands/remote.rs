@@ -1,12 +1,61 @@
 //! Commands that talk to `sphd`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use clap::Args;
 use sph_proto::JobInfo;
 
 use super::Failure;
 use crate::api::Api;
 use crate::follow::{read_stream, Display};
+
+/// `sph submit`'s arguments.
+#[derive(Debug, Args)]
+pub struct SubmitArgs {
+    pub case: PathBuf,
+    /// Follow the job's live stream until it ends.
+    #[arg(long)]
+    pub follow: bool,
+}
+
+/// `sph watch`'s arguments.
+#[derive(Debug, Args)]
+pub struct WatchArgs {
+    pub id: String,
+    /// Only every N-th step.
+    #[arg(long)]
+    pub every: Option<u64>,
+}
+
+/// `sph list`'s argument.
+#[derive(Debug, Args)]
+pub struct ListArgs {
+    #[arg(long, default_value_t = 20)]
+    pub limit: usize,
+}
+
+/// The argument of `sph status`, `sph cancel` and `sph delete`: one job.
+#[derive(Debug, Args)]
+pub struct JobArgs {
+    pub id: String,
+}
+
+/// `sph download`'s arguments.
+#[derive(Debug, Args)]
+pub struct DownloadArgs {
+    pub id: String,
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+impl DownloadArgs {
+    /// `--output`, else `ID.mcap` in the current directory.
+    pub fn output_path(&self) -> PathBuf {
+        self.output
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("{}.mcap", self.id)))
+    }
+}
 
 fn print_job(j: &JobInfo, json: bool) {
     if json {

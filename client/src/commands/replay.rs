@@ -3,11 +3,36 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use clap::Args;
 use sph_proto::{DiagnosticsRecord, StreamMessage};
 
-use super::Failure;
+use super::{Failure, GlobalArgs};
 use crate::api::Api;
 use crate::follow::read_stream;
+
+/// `sph replay`'s arguments.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    pub source: String,
+    /// Playback speed in simulation seconds per wall second; 0 means as fast as possible.
+    #[arg(long, default_value_t = 0.0)]
+    pub speed: f64,
+}
+
+/// Replays `args.source`: a file when one exists at that path or the name ends in `.mcap`,
+/// else a job on the server.
+pub fn replay(args: &ReplayArgs, global: &GlobalArgs) -> Result<(), Failure> {
+    let (source, speed, json) = (&args.source, args.speed, global.json);
+    if !(speed >= 0.0 && speed.is_finite()) {
+        Err(Failure::usage(format!(
+            "--speed must be ≥ 0 and finite, got {speed}"
+        )))
+    } else if Path::new(source).exists() || source.ends_with(".mcap") {
+        replay_file(Path::new(source), speed, json)
+    } else {
+        replay_job(&global.api()?, source, speed, json)
+    }
+}
 
 /// Prints one diagnostics row (or its JSON line).
 fn row(d: &DiagnosticsRecord, first: &DiagnosticsRecord, json: bool) {
@@ -55,7 +80,7 @@ impl Pacer {
     }
 }
 
-pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
+fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
     let rec = sph_runner::recording::read(path)
         .map_err(|e| Failure::failed(format!("{}: {e}", path.display())))?;
     header(json);
@@ -87,7 +112,7 @@ pub fn replay_file(path: &Path, speed: f64, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-pub fn replay_job(api: &Api, id: &str, speed: f64, json: bool) -> Result<(), Failure> {
+fn replay_job(api: &Api, id: &str, speed: f64, json: bool) -> Result<(), Failure> {
     let url = api.ws_url(&format!("/v1/jobs/{id}/replay"), &format!("speed={speed}"));
     header(json);
     let mut first = None;

@@ -2,15 +2,52 @@
 //! processes, in parallel, or as jobs on a server) and writes the study reports.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::Value;
 
-use super::Failure;
+use super::{Failure, GlobalArgs};
 use crate::api::Api;
 use crate::study::{self, StudyRow, Variant};
+
+/// `sph study`'s arguments.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    pub case: PathBuf,
+    /// `KEY=v1,v2,…` with KEY a JSON pointer (`/sph/kernel`) or `resolution` (refines every
+    /// spacing by the factor); repeat for a product.
+    #[arg(long, required = true)]
+    pub vary: Vec<String>,
+    /// Output directory for study.json, study.csv, study.md and the charts.
+    #[arg(short, long, default_value = "study")]
+    pub output: PathBuf,
+    /// Run the variants as jobs on the server instead of locally.
+    #[arg(long)]
+    pub remote: bool,
+    /// Local variants run at once (default: one per core, each on one thread).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
+impl StudyArgs {
+    /// Where the variants run: on the server with `--remote`, else `--jobs` child processes
+    /// sharing the cores.
+    pub fn place(&self, global: &GlobalArgs) -> Result<Where, Failure> {
+        if self.remote {
+            global.api().map(Where::Server)
+        } else {
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let jobs = self.jobs.unwrap_or(cores).max(1);
+            Ok(Where::Local {
+                jobs,
+                threads: (cores / jobs).max(1),
+            })
+        }
+    }
+}
 
 /// How a study runs its variants.
 #[derive(Debug, Clone)]
