@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::report::{fit_order, magnitude_label, StudyRow};
+use super::analysis::{fit_order, magnitude_label};
+use super::row::StudyRow;
 
 fn log_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
