@@ -48,14 +48,15 @@ fn channel(case: &sph_proto::Case) -> ChannelFlow {
         }) => (ChannelDrive::Couette { wall_velocity }, width, axis),
         _ => panic!("not a channel flow"),
     };
-    let sph_proto::PhysicalViscosity::Morris1997 { nu } = case.physics.physical_viscosity else {
+    let sph_proto::PhysicalViscositySpec::Morris1997 { nu } = case.physics.physical_viscosity
+    else {
         panic!("no physical viscosity");
     };
     assert_eq!(case.dimension, 2);
     let fluid: Vec<_> = case
         .blocks
         .iter()
-        .filter(|b| b.kind == sph_proto::BlockKind::Fluid)
+        .filter(|b| b.kind == sph_proto::BlockKindSpec::Fluid)
         .collect();
     assert_eq!(fluid.len(), 1);
     let (lo, hi) = (fluid[0].min[axis], fluid[0].max[axis]);

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use sph_engine::physics::{Eos, Monaghan1992, Tait, Viscosity, WallSlip};
+use sph_engine::physics::{Eos, Gravity, Monaghan1992, Tait, Terms, Viscosity, WallSlip};
 use sph_engine::scene::{BlockKind, LatticeBlock};
 use sph_engine::*;
 
@@ -14,15 +14,15 @@ use sph_engine::*;
 mod common;
 
 /// The tests' uniform gas, on the quintic spline with a drift so the flow is not static.
-fn gas_1d(n: usize, gravity: Option<Vec<f64>>) -> Scene {
+fn gas_1d(n: usize, gravity: Option<Gravity>) -> Scene {
     let mut s = common::uniform_gas(1, n, Boundary::Periodic);
     s.blocks[0].velocity = vec![0.1];
-    s.kernel = Kernel::QuinticSpline;
-    s.eta = 1.0;
-    s.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
-    s.time.end = 1.0;
-    s.time.max_steps = u64::MAX;
-    s.gravity = gravity;
+    s.numerics.kernel = Kernel::QuinticSpline;
+    s.numerics.eta = 1.0;
+    s.numerics.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
+    s.numerics.time.end = 1.0;
+    s.numerics.time.max_steps = u64::MAX;
+    s.terms.gravity = gravity;
     s
 }
 
@@ -47,41 +47,45 @@ fn liquid_3d(n: usize) -> Scene {
             velocity_field: None,
             jitter: None,
         }],
-        kernel: Kernel::CubicSpline,
-        eta: 1.3,
-        smoothing: SmoothingLength::Fixed,
-        density: DensityMethod::Continuity,
-        integrator: Integrator::VerletDkd,
-        time: TimeControl {
-            end: 1.0,
-            cfl: 0.3,
-            acceleration_factor: 0.25,
-            fixed_dt: None,
-            dt_min: 1e-12,
-            max_steps: u64::MAX,
+        numerics: Numerics {
+            kernel: Kernel::CubicSpline,
+            eta: 1.3,
+            smoothing: SmoothingLength::Fixed,
+            density: DensityMethod::Continuity,
+            integrator: Integrator::VerletDkd,
+            time: TimeControl {
+                end: 1.0,
+                cfl: 0.3,
+                acceleration_factor: 0.25,
+                fixed_dt: None,
+                dt_min: 1e-12,
+                max_steps: u64::MAX,
+            },
+            shepard_every: None,
         },
-        eos: Eos::Tait(Tait {
-            rho0: 1000.0,
-            c0: 44.3,
-            gamma: 7.0,
-            background_pressure: 0.0,
-        }),
-        viscosity: Some(Viscosity::Monaghan1992(Monaghan1992 {
-            alpha: 0.1,
-            beta: 0.0,
-            epsilon: 0.01,
-        })),
-        viscosity_switch: None,
-        conductivity: None,
-        conductivity_switch: None,
-        gravity: Some(vec![0.0, 0.0, -9.81]),
-        physical_viscosity: None,
-        delta_sph: None,
-        wall_slip: WallSlip::NoSlip,
-        xsph: None,
-        shepard_every: None,
-        transport: None,
-        edac: None,
+        terms: Terms {
+            eos: Eos::Tait(Tait {
+                rho0: 1000.0,
+                c0: 44.3,
+                gamma: 7.0,
+                background_pressure: 0.0,
+            }),
+            viscosity: Some(Viscosity::Monaghan1992(Monaghan1992 {
+                alpha: 0.1,
+                beta: 0.0,
+                epsilon: 0.01,
+            })),
+            viscosity_switch: None,
+            conductivity: None,
+            conductivity_switch: None,
+            gravity: Some(Gravity([0.0, 0.0, -9.81])),
+            physical_viscosity: None,
+            delta_sph: None,
+            wall_slip: WallSlip::NoSlip,
+            xsph: None,
+            transport: None,
+            edac: None,
+        },
     }
 }
 
@@ -101,7 +105,7 @@ fn main() {
     let (mut absent, mut zero) = (f64::MAX, f64::MAX);
     for _ in 0..3 {
         absent = absent.min(time_steps(&gas_1d(n, None), 20));
-        zero = zero.min(time_steps(&gas_1d(n, Some(vec![0.0])), 20));
+        zero = zero.min(time_steps(&gas_1d(n, Some(Gravity([0.0; 3]))), 20));
     }
     println!(
         "1D gas, N = {n}: gravity absent {:.3} ms/step, gravity g = 0 {:.3} ms/step ({:+.1} %)",

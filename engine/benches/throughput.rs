@@ -16,9 +16,9 @@ mod common;
 /// The tests' uniform gas in a periodic box, with the production h tolerance and no end.
 fn scene(d: usize, per_axis: usize) -> Scene {
     let mut s = common::uniform_gas(d, per_axis, Boundary::Periodic);
-    s.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
-    s.time.end = 1.0;
-    s.time.max_steps = u64::MAX;
+    s.numerics.smoothing = SmoothingLength::Adaptive { tolerance: 1e-6 };
+    s.numerics.time.end = 1.0;
+    s.numerics.time.max_steps = u64::MAX;
     s
 }
 

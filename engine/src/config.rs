@@ -47,18 +47,27 @@ pub struct TimeControl {
     pub max_steps: u64,
 }
 
-/// Everything the engine needs besides the initial particles.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Config<const D: usize> {
-    pub domain: Domain<D>,
+/// The numerical method, independent of the dimension: kernel, smoothing length, density,
+/// integrator and time-step control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numerics {
     pub kernel: Kernel,
+    /// η in `h = η (m/ρ)^{1/d}`.
     pub eta: f64,
     pub smoothing: SmoothingLength,
     pub density: DensityMethod,
-    pub terms: Terms<D>,
     pub integrator: Integrator,
     pub time: TimeControl,
     /// With the continuity density: re-initialise it by a Shepard-normalised summation every
     /// k steps.
     pub shepard_every: Option<u32>,
+}
+
+/// Everything the engine needs besides the initial particles: the domain in `D` dimensions,
+/// and the scene's dimension-free numerics and terms as they are.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config<const D: usize> {
+    pub domain: Domain<D>,
+    pub numerics: Numerics,
+    pub terms: Terms,
 }

@@ -45,7 +45,7 @@ pub fn compute<const D: usize>(
     vel: &[Vector<D>],
     grid: &CellGrid<D>,
     kernel: Kernel,
-    terms: &Terms<D>,
+    terms: &Terms,
     cancel: Cancel<'_>,
 ) {
     let pr: &Particles<D> = p;
@@ -280,7 +280,7 @@ struct PairLoop<'a, const D: usize> {
     vel: &'a [Vector<D>],
     grid: &'a CellGrid<D>,
     kernel: Kernel,
-    terms: &'a Terms<D>,
+    terms: &'a Terms,
     /// P/(Ω ρ²) of every particle.
     f: &'a [f64],
     /// 1/(Ω ρ²) of every particle (EDAC only).
@@ -516,7 +516,7 @@ impl<const D: usize> PairLoop<'_, D> {
             acc += (p_sum / f64::from(p_count)) * unit_gradient;
         }
         if let Some(g) = terms.gravity {
-            acc += g;
+            acc += g.vector::<D>();
         }
         let dalpha = match switch.filter(|_| EXTRA) {
             Some(sw) => sw.rate(pr.alpha[a], -compression / rho_a, ha, c_a),

@@ -28,7 +28,7 @@ pub(crate) fn advance<const D: usize>(
     dt: f64,
     cancel: Cancel<'_>,
 ) -> Result<(), EngineError> {
-    match sim.cfg.integrator {
+    match sim.cfg.numerics.integrator {
         Integrator::VerletDkd => drift_kick_drift(sim, dt, cancel),
         Integrator::LeapfrogKdk => kick_drift_kick(sim, dt, cancel),
     }

@@ -26,7 +26,7 @@ pub mod walls;
 
 pub use boundary::{Boundary, Domain};
 pub use cancel::Cancel;
-pub use config::{Config, DensityMethod, Integrator, SmoothingLength, TimeControl};
+pub use config::{Config, DensityMethod, Integrator, Numerics, SmoothingLength, TimeControl};
 pub use diagnostics::Diagnostics;
 pub use error::EngineError;
 pub use kernel::Kernel;

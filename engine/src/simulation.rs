@@ -148,10 +148,10 @@ impl<const D: usize> Simulation<D> {
         );
         let total = n + nw;
         let h: Vec<f64> = (0..total)
-            .map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d))
+            .map(|i| cfg.numerics.eta * (m[i] / rho[i]).powf(1.0 / d))
             .collect();
-        let adaptive = matches!(cfg.smoothing, SmoothingLength::Adaptive { .. });
-        let continuity = cfg.density == DensityMethod::Continuity;
+        let adaptive = matches!(cfg.numerics.smoothing, SmoothingLength::Adaptive { .. });
+        let continuity = cfg.numerics.density == DensityMethod::Continuity;
         let energy = cfg.terms.eos.has_energy_equation();
         let mut p = Particles {
             n_real: n,
@@ -263,7 +263,7 @@ impl<const D: usize> Simulation<D> {
         sim.update_forces(&vel, cancel);
         cancel.check(0)?;
         sim.check()?;
-        sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
+        sim.next = timestep::next(&sim.p, &sim.cfg.numerics.time, &sim.cfg.terms);
         let first = sim.diagnostics();
         diagnostics::check_finite(&first)?;
         sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, first.total_energy);
@@ -294,7 +294,7 @@ impl<const D: usize> Simulation<D> {
 
     /// True once the end time is reached.
     pub fn finished(&self) -> bool {
-        self.t >= self.cfg.time.end * (1.0 - 1e-12)
+        self.t >= self.cfg.numerics.time.end * (1.0 - 1e-12)
     }
 
     /// The diagnostics of the current state.
@@ -302,7 +302,7 @@ impl<const D: usize> Simulation<D> {
         diagnostics::measure(
             &self.p,
             &self.cfg.terms.eos,
-            self.cfg.terms.gravity.as_ref(),
+            self.cfg.terms.gravity.map(|g| g.vector::<D>()).as_ref(),
             self.step,
             self.t,
             self.last_dt,
@@ -319,7 +319,7 @@ impl<const D: usize> Simulation<D> {
     /// half-advanced (not to be stepped again).
     pub fn step_cancellable(&mut self, cancel: Cancel<'_>) -> Result<Diagnostics, EngineError> {
         cancel.check(self.step)?;
-        let time = self.cfg.time;
+        let time = self.cfg.numerics.time;
         if self.step >= time.max_steps {
             return Err(EngineError::StepLimit {
                 max_steps: time.max_steps,
@@ -360,7 +360,9 @@ impl<const D: usize> Simulation<D> {
             self.t + dt
         };
         self.last_dt = dt;
-        if let (DensityMethod::Continuity, Some(k)) = (self.cfg.density, self.cfg.shepard_every) {
+        if let (DensityMethod::Continuity, Some(k)) =
+            (self.cfg.numerics.density, self.cfg.numerics.shepard_every)
+        {
             if self.step.is_multiple_of(u64::from(k.max(1))) {
                 self.update_density(cancel)?;
                 self.apply_eos();
@@ -369,7 +371,13 @@ impl<const D: usize> Simulation<D> {
                     let vel = self.velocities_with_ghosts(None);
                     let grid = self.grid.as_ref().expect("grid built by update_density");
                     let t = Instant::now();
-                    walls::update(&mut self.p, &vel, grid, self.cfg.kernel, &self.cfg.terms);
+                    walls::update(
+                        &mut self.p,
+                        &vel,
+                        grid,
+                        self.cfg.numerics.kernel,
+                        &self.cfg.terms,
+                    );
                     add_since(&mut self.timing.walls, t);
                 }
                 let t = Instant::now();
@@ -377,7 +385,7 @@ impl<const D: usize> Simulation<D> {
                 add_since(&mut self.timing.neighbour_search, t);
                 let t = Instant::now();
                 let grid = self.grid.as_ref().expect("grid built by update_density");
-                density::shepard_reinit(&mut self.p, grid, self.cfg.kernel);
+                density::shepard_reinit(&mut self.p, grid, self.cfg.numerics.kernel);
                 add_since(&mut self.timing.density, t);
             }
         }
@@ -404,7 +412,7 @@ impl<const D: usize> Simulation<D> {
 
     /// [`Self::refresh_state`], polling `cancel` inside the density pass.
     pub fn refresh_state_cancellable(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
-        if self.cfg.density != DensityMethod::Continuity {
+        if self.cfg.numerics.density != DensityMethod::Continuity {
             self.update_density(cancel)?;
         }
         self.apply_eos();
@@ -414,18 +422,19 @@ impl<const D: usize> Simulation<D> {
     /// Builds ghosts and the grid, then the density and h of every fluid particle.
     pub(crate) fn update_density(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
         let d = D as f64;
-        let zeta = self.cfg.kernel.support();
-        if let DensityMethod::Continuity = self.cfg.density {
-            if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+        let zeta = self.cfg.numerics.kernel.support();
+        if let DensityMethod::Continuity = self.cfg.numerics.density {
+            if let SmoothingLength::Adaptive { .. } = self.cfg.numerics.smoothing {
                 for i in 0..self.p.n_real {
-                    self.p.h[i] = self.cfg.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
+                    self.p.h[i] =
+                        self.cfg.numerics.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
                 }
             }
             let h_max = self.h_max();
             self.build_grid(zeta * h_max * 1.000001, h_max)?;
             return Ok(());
         }
-        let tolerance = match self.cfg.smoothing {
+        let tolerance = match self.cfg.numerics.smoothing {
             SmoothingLength::Adaptive { tolerance } => Some(tolerance),
             SmoothingLength::Fixed => None,
         };
@@ -444,8 +453,8 @@ impl<const D: usize> Simulation<D> {
             let pass = density::summation(
                 &mut self.p,
                 &grid,
-                self.cfg.kernel,
-                self.cfg.eta,
+                self.cfg.numerics.kernel,
+                self.cfg.numerics.eta,
                 tolerance,
                 cap,
                 self.step,
@@ -455,11 +464,11 @@ impl<const D: usize> Simulation<D> {
             add_since(&mut self.timing.density, t);
             match pass? {
                 DensityPass::Done => {
-                    if let DensityMethod::Summation { shepard: true } = self.cfg.density {
+                    if let DensityMethod::Summation { shepard: true } = self.cfg.numerics.density {
                         let t = Instant::now();
                         self.p.refresh_ghosts();
                         let grid = self.grid.as_ref().expect("grid");
-                        density::shepard(&mut self.p, grid, self.cfg.kernel);
+                        density::shepard(&mut self.p, grid, self.cfg.numerics.kernel);
                         add_since(&mut self.timing.density, t);
                     }
                     return Ok(());
@@ -492,7 +501,7 @@ impl<const D: usize> Simulation<D> {
         let started = Instant::now();
         let domain = &self.cfg.domain;
         let width = domain.width();
-        let zeta = self.cfg.kernel.support();
+        let zeta = self.cfg.numerics.kernel.support();
         let mut radius = radius;
         for k in 0..D {
             if domain.boundaries[k] == Boundary::Periodic && radius > 0.5 * width[k] {
@@ -580,12 +589,18 @@ impl<const D: usize> Simulation<D> {
         if self.p.n_wall > 0 {
             let t = Instant::now();
             let grid = self.grid.as_ref().expect("grid built by update_density");
-            walls::update(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+            walls::update(
+                &mut self.p,
+                vel,
+                grid,
+                self.cfg.numerics.kernel,
+                &self.cfg.terms,
+            );
             add_since(&mut self.timing.walls, t);
         }
         let t = Instant::now();
         self.p.refresh_ghosts();
-        if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+        if let SmoothingLength::Adaptive { .. } = self.cfg.numerics.smoothing {
             // The density pass moved h after the grid was built; a fixed h never moves.
             let grid = self.grid.as_mut().expect("grid built by update_density");
             grid.refresh_h(&self.p.h);
@@ -597,7 +612,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.p,
             vel,
             grid,
-            self.cfg.kernel,
+            self.cfg.numerics.kernel,
             &self.cfg.terms,
             cancel,
         );
@@ -618,16 +633,17 @@ impl<const D: usize> Simulation<D> {
         const _: () = assert!(CHUNK == timestep::CHUNK && CHUNK == diagnostics::SUM_CHUNK);
         let n = self.p.n_real;
         let (p, cfg) = (&self.p, &self.cfg);
-        let fixed = cfg.time.fixed_dt.is_some();
+        let fixed = cfg.numerics.time.fixed_dt.is_some();
         let chunks: Vec<_> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let range = c * CHUNK..((c + 1) * CHUNK).min(n);
                 let checked = self.check_range(range.clone());
                 let limit = (!fixed && checked.is_ok())
-                    .then(|| timestep::tightest(p, &cfg.time, &cfg.terms, range.clone()));
+                    .then(|| timestep::tightest(p, &cfg.numerics.time, &cfg.terms, range.clone()));
                 let sums = checked.is_ok().then(|| {
-                    diagnostics::sums(p, &cfg.terms.eos, cfg.terms.gravity.as_ref(), range)
+                    let gravity = cfg.terms.gravity.map(|g| g.vector::<D>());
+                    diagnostics::sums(p, &cfg.terms.eos, gravity.as_ref(), range)
                 });
                 (checked, limit, sums)
             })
@@ -644,7 +660,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         self.next = if fixed {
-            timestep::next(&self.p, &self.cfg.time, &self.cfg.terms)
+            timestep::next(&self.p, &self.cfg.numerics.time, &self.cfg.terms)
         } else {
             limit
         };

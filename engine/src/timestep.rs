@@ -20,7 +20,7 @@ pub struct StepLimit {
 }
 
 /// The next time step from the last force evaluation.
-pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms<D>) -> StepLimit {
+pub fn next<const D: usize>(p: &Particles<D>, time: &TimeControl, terms: &Terms) -> StepLimit {
     if let Some(dt) = time.fixed_dt {
         return StepLimit {
             dt,
@@ -64,7 +64,7 @@ pub(crate) const CHUNK: usize = 1024;
 pub(crate) fn tightest<const D: usize>(
     p: &Particles<D>,
     time: &TimeControl,
-    terms: &Terms<D>,
+    terms: &Terms,
     range: std::ops::Range<usize>,
 ) -> StepLimit {
     let mut best = UNLIMITED;

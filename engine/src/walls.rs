@@ -16,10 +16,12 @@ pub fn update<const D: usize>(
     vel: &[Vector<D>],
     grid: &CellGrid<D>,
     kernel: Kernel,
-    terms: &Terms<D>,
+    terms: &Terms,
 ) {
     let (n, nw) = (p.n_real, p.n_wall);
-    let g = terms.gravity.unwrap_or_else(Vector::zeros);
+    let g = terms
+        .gravity
+        .map_or_else(Vector::zeros, |g| g.vector::<D>());
     let has_u = !p.u.is_empty();
     // The states read the fluid's entries and write the walls': split each array between them.
     let Particles {

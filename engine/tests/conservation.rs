@@ -56,8 +56,8 @@ fn energy_error_of_a_periodic_random_flow_is_second_order_in_dt() {
             v[1] = rng.gen_range(-0.5..0.5);
         }
         let mut cfg = scene.config::<2>().unwrap();
-        cfg.time.cfl = cfl;
-        cfg.time.end = 0.02;
+        cfg.numerics.time.cfl = cfl;
+        cfg.numerics.time.end = 0.02;
         let mut sim = Simulation::new(cfg, init).unwrap();
         let e0 = sim.diagnostics().total_energy;
         while !sim.finished() {
@@ -78,7 +78,7 @@ fn a_gas_at_rest_next_to_walls_stays_at_rest() {
     for d in 1..=3 {
         let n = [0, 100, 20, 8][d];
         let mut scene = common::uniform_gas(d, n, Boundary::Wall);
-        scene.time.end = 0.1;
+        scene.numerics.time.end = 0.1;
         let sim = common::run(&scene);
         let f = sim.frame();
         let vmax =

@@ -24,7 +24,7 @@ fn results_are_bit_identical_with_one_and_two_threads() {
         hot.counts[0] = n - n / 2;
         hot.thermo = InitialThermo::Pressure(3.0);
         scene.blocks.push(hot);
-        scene.time.end = 0.15;
+        scene.numerics.time.end = 0.15;
         let a = run_with_threads(&scene, 1);
         let b = run_with_threads(&scene, 2);
         assert!(a.step > 5);

@@ -27,7 +27,7 @@ fn an_underflowing_mass_is_a_named_error_not_a_panic() {
     ] {
         let mut scene = common::uniform_gas(1, 32, Boundary::Periodic);
         scene.blocks[0].density = 5e-324;
-        scene.smoothing = smoothing;
+        scene.numerics.smoothing = smoothing;
         let outcome = std::panic::catch_unwind(|| start_and_step(&scene));
         let err = outcome
             .unwrap_or_else(|_| panic!("{smoothing:?}: the engine panicked"))

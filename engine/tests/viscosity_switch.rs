@@ -27,14 +27,14 @@ fn alpha_is_high_at_the_shock_and_at_the_floor_elsewhere() {
             ..left
         },
     ];
-    scene.time.end = 0.1;
+    scene.numerics.time.end = 0.1;
     let switch = MorrisMonaghan1997 {
         alpha_min: 0.1,
         alpha_max: 1.0,
         decay: 0.1,
     };
-    scene.viscosity_switch = Some(switch);
-    scene.conductivity_switch = Some(Price2008Switch {
+    scene.terms.viscosity_switch = Some(switch);
+    scene.terms.conductivity_switch = Some(Price2008Switch {
         alpha_min: 0.0,
         alpha_max: 1.0,
         decay: 0.1,

@@ -2,20 +2,32 @@
 //!
 //! A [`Case`] is only made by [`crate::validate_case`] (or [`crate::parse_case`]): the structs
 //! are `#[non_exhaustive]`, so their public fields can be read but not assembled outside this
-//! crate. Once you hold a `Case`:
+//! crate. Where validation only checks a part of the case, the case holds that part's wire
+//! type (`EosSpec`, `ViscositySpec`, `KernelSpec`, `DomainSpec`, `TimeSpec`, …): one type per
+//! concept. It has a type of its own only where validation changes the shape: a [`Block`]
+//! (its lattice counted, its thermodynamic state resolved), [`Physics`] (the conductivity
+//! resolved per equation of state), [`Sph`] (η resolved per kernel), [`Output`] (the frame
+//! interval resolved from the end time). Once you hold a `Case`:
 //! - every number is finite, every vector has `dimension` entries;
 //! - the domain and every block box are non-empty, every box lies inside the domain and no two
 //!   boxes overlap;
 //! - every block's extent is a whole number of spacings (`counts`), and the total particle
 //!   count is within [`Limits::max_particles`];
-//! - every default is resolved (`eta` per kernel, `dt_min`, `frame_interval`, the reference
-//!   region, the conductivity per equation of state) except the tait sound speed, which
-//!   [`Case::sound_speed`] derives;
+//! - every default is resolved (`eta` per kernel, `frame_interval`, the reference region, the
+//!   conductivity per equation of state) except two that follow from other values and are
+//!   derived on demand: the tait sound speed ([`Case::sound_speed`]) and the smallest step
+//!   ([`TimeSpec::resolved_dt_min`]);
 //! - a tait case's blocks carry no pressure ([`Thermo::FromDensity`]), a hydrostatic block has
 //!   gravity and the tait equation of state, and there is at least one fluid block.
 
+use crate::case_spec::{
+    BlockKindSpec, BoundarySpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, DomainSpec,
+    EnergyInjectionSpec, EosSpec, IntegratorSpec, KernelSpec, PhysicalViscositySpec, PressureSpec,
+    RadialVelocitySpec, ShiftingSpec, SmoothingSpec, TimeSpec, VelocityFieldSpec, ViscositySpec,
+    ViscositySwitchSpec, WallSpec,
+};
 use crate::error::FieldError;
-use crate::validate::short;
+use crate::numbers::{short, significant};
 
 /// Server- or caller-imposed limits on what a case may ask for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,7 +60,7 @@ pub struct Case {
     /// Number of space dimensions, 1 to 3.
     pub dimension: usize,
     /// The simulation box.
-    pub domain: Domain,
+    pub domain: DomainSpec,
     /// Blocks of particles, at least one.
     pub blocks: Vec<Block>,
     /// Physical model.
@@ -56,7 +68,7 @@ pub struct Case {
     /// SPH numerics.
     pub sph: Sph,
     /// Time control.
-    pub time: Time,
+    pub time: TimeSpec,
     /// Recording.
     pub output: Output,
     /// Exact solution to compare with, if any.
@@ -72,19 +84,19 @@ impl Case {
 
     /// Number of particles in fluid blocks.
     pub fn fluid_particle_count(&self) -> usize {
-        self.blocks_of(BlockKind::Fluid)
+        self.blocks_of(BlockKindSpec::Fluid)
             .map(Block::particle_count)
             .sum()
     }
 
     /// Number of particles in wall blocks.
     pub fn wall_particle_count(&self) -> usize {
-        self.blocks_of(BlockKind::Wall)
+        self.blocks_of(BlockKindSpec::Wall)
             .map(Block::particle_count)
             .sum()
     }
 
-    fn blocks_of(&self, kind: BlockKind) -> impl Iterator<Item = &Block> {
+    fn blocks_of(&self, kind: BlockKindSpec) -> impl Iterator<Item = &Block> {
         self.blocks.iter().filter(move |b| b.kind == kind)
     }
 
@@ -105,8 +117,8 @@ impl Case {
             .blocks
             .iter()
             .map(|b| match b.velocity_field {
-                Some(VelocityField::TaylorGreen { amplitude }) => amplitude,
-                Some(VelocityField::ShearLayers {
+                Some(VelocityFieldSpec::TaylorGreen { amplitude }) => amplitude,
+                Some(VelocityFieldSpec::ShearLayers {
                     speed_difference,
                     seed_amplitude,
                     ..
@@ -129,11 +141,11 @@ impl Case {
         let held_by_domain = g
             .iter()
             .zip(&self.domain.boundaries)
-            .any(|(&gk, &b)| gk != 0.0 && b != Boundary::None);
+            .any(|(&gk, &b)| gk != 0.0 && b != BoundarySpec::None);
         if held_by_domain {
             lowest = lowest.min(height_range(&self.domain.min, &self.domain.max, &up).0);
         }
-        self.blocks_of(BlockKind::Fluid)
+        self.blocks_of(BlockKindSpec::Fluid)
             .map(|b| height_range(&b.min, &b.max, &up).1 - lowest)
             .fold(0.0, f64::max)
     }
@@ -143,9 +155,9 @@ impl Case {
     /// gas.
     pub fn sound_speed(&self) -> Option<f64> {
         match self.physics.eos {
-            Eos::IdealGas { .. } => None,
-            Eos::Tait { c0: Some(c0), .. } => Some(c0),
-            Eos::Tait { c0: None, .. } => Some(SOUND_SPEED_FACTOR * self.expected_max_speed()),
+            EosSpec::IdealGas { .. } => None,
+            EosSpec::Tait { c0: Some(c0), .. } => Some(c0),
+            EosSpec::Tait { c0: None, .. } => Some(SOUND_SPEED_FACTOR * self.expected_max_speed()),
         }
     }
 
@@ -153,7 +165,7 @@ impl Case {
     /// a given tait `c0` below 10 × [`Case::expected_max_speed`] (density errors above 1 %).
     pub fn warnings(&self) -> Vec<FieldError> {
         let mut warnings = Vec::new();
-        if let Eos::Tait { c0: Some(c0), .. } = self.physics.eos {
+        if let EosSpec::Tait { c0: Some(c0), .. } = self.physics.eos {
             let speed = self.expected_max_speed();
             if c0 < SOUND_SPEED_FACTOR * speed {
                 warnings.push(FieldError::new(
@@ -197,52 +209,12 @@ fn height_range(min: &[f64], max: &[f64], up: &[f64]) -> (f64, f64) {
         })
 }
 
-/// `x` to three significant digits, trailing zeros dropped: `1.98090` → `1.98`.
-fn significant(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return x.to_string();
-    }
-    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
-/// The simulation box, `min[i] < max[i]` on every axis.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub struct Domain {
-    /// Lower corner.
-    pub min: Vec<f64>,
-    /// Upper corner.
-    pub max: Vec<f64>,
-    /// Boundary condition per axis.
-    pub boundaries: Vec<Boundary>,
-}
-
-/// Boundary condition on one axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Boundary {
-    /// Wrap around to the opposite face.
-    Periodic,
-    /// Reflecting free-slip wall at both faces, by mirror ghosts (for gases).
-    Wall,
-    /// Nothing at the faces; walls come from wall blocks.
-    None,
-    /// Layers of wall particles generated just outside both faces, at the spacing of the
-    /// nearest fluid block, with the condition of [`Physics::wall_slip`].
-    Solid,
-}
-
 /// A block of particles on a regular lattice.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct Block {
     /// Fluid or wall.
-    pub kind: BlockKind,
+    pub kind: BlockKindSpec,
     /// Lower corner of the box.
     pub min: Vec<f64>,
     /// Upper corner of the box.
@@ -257,66 +229,23 @@ pub struct Block {
     /// Initial thermodynamic state: [`Thermo::FromDensity`] for wall blocks and with the tait
     /// equation of state, a pressure or internal energy for fluid blocks of an ideal gas.
     pub initial: Thermo,
-    /// Initial velocity; a wall block's prescribed velocity for the whole run.
+    /// Initial velocity (zero when not given); a wall block's prescribed velocity for the
+    /// whole run.
     pub velocity: Vec<f64>,
     /// Start at hydrostatic equilibrium (fluid blocks only, with gravity and the tait
     /// equation of state): the density follows the depth through the Tait EOS (in the
     /// engine's scene, tested in `runner/tests/hydrostatic_init.rs`).
     pub hydrostatic: bool,
-    /// Energy deposited near a point (ideal gas, with an initial internal energy), if any.
-    pub energy_injection: Option<EnergyInjection>,
-    /// A radial initial velocity replacing [`Block::velocity`], if any.
-    pub radial_velocity: Option<RadialVelocity>,
-    /// A velocity field replacing `velocity` (fluid blocks only).
-    pub velocity_field: Option<VelocityField>,
+    /// Energy deposited near a point (a fluid block of an ideal gas with an initial internal
+    /// energy; at least one lattice point within the radius), if any.
+    pub energy_injection: Option<EnergyInjectionSpec>,
+    /// A radial initial velocity replacing [`Block::velocity`] (fluid blocks only), if any.
+    pub radial_velocity: Option<RadialVelocitySpec>,
+    /// A velocity field replacing `velocity` (fluid blocks only; 2D, and for the Taylor–Green
+    /// vortex a square box), if any.
+    pub velocity_field: Option<VelocityFieldSpec>,
     /// Random displacement of the particles from their sites, as a fraction of the spacing.
     pub jitter: Option<f64>,
-}
-
-/// Energy shared, in proportion to mass, among a block's particles within `radius` of
-/// `centre`; at least one lattice point lies within it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct EnergyInjection {
-    /// The point, inside the block's box.
-    pub centre: Vec<f64>,
-    /// Radius, > 0.
-    pub radius: f64,
-    /// Total energy, > 0.
-    pub energy: f64,
-}
-
-/// The initial velocity `speed·(x − centre)/|x − centre|` (0 at the centre).
-#[derive(Debug, Clone, PartialEq)]
-pub struct RadialVelocity {
-    /// The point.
-    pub centre: Vec<f64>,
-    /// Speed away from the centre (negative: towards it), finite.
-    pub speed: f64,
-}
-
-/// An initial velocity field over a block.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum VelocityField {
-    /// The Taylor–Green vortex filling a square 2D block, amplitude > 0.
-    TaylorGreen { amplitude: f64 },
-    /// Two shear layers with a seeded v_y mode: Δv > 0, thickness ≥ 0, seed amplitude > 0,
-    /// seed modes ≥ 1, on a 2D block.
-    ShearLayers {
-        speed_difference: f64,
-        thickness: f64,
-        seed_amplitude: f64,
-        seed_modes: u32,
-    },
-}
-
-/// What the particles of a block are.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BlockKind {
-    /// Fluid particles.
-    Fluid,
-    /// Fixed boundary particles moving with the block's velocity (Adami et al. 2012): their
-    /// positions never change, so a moving wall slides along itself.
-    Wall,
 }
 
 impl Block {
@@ -354,251 +283,66 @@ pub enum Thermo {
     FromDensity,
 }
 
-/// The physical model.
+/// The physical model: [`crate::PhysicsSpec`] with the conductivity resolved.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct Physics {
-    /// Equation of state.
-    pub eos: Eos,
-    /// Artificial viscosity.
-    pub viscosity: Viscosity,
-    /// Per-particle viscosity coefficients; `None` unless the viscosity has an α.
-    pub viscosity_switch: ViscositySwitch,
-    /// Artificial conductivity; always `None` with the tait equation of state.
-    pub conductivity: Conductivity,
-    /// Per-particle conductivity coefficients; `None` without a conductivity.
-    pub conductivity_switch: ConductivitySwitch,
-    /// Physical (laminar) viscosity.
-    pub physical_viscosity: PhysicalViscosity,
+    /// Equation of state: γ > 1; for tait, ρ0 > 0, c0 > 0 if given ([`Case::sound_speed`]
+    /// resolves it), background pressure ≥ 0 (> 0 with the transport velocity).
+    pub eos: EosSpec,
+    /// Artificial viscosity; every coefficient ≥ 0, every ε > 0.
+    pub viscosity: ViscositySpec,
+    /// Per-particle viscosity coefficients: only with a viscosity that has an α, and the floor
+    /// in [0, that α].
+    pub viscosity_switch: ViscositySwitchSpec,
+    /// Artificial conductivity (α_u ≥ 0), resolved: Price (2008) with α_u = 1 for the ideal
+    /// gas when not given; always `None` with the tait equation of state.
+    pub conductivity: ConductivitySpec,
+    /// Per-particle conductivity coefficients: only with a conductivity, and the floor in
+    /// [0, its α_u].
+    pub conductivity_switch: ConductivitySwitchSpec,
+    /// Physical (laminar) viscosity, ν > 0.
+    pub physical_viscosity: PhysicalViscositySpec,
     /// Uniform gravity (m/s²), `dimension` entries, if any.
     pub gravity: Option<Vec<f64>>,
-    /// The tangential condition at solid walls (wall blocks and `"solid"` axes).
-    pub wall_slip: WallSlip,
+    /// Solid walls (wall blocks and `"solid"` axes): their tangential condition.
+    pub wall: WallSpec,
     /// The user's hint for the largest flow speed (m/s, > 0), if given; see
     /// [`Case::expected_max_speed`].
     pub expected_max_speed: Option<f64>,
 }
 
-/// Equation of state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Eos {
-    /// Ideal gas `p = (γ − 1)ρu`, γ > 1.
-    IdealGas {
-        /// Adiabatic index, > 1.
-        gamma: f64,
-    },
-    /// Tait/Cole liquid `p = B((ρ/ρ0)^γ − 1) + background_pressure`, `B = ρ0·c0²/γ`.
-    Tait {
-        /// Rest density (kg/m³), > 0.
-        rho0: f64,
-        /// Sound speed (m/s), > 0, if given; [`Case::sound_speed`] resolves it.
-        c0: Option<f64>,
-        /// Exponent, > 1 (default 7).
-        gamma: f64,
-        /// Background pressure (Pa), ≥ 0 (default 0); > 0 with the transport velocity.
-        background_pressure: f64,
-    },
-}
-
-/// Physical (laminar) viscosity.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PhysicalViscosity {
-    /// Inviscid.
-    None,
-    /// Morris, Fox & Zhu (1997) laminar viscosity.
-    Morris1997 {
-        /// Kinematic viscosity (m²/s), > 0.
-        nu: f64,
-    },
-}
-
-/// The tangential condition at solid walls (Adami et al. 2012).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WallSlip {
-    /// The fluid takes the wall's velocity at the wall.
-    NoSlip,
-    /// No tangential stress at the wall.
-    FreeSlip,
-}
-
-/// Artificial viscosity; every coefficient ≥ 0, every ε > 0.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Viscosity {
-    /// None.
-    None,
-    /// Monaghan (1992).
-    Monaghan1992 {
-        /// Linear coefficient.
-        alpha: f64,
-        /// Quadratic coefficient.
-        beta: f64,
-        /// Softening.
-        epsilon: f64,
-    },
-    /// Cleary (1998).
-    Cleary1998 {
-        /// Coefficient.
-        alpha: f64,
-        /// Softening.
-        epsilon: f64,
-    },
-    /// Monaghan (1997), signal-velocity form.
-    Monaghan1997 {
-        /// Coefficient.
-        alpha: f64,
-        /// Signal-velocity coefficient.
-        beta: f64,
-    },
-}
-
-/// Artificial-viscosity switch.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ViscositySwitch {
-    /// The viscosity's α everywhere.
-    None,
-    /// Morris & Monaghan (1997); the ceiling is the viscosity's α.
-    MorrisMonaghan1997 {
-        /// Floor, in [0, the viscosity's α].
-        alpha_min: f64,
-        /// σ of `τ = h/(σ c)`, > 0.
-        decay: f64,
-    },
-}
-
-/// Artificial-conductivity switch.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ConductivitySwitch {
-    /// The conductivity's α_u everywhere.
-    None,
-    /// Price (2008); the ceiling is the conductivity's α_u.
-    Price2008 {
-        /// Floor, in [0, the conductivity's α_u].
-        alpha_u_min: f64,
-        /// σ of `τ = h/(σ c)`, > 0.
-        decay: f64,
-    },
-}
-
-/// Artificial conductivity; coefficients ≥ 0.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Conductivity {
-    /// None.
-    None,
-    /// Price (2008).
-    Price2008 {
-        /// Coefficient.
-        alpha_u: f64,
-    },
-}
-
-/// SPH numerics.
+/// SPH numerics: [`crate::SphSpec`] with η resolved.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct Sph {
     /// Smoothing kernel.
-    pub kernel: Kernel,
+    pub kernel: KernelSpec,
     /// `h = eta·(m/ρ)^(1/d)`, in [0.5, 4]; the kernel's default when the case gave none.
     pub eta: f64,
-    /// `true`: h solved with the density each step; `false`: h fixed at its t = 0 value.
-    pub adaptive_h: bool,
+    /// How h evolves: solved with the density each step, or fixed at its t = 0 value.
+    pub smoothing_length: SmoothingSpec,
     /// Relative tolerance of the h iteration, in (0, 0.1].
     pub h_tolerance: f64,
     /// Density estimate.
-    pub density: DensityMethod,
+    pub density: DensitySpec,
     /// Shepard-normalise the summation density.
     pub shepard: bool,
     /// Time integrator.
-    pub integrator: Integrator,
-    /// δ-SPH density diffusion coefficient δ in [0, 1], if any (continuity density only).
+    pub integrator: IntegratorSpec,
+    /// δ-SPH density diffusion coefficient δ in [0, 1], if any (continuity density and the
+    /// tait equation of state only).
     pub delta_sph: Option<f64>,
     /// Shepard re-initialisation of the continuity density every k ≥ 1 steps, if any
     /// (continuity density only).
     pub shepard_every: Option<u32>,
     /// XSPH coefficient ε in [0, 1], if any.
     pub xsph: Option<f64>,
-    /// Particle shifting.
-    pub shifting: Shifting,
-    /// How a liquid's pressure is found.
-    pub pressure: Pressure,
-}
-
-/// How a liquid's pressure is found.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Pressure {
-    /// From the density, by the equation of state.
-    EquationOfState,
-    /// Evolved by the EDAC equation with damping coefficient α (tait equation of state only).
-    Edac { alpha: f64 },
-}
-
-/// Particle shifting against the tensile instability.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Shifting {
-    /// None.
-    None,
-    /// Adami et al. (2013) transport velocity, with the tait background pressure (> 0).
-    TransportVelocity,
-}
-
-/// Smoothing kernel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kernel {
-    /// M4 cubic B-spline.
-    CubicSpline,
-    /// M6 quintic B-spline.
-    QuinticSpline,
-    /// Wendland C2.
-    WendlandC2,
-    /// Wendland C4.
-    WendlandC4,
-}
-
-impl Kernel {
-    /// The η used when the case gives none.
-    pub fn default_eta(self) -> f64 {
-        match self {
-            Kernel::CubicSpline => 1.2,
-            Kernel::QuinticSpline => 1.0,
-            Kernel::WendlandC2 => 1.3,
-            Kernel::WendlandC4 => 1.5,
-        }
-    }
-}
-
-/// Density estimate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DensityMethod {
-    /// Kernel summation.
-    Summation,
-    /// Continuity equation.
-    Continuity,
-}
-
-/// Time integrator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Integrator {
-    /// Drift–kick–drift velocity Verlet.
-    VerletDkd,
-    /// Kick–drift–kick leapfrog.
-    LeapfrogKdk,
-}
-
-/// Time control.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub struct Time {
-    /// End time, > 0.
-    pub end: f64,
-    /// Courant factor, in (0, 1].
-    pub cfl: f64,
-    /// Acceleration-limit factor, in (0, 1].
-    pub acceleration_factor: f64,
-    /// Fixed step in (0, end], if any.
-    pub fixed_dt: Option<f64>,
-    /// Smallest allowed step, in (0, end).
-    pub dt_min: f64,
-    /// Step budget, in [1, Limits::max_steps].
-    pub max_steps: u64,
+    /// Particle shifting (the transport velocity only with the tait equation of state and a
+    /// background pressure > 0).
+    pub shifting: ShiftingSpec,
+    /// How a liquid's pressure is found (EDAC's α in (0, 10], tait equation of state only).
+    pub pressure: PressureSpec,
 }
 
 /// Recording.

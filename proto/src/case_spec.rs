@@ -2,7 +2,8 @@
 //!
 //! These types only describe the shape of the document: serde rejects unknown keys and
 //! mistyped values, and fills in every documented default. Whether the values make sense is
-//! checked by [`crate::validate_case`], which turns a [`CaseSpec`] into a [`crate::Case`].
+//! checked by [`crate::validate_case`], which turns a [`CaseSpec`] into a [`crate::Case`]; the
+//! case keeps each part whose shape validation does not change as its `…Spec` type.
 //!
 //! The doc comments on the fields are the descriptions of the published JSON Schema
 //! (`proto/case.schema.json`, `GET /v1/schema/case`).
@@ -170,7 +171,7 @@ pub struct RadialVelocitySpec {
 }
 
 /// An initial velocity field over a block.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum VelocityFieldSpec {
     /// The Taylor–Green vortex (Taylor & Green 1937) filling the block:
@@ -389,6 +390,16 @@ pub struct RiemannStateSpec {
     /// Pressure (> 0).
     pub pressure: f64,
 }
+
+impl TimeSpec {
+    /// The smallest allowed step: `dt_min`, or `end·1e-10` when the case gives none.
+    pub fn resolved_dt_min(&self) -> f64 {
+        self.dt_min.unwrap_or(self.end * DEFAULT_DT_MIN_FRACTION)
+    }
+}
+
+/// The default `dt_min` as a fraction of `end`.
+const DEFAULT_DT_MIN_FRACTION: f64 = 1e-10;
 
 fn default_cfl() -> f64 {
     0.3

@@ -4,7 +4,9 @@
 //! rejected), and is validated once into a [`Case`] whose invariants hold by construction:
 //! finite numbers, vectors of `dimension` entries, non-empty boxes inside the domain and
 //! apart from each other, whole lattices, a particle count within [`Limits`], every default
-//! resolved. The crate knows nothing of the engine, HTTP or tokio.
+//! resolved. The case keeps the wire type of every part that validation only checks (an
+//! [`EosSpec`], a [`KernelSpec`], …), so each concept has one type. The crate knows nothing of
+//! the engine, HTTP or tokio.
 //!
 //! ```
 //! use sph_proto::{parse_case, Limits};
@@ -51,16 +53,12 @@ mod case_spec;
 mod error;
 mod job;
 pub mod mcap_layout;
+mod numbers;
 mod schema;
 mod stream;
 mod validate;
 
-pub use case::{
-    Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain,
-    EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure,
-    RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
-    ViscositySwitch, WallSlip,
-};
+pub use case::{Block, Case, Limits, Output, Physics, Reference, RiemannState, Sph, Thermo};
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,

@@ -10,21 +10,16 @@ mod particles;
 mod reference;
 mod scales;
 
-pub(crate) use check::short;
-use check::Checker;
+use check::{passed, Checker};
 
-use crate::case::{
-    Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos, Integrator,
-    Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure, Shifting, Sph, Time, Viscosity,
-    ViscositySwitch, WallSlip,
-};
+use crate::case::{Case, Limits, Output, Physics, Sph};
 use crate::case_spec::{
-    BoundarySpec, CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, EosSpec,
-    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec,
-    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec,
-    WallSlipSpec,
+    CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, DomainSpec, EosSpec,
+    OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, ShiftingSpec, SphSpec, TimeSpec,
+    ViscositySpec, ViscositySwitchSpec,
 };
 use crate::error::ValidationErrors;
+use crate::numbers::short;
 
 /// Longest accepted case name, in characters.
 const MAX_NAME_LEN: usize = 128;
@@ -102,7 +97,7 @@ fn derived_sound_speed(c: &mut Checker, case: &Case) {
     if !g.iter().map(|x| x * x).sum::<f64>().is_finite() {
         return;
     }
-    if let Eos::Tait { c0: None, .. } = case.physics.eos {
+    if let EosSpec::Tait { c0: None, .. } = case.physics.eos {
         if case.expected_max_speed() <= 0.0 {
             c.push(
                 "/physics/eos/tait",
@@ -146,38 +141,21 @@ fn name(c: &mut Checker, name: &str) -> Option<String> {
     Some(name.to_string())
 }
 
-fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<Domain> {
+fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<DomainSpec> {
     let d = &spec.domain;
     let min = c.vector("/domain/min", &d.min, dimension);
     let max = c.vector("/domain/max", &d.max, dimension);
-    let boundaries = c
-        .length("/domain/boundaries", d.boundaries.len(), dimension)
-        .then(|| {
-            d.boundaries
-                .iter()
-                .map(|b| match b {
-                    BoundarySpec::Periodic => Boundary::Periodic,
-                    BoundarySpec::Wall => Boundary::Wall,
-                    BoundarySpec::None => Boundary::None,
-                    BoundarySpec::Solid => Boundary::Solid,
-                })
-                .collect()
-        });
+    let boundaries = c.length("/domain/boundaries", d.boundaries.len(), dimension);
     let (min, max) = (min?, max?);
     let non_empty = c.non_empty("/domain", "domain", &min, &max);
-    let boundaries = boundaries?;
-    non_empty.then_some(Domain {
-        min,
-        max,
-        boundaries,
-    })
+    (boundaries && non_empty).then(|| d.clone())
 }
 
-fn eos(c: &mut Checker, spec: &EosSpec) -> Option<Eos> {
-    match *spec {
+fn eos(c: &mut Checker, spec: &EosSpec) -> Option<EosSpec> {
+    let ok = match *spec {
         EosSpec::IdealGas { gamma } => c
             .greater("/physics/eos/ideal_gas/gamma", gamma, 1.0)
-            .map(|gamma| Eos::IdealGas { gamma }),
+            .is_some(),
         EosSpec::Tait {
             rho0,
             c0,
@@ -186,67 +164,49 @@ fn eos(c: &mut Checker, spec: &EosSpec) -> Option<Eos> {
         } => {
             let t = "/physics/eos/tait";
             let rho0 = c.positive(&format!("{t}/rho0"), rho0);
-            let c0 = match c0 {
-                Some(c0) => c.positive(&format!("{t}/c0"), c0).map(Some),
-                None => Some(None),
-            };
+            // Without c0 there is nothing to check here: it is derived (`Case::sound_speed`).
+            let c0 = c0.map_or(true, |c0| c.positive(&format!("{t}/c0"), c0).is_some());
             let gamma = c.greater(&format!("{t}/gamma"), gamma, 1.0);
             let background_pressure =
                 c.non_negative(&format!("{t}/background_pressure"), background_pressure);
-            Some(Eos::Tait {
-                rho0: rho0?,
-                c0: c0?,
-                gamma: gamma?,
-                background_pressure: background_pressure?,
-            })
+            c0 && passed(&[rho0, gamma, background_pressure])
         }
-    }
+    };
+    ok.then_some(*spec)
 }
 
-fn viscosity(c: &mut Checker, spec: &ViscositySpec) -> Option<Viscosity> {
+fn viscosity(c: &mut Checker, spec: &ViscositySpec) -> Option<ViscositySpec> {
     let v = "/physics/viscosity";
-    match *spec {
-        ViscositySpec::None => Some(Viscosity::None),
+    let checks = match *spec {
+        ViscositySpec::None => vec![],
         ViscositySpec::Monaghan1992 {
             alpha,
             beta,
             epsilon,
-        } => {
-            let alpha = c.non_negative(&format!("{v}/monaghan1992/alpha"), alpha);
-            let beta = c.non_negative(&format!("{v}/monaghan1992/beta"), beta);
-            let epsilon = c.positive(&format!("{v}/monaghan1992/epsilon"), epsilon);
-            Some(Viscosity::Monaghan1992 {
-                alpha: alpha?,
-                beta: beta?,
-                epsilon: epsilon?,
-            })
-        }
-        ViscositySpec::Cleary1998 { alpha, epsilon } => {
-            let alpha = c.non_negative(&format!("{v}/cleary1998/alpha"), alpha);
-            let epsilon = c.positive(&format!("{v}/cleary1998/epsilon"), epsilon);
-            Some(Viscosity::Cleary1998 {
-                alpha: alpha?,
-                epsilon: epsilon?,
-            })
-        }
-        ViscositySpec::Monaghan1997 { alpha, beta } => {
-            let alpha = c.non_negative(&format!("{v}/monaghan1997/alpha"), alpha);
-            let beta = c.non_negative(&format!("{v}/monaghan1997/beta"), beta);
-            Some(Viscosity::Monaghan1997 {
-                alpha: alpha?,
-                beta: beta?,
-            })
-        }
-    }
+        } => vec![
+            c.non_negative(&format!("{v}/monaghan1992/alpha"), alpha),
+            c.non_negative(&format!("{v}/monaghan1992/beta"), beta),
+            c.positive(&format!("{v}/monaghan1992/epsilon"), epsilon),
+        ],
+        ViscositySpec::Cleary1998 { alpha, epsilon } => vec![
+            c.non_negative(&format!("{v}/cleary1998/alpha"), alpha),
+            c.positive(&format!("{v}/cleary1998/epsilon"), epsilon),
+        ],
+        ViscositySpec::Monaghan1997 { alpha, beta } => vec![
+            c.non_negative(&format!("{v}/monaghan1997/alpha"), alpha),
+            c.non_negative(&format!("{v}/monaghan1997/beta"), beta),
+        ],
+    };
+    passed(&checks).then_some(*spec)
 }
 
 fn viscosity_switch(
     c: &mut Checker,
     spec: &ViscositySwitchSpec,
     viscosity: &ViscositySpec,
-) -> Option<ViscositySwitch> {
+) -> Option<ViscositySwitchSpec> {
     let ViscositySwitchSpec::MorrisMonaghan1997 { alpha_min, decay } = *spec else {
-        return Some(ViscositySwitch::None);
+        return Some(ViscositySwitchSpec::None);
     };
     let s = "/physics/viscosity_switch/morris_monaghan1997";
     let ceiling = match *viscosity {
@@ -277,22 +237,21 @@ fn viscosity_switch(
             }
             fits
         });
-    let (alpha_min, decay) = (alpha_min?, decay?);
-    Some(ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay })
+    passed(&[alpha_min, decay]).then_some(*spec)
 }
 
 fn conductivity_switch(
     c: &mut Checker,
     spec: &ConductivitySwitchSpec,
-    conductivity: Option<Conductivity>,
-) -> Option<ConductivitySwitch> {
+    conductivity: Option<ConductivitySpec>,
+) -> Option<ConductivitySwitchSpec> {
     let ConductivitySwitchSpec::Price2008 { alpha_u_min, decay } = *spec else {
-        return Some(ConductivitySwitch::None);
+        return Some(ConductivitySwitchSpec::None);
     };
     let s = "/physics/conductivity_switch/price2008";
     let ceiling = match conductivity? {
-        Conductivity::Price2008 { alpha_u } => alpha_u,
-        Conductivity::None => {
+        ConductivitySpec::Price2008 { alpha_u } => alpha_u,
+        ConductivitySpec::None => {
             c.push(
                 "/physics/conductivity_switch",
                 "a switch sets the coefficient alpha_u of the conductivity per particle: it \
@@ -317,8 +276,7 @@ fn conductivity_switch(
             }
             fits
         });
-    let (alpha_u_min, decay) = (alpha_u_min?, decay?);
-    Some(ConductivitySwitch::Price2008 { alpha_u_min, decay })
+    passed(&[alpha_u_min, decay]).then_some(*spec)
 }
 
 fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
@@ -326,36 +284,17 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
     let eos = eos(c, &spec.eos);
     let viscosity = viscosity(c, &spec.viscosity);
     let viscosity_switch = viscosity_switch(c, &spec.viscosity_switch, &spec.viscosity);
-    let tait = matches!(spec.eos, EosSpec::Tait { .. });
-    let conductivity = match (&spec.conductivity, tait) {
-        (None, true) | (Some(ConductivitySpec::None), _) => Some(Conductivity::None),
-        (None, false) => Some(Conductivity::Price2008 { alpha_u: 1.0 }),
-        (Some(ConductivitySpec::Price2008 { .. }), true) => {
-            c.push(
-                "/physics/conductivity",
-                "not used with the tait equation of state: there is no energy equation; \
-                 give \"none\" or leave it out",
-            );
-            None
-        }
-        (Some(ConductivitySpec::Price2008 { alpha_u }), false) => c
-            .non_negative("/physics/conductivity/price2008/alpha_u", *alpha_u)
-            .map(|alpha_u| Conductivity::Price2008 { alpha_u }),
-    };
+    let conductivity = conductivity(c, spec);
     let conductivity_switch = conductivity_switch(c, &spec.conductivity_switch, conductivity);
     let physical_viscosity = match spec.physical_viscosity {
-        PhysicalViscositySpec::None => Some(PhysicalViscosity::None),
+        PhysicalViscositySpec::None => true,
         PhysicalViscositySpec::Morris1997 { nu } => c
             .positive("/physics/physical_viscosity/morris1997/nu", nu)
-            .map(|nu| PhysicalViscosity::Morris1997 { nu }),
+            .is_some(),
     };
     let gravity = match &spec.gravity {
         Some(g) => c.vector("/physics/gravity", g, dimension).map(Some),
         None => Some(None),
-    };
-    let wall_slip = match spec.wall.slip {
-        WallSlipSpec::NoSlip => WallSlip::NoSlip,
-        WallSlipSpec::FreeSlip => WallSlip::FreeSlip,
     };
     let expected_max_speed = match spec.expected_max_speed {
         Some(v) => c.positive("/physics/expected_max_speed", v).map(Some),
@@ -367,32 +306,55 @@ fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Opt
         viscosity_switch: viscosity_switch?,
         conductivity: conductivity?,
         conductivity_switch: conductivity_switch?,
-        physical_viscosity: physical_viscosity?,
+        physical_viscosity: physical_viscosity.then_some(spec.physical_viscosity)?,
         gravity: gravity?,
-        wall_slip,
+        wall: spec.wall,
         expected_max_speed: expected_max_speed?,
     })
 }
 
+/// The conductivity, resolved: Price (2008) with α_u = 1 for a gas that gives none; none for a
+/// liquid, which has no energy equation.
+fn conductivity(c: &mut Checker, spec: &PhysicsSpec) -> Option<ConductivitySpec> {
+    let tait = matches!(spec.eos, EosSpec::Tait { .. });
+    match (&spec.conductivity, tait) {
+        (None, true) | (Some(ConductivitySpec::None), _) => Some(ConductivitySpec::None),
+        (None, false) => Some(ConductivitySpec::Price2008 { alpha_u: 1.0 }),
+        (Some(ConductivitySpec::Price2008 { .. }), true) => {
+            c.push(
+                "/physics/conductivity",
+                "not used with the tait equation of state: there is no energy equation; \
+                 give \"none\" or leave it out",
+            );
+            None
+        }
+        (Some(given @ ConductivitySpec::Price2008 { alpha_u }), false) => c
+            .non_negative("/physics/conductivity/price2008/alpha_u", *alpha_u)
+            .map(|_| *given),
+    }
+}
+
 fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
-    let kernel = match spec.kernel {
-        KernelSpec::CubicSpline => Kernel::CubicSpline,
-        KernelSpec::QuinticSpline => Kernel::QuinticSpline,
-        KernelSpec::WendlandC2 => Kernel::WendlandC2,
-        KernelSpec::WendlandC4 => Kernel::WendlandC4,
-    };
     let eta = match spec.eta {
         Some(eta) => c.within("/sph/eta", eta, (0.5, 4.0), true),
-        None => Some(kernel.default_eta()),
+        None => Some(spec.kernel.default_eta()),
     };
     let h_tolerance = c.within("/sph/h_tolerance", spec.h_tolerance, (0.0, 0.1), false);
     let continuity = spec.density == DensitySpec::Continuity;
+    let tait = matches!(eos, EosSpec::Tait { .. });
     let delta_sph = match spec.delta_sph {
         None => Some(None),
         Some(delta) => {
             let delta = c.within("/sph/delta_sph", delta, (0.0, 1.0), true);
             continuity_only(c, "/sph/delta_sph", "δ-SPH diffuses", continuity);
-            delta.filter(|_| continuity).map(Some)
+            if !tait {
+                c.push(
+                    "/sph/delta_sph",
+                    "δ-SPH diffuses the density with the sound speed c0 of a liquid: it needs \
+                     the tait equation of state",
+                );
+            }
+            delta.filter(|_| continuity && tait).map(Some)
         }
     };
     let shepard_every = match spec.shepard_every {
@@ -410,72 +372,68 @@ fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
         None => Some(None),
         Some(eps) => c.within("/sph/xsph", eps, (0.0, 1.0), true).map(Some),
     };
-    let shifting = match spec.shifting {
-        ShiftingSpec::None => Some(Shifting::None),
-        ShiftingSpec::TransportVelocity => match *eos {
-            EosSpec::Tait {
-                background_pressure,
-                ..
-            } if background_pressure > 0.0 => Some(Shifting::TransportVelocity),
-            EosSpec::Tait {
-                background_pressure,
-                ..
-            } => {
-                c.push(
-                    "/sph/shifting",
-                    format!(
-                        "transport_velocity needs background_pressure > 0 in the tait \
-                         equation of state (/physics/eos/tait/background_pressure), got \
-                         {background_pressure}"
-                    ),
-                );
-                None
-            }
-            EosSpec::IdealGas { .. } => {
-                c.push(
-                    "/sph/shifting",
-                    "transport_velocity needs the tait equation of state with \
-                     background_pressure > 0",
-                );
-                None
-            }
-        },
-    };
+    let shifting = shifting(c, spec.shifting, eos);
     let pressure = match spec.pressure {
-        PressureSpec::EquationOfState => Some(Pressure::EquationOfState),
+        PressureSpec::EquationOfState => Some(spec.pressure),
         PressureSpec::Edac { alpha } => {
             let alpha = c.within("/sph/pressure/edac/alpha", alpha, (0.0, 10.0), false);
-            if !matches!(eos, EosSpec::Tait { .. }) {
+            if !tait {
                 c.push(
                     "/sph/pressure",
                     "edac evolves a liquid's pressure: it needs the tait equation of state",
                 );
-                None
-            } else {
-                alpha.map(|alpha| Pressure::Edac { alpha })
             }
+            alpha.filter(|_| tait).map(|_| spec.pressure)
         }
     };
     Some(Sph {
-        kernel,
+        kernel: spec.kernel,
         eta: eta?,
-        adaptive_h: spec.smoothing_length == SmoothingSpec::Adaptive,
+        smoothing_length: spec.smoothing_length,
         h_tolerance: h_tolerance?,
-        density: match spec.density {
-            DensitySpec::Summation => DensityMethod::Summation,
-            DensitySpec::Continuity => DensityMethod::Continuity,
-        },
+        density: spec.density,
         shepard: spec.shepard,
-        integrator: match spec.integrator {
-            IntegratorSpec::VerletDkd => Integrator::VerletDkd,
-            IntegratorSpec::LeapfrogKdk => Integrator::LeapfrogKdk,
-        },
+        integrator: spec.integrator,
         delta_sph: delta_sph?,
         shepard_every: shepard_every?,
         xsph: xsph?,
         shifting: shifting?,
         pressure: pressure?,
     })
+}
+
+/// The transport velocity takes its background pressure from the tait equation of state.
+fn shifting(c: &mut Checker, spec: ShiftingSpec, eos: &EosSpec) -> Option<ShiftingSpec> {
+    if spec == ShiftingSpec::None {
+        return Some(spec);
+    }
+    match *eos {
+        EosSpec::Tait {
+            background_pressure,
+            ..
+        } if background_pressure > 0.0 => Some(spec),
+        EosSpec::Tait {
+            background_pressure,
+            ..
+        } => {
+            c.push(
+                "/sph/shifting",
+                format!(
+                    "transport_velocity needs background_pressure > 0 in the tait equation of \
+                     state (/physics/eos/tait/background_pressure), got {background_pressure}"
+                ),
+            );
+            None
+        }
+        EosSpec::IdealGas { .. } => {
+            c.push(
+                "/sph/shifting",
+                "transport_velocity needs the tait equation of state with \
+                 background_pressure > 0",
+            );
+            None
+        }
+    }
 }
 
 /// An option of the continuity density, given with the summation density.
@@ -491,7 +449,7 @@ fn continuity_only(c: &mut Checker, pointer: &str, what: &str, continuity: bool)
     }
 }
 
-fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {
+fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<TimeSpec> {
     let end = c.positive("/time/end", spec.end);
     let cfl = c.within("/time/cfl", spec.cfl, (0.0, 1.0), false);
     let acceleration_factor = c.within(
@@ -500,57 +458,51 @@ fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {
         (0.0, 1.0),
         false,
     );
-    let fixed_dt = match spec.dt {
-        None => Some(None),
+    let dt = match spec.dt {
+        None => true,
         Some(dt) => match (c.positive("/time/dt", dt), end) {
             (Some(dt), Some(end)) if dt > end => {
                 c.push("/time/dt", format!("must be ≤ end ({end}), got {dt}"));
-                None
+                false
             }
-            (dt, _) => dt.map(Some),
+            (dt, _) => dt.is_some(),
         },
     };
-    let dt_min = match (spec.dt_min, end) {
-        (None, end) => end.map(|end| end * 1e-10),
-        (Some(dt_min), end) => match (c.positive("/time/dt_min", dt_min), end) {
+    let dt_min = match spec.dt_min {
+        // The default, end·1e-10, is below any valid end.
+        None => true,
+        Some(dt_min) => match (c.positive("/time/dt_min", dt_min), end) {
             (Some(dt_min), Some(end)) if dt_min >= end => {
                 c.push(
                     "/time/dt_min",
                     format!("must be < end ({end}), got {dt_min}"),
                 );
-                None
+                false
             }
-            (dt_min, _) => dt_min,
+            (dt_min, _) => dt_min.is_some(),
         },
     };
     let max_steps = match spec.max_steps {
         0 => {
             c.push("/time/max_steps", "must be ≥ 1, got 0");
-            None
+            false
         }
         n if n > limits.max_steps => {
             c.push(
                 "/time/max_steps",
                 format!("must be ≤ {} (the limit), got {n}", limits.max_steps),
             );
-            None
+            false
         }
-        n => Some(n),
+        _ => true,
     };
-    Some(Time {
-        end: end?,
-        cfl: cfl?,
-        acceleration_factor: acceleration_factor?,
-        fixed_dt: fixed_dt?,
-        dt_min: dt_min?,
-        max_steps: max_steps?,
-    })
+    (passed(&[end, cfl, acceleration_factor]) && dt && dt_min && max_steps).then(|| spec.clone())
 }
 
 fn output(
     c: &mut Checker,
     spec: &OutputSpec,
-    time: Option<&Time>,
+    time: Option<&TimeSpec>,
     limits: &Limits,
 ) -> Option<Output> {
     let pointer = "/output/frame_interval";

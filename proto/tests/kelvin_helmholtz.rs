@@ -5,7 +5,7 @@ mod common;
 
 use common::refused;
 use serde_json::{json, Value};
-use sph_proto::{parse_case, Limits, Reference, VelocityField};
+use sph_proto::{parse_case, Limits, Reference, VelocityFieldSpec};
 
 fn preset() -> Value {
     let path = format!(
@@ -22,7 +22,7 @@ fn the_preset_validates() {
     let case = parse_case(&preset().to_string(), &Limits::default()).unwrap();
     assert_eq!(
         case.blocks[0].velocity_field,
-        Some(VelocityField::ShearLayers {
+        Some(VelocityFieldSpec::ShearLayers {
             speed_difference: 1.0,
             thickness: 0.05,
             seed_amplitude: 0.01,

@@ -7,9 +7,9 @@ mod common;
 use common::{errors, malformed, refused, sod_1d, sod_2d};
 use serde_json::{json, Value};
 use sph_proto::{
-    parse_case, parse_case_spec, validate_case, BlockKind, Boundary, Case, CaseSpec, Conductivity,
-    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Pressure, Reference, Shifting,
-    Thermo, WallSlip,
+    parse_case, parse_case_spec, validate_case, BlockKindSpec, BoundarySpec, Case, CaseSpec,
+    ConductivitySpec, DensitySpec, EosSpec, FieldError, Limits, PhysicalViscositySpec,
+    PressureSpec, Reference, ShiftingSpec, Thermo, WallSlipSpec,
 };
 
 const G: f64 = 9.81;
@@ -54,15 +54,15 @@ fn close(a: f64, b: f64) -> bool {
 #[test]
 fn the_tank_parses_with_its_defaults_resolved() {
     let case = valid(&tank());
-    assert_eq!(case.domain.boundaries, vec![Boundary::None; 2]);
-    let kinds: Vec<BlockKind> = case.blocks.iter().map(|b| b.kind).collect();
+    assert_eq!(case.domain.boundaries, vec![BoundarySpec::None; 2]);
+    let kinds: Vec<BlockKindSpec> = case.blocks.iter().map(|b| b.kind).collect();
     assert_eq!(
         kinds,
         [
-            BlockKind::Fluid,
-            BlockKind::Wall,
-            BlockKind::Wall,
-            BlockKind::Wall
+            BlockKindSpec::Fluid,
+            BlockKindSpec::Wall,
+            BlockKindSpec::Wall,
+            BlockKindSpec::Wall
         ]
     );
     assert!(case.blocks[0].hydrostatic);
@@ -77,7 +77,7 @@ fn the_tank_parses_with_its_defaults_resolved() {
     );
     assert_eq!(
         case.physics.eos,
-        Eos::Tait {
+        EosSpec::Tait {
             rho0: 1000.0,
             c0: None,
             gamma: 7.0,
@@ -85,15 +85,15 @@ fn the_tank_parses_with_its_defaults_resolved() {
         }
     );
     // No energy equation: no conductivity by default.
-    assert_eq!(case.physics.conductivity, Conductivity::None);
-    assert_eq!(case.physics.physical_viscosity, PhysicalViscosity::None);
-    assert_eq!(case.physics.wall_slip, WallSlip::NoSlip);
+    assert_eq!(case.physics.conductivity, ConductivitySpec::None);
+    assert_eq!(case.physics.physical_viscosity, PhysicalViscositySpec::None);
+    assert_eq!(case.physics.wall.slip, WallSlipSpec::NoSlip);
     assert_eq!(case.physics.expected_max_speed, None);
-    assert_eq!(case.sph.density, DensityMethod::Continuity);
+    assert_eq!(case.sph.density, DensitySpec::Continuity);
     assert_eq!(case.sph.delta_sph, Some(0.1));
     assert_eq!(case.sph.shepard_every, None);
     assert_eq!(case.sph.xsph, None);
-    assert_eq!(case.sph.shifting, Shifting::None);
+    assert_eq!(case.sph.shifting, ShiftingSpec::None);
     assert!(case.warnings().is_empty(), "{:?}", case.warnings());
 }
 
@@ -124,7 +124,7 @@ fn solid_faces_hold_the_fluid_at_the_domain_floor() {
     c["particles"] = json!([{ "box": { "min": [0.0, 1.0], "max": [1.0, 1.5] },
                              "spacing": 0.05, "density": 1000.0 }]);
     let case = valid(&c);
-    assert_eq!(case.domain.boundaries, vec![Boundary::Solid; 2]);
+    assert_eq!(case.domain.boundaries, vec![BoundarySpec::Solid; 2]);
     assert!(close(case.expected_max_speed(), (2.0 * G * 1.5).sqrt()));
     // With "none" faces the fluid block itself is the lowest point: H = its height.
     c["domain"]["boundaries"] = json!(["none", "none"]);
@@ -210,7 +210,7 @@ fn wall_blocks_take_no_pressure_with_any_eos() {
         .unwrap()
         .remove("pressure");
     let case = valid(&c);
-    assert_eq!(case.blocks[1].kind, BlockKind::Wall);
+    assert_eq!(case.blocks[1].kind, BlockKindSpec::Wall);
     assert_eq!(case.blocks[1].initial, Thermo::FromDensity);
     assert_eq!(case.blocks[0].initial, Thermo::Pressure(1.0));
     // Ideal gas fluid blocks still need exactly one.
@@ -312,7 +312,7 @@ fn conductivity_is_refused_with_the_tait_eos() {
     );
     let mut c = tank();
     c["physics"]["conductivity"] = json!("none");
-    assert_eq!(valid(&c).physics.conductivity, Conductivity::None);
+    assert_eq!(valid(&c).physics.conductivity, ConductivitySpec::None);
 }
 
 #[test]
@@ -323,9 +323,9 @@ fn physical_viscosity_and_wall_slip() {
     let case = valid(&c);
     assert_eq!(
         case.physics.physical_viscosity,
-        PhysicalViscosity::Morris1997 { nu: 1.0e-6 }
+        PhysicalViscositySpec::Morris1997 { nu: 1.0e-6 }
     );
-    assert_eq!(case.physics.wall_slip, WallSlip::FreeSlip);
+    assert_eq!(case.physics.wall.slip, WallSlipSpec::FreeSlip);
     let mut c = tank();
     c["physics"]["physical_viscosity"] = json!({ "morris1997": { "nu": -1.0e-6 } });
     refused(
@@ -353,6 +353,12 @@ fn continuity_options() {
     let mut c = tank();
     c["sph"]["delta_sph"] = json!(1.5);
     refused(c, "/sph/delta_sph", "must be in [0, 1], got 1.5");
+    // δ-SPH's diffusion scales with the tait c0: a gas has none to give (the rule lives here,
+    // at its pointer, and the engine's scene takes δ-SPH with its c0 already built in).
+    let mut c = sod_1d();
+    c["sph"]["density"] = json!("continuity");
+    c["sph"]["delta_sph"] = json!(0.1);
+    refused(c, "/sph/delta_sph", "it needs the tait equation of state");
     let mut c = tank();
     c["sph"]["shepard_every"] = json!(0);
     refused(c, "/sph/shepard_every", "must be ≥ 1, got 0");
@@ -390,7 +396,7 @@ fn shifting() {
         "transport_velocity needs background_pressure > 0",
     );
     c["physics"]["eos"]["tait"]["background_pressure"] = json!(1.0e4);
-    assert_eq!(valid(&c).sph.shifting, Shifting::TransportVelocity);
+    assert_eq!(valid(&c).sph.shifting, ShiftingSpec::TransportVelocity);
     let mut c = sod_1d();
     c["sph"]["shifting"] = json!("transport_velocity");
     refused(
@@ -403,9 +409,9 @@ fn shifting() {
 #[test]
 fn edac_pressure() {
     let mut c = tank();
-    assert_eq!(valid(&c).sph.pressure, Pressure::EquationOfState);
+    assert_eq!(valid(&c).sph.pressure, PressureSpec::EquationOfState);
     c["sph"]["pressure"] = json!({ "edac": {} });
-    assert_eq!(valid(&c).sph.pressure, Pressure::Edac { alpha: 0.5 });
+    assert_eq!(valid(&c).sph.pressure, PressureSpec::Edac { alpha: 0.5 });
     c["sph"]["pressure"] = json!({ "edac": { "alpha": 0.0 } });
     refused(
         c.clone(),
@@ -661,9 +667,9 @@ fn a_taylor_green_block_sets_the_expected_speed_and_the_sound_speed() {
     let case = valid(&vortex());
     assert_eq!(
         case.blocks[0].velocity_field,
-        Some(sph_proto::VelocityField::TaylorGreen { amplitude: 1.0 })
+        Some(sph_proto::VelocityFieldSpec::TaylorGreen { amplitude: 1.0 })
     );
-    assert_eq!(case.sph.shifting, Shifting::TransportVelocity);
+    assert_eq!(case.sph.shifting, ShiftingSpec::TransportVelocity);
     // c0 derived from the field's amplitude: 10 × U.
     assert!(close(case.expected_max_speed(), 1.0));
     assert!(close(case.sound_speed().unwrap(), 10.0));

@@ -2,8 +2,9 @@
 //! Spec → JSON → Spec round trip.
 
 use sph_proto::{
-    parse_case, parse_case_spec, validate_case, Boundary, Case, CaseSpec, Conductivity,
-    ConductivitySwitch, Eos, Kernel, Limits, Reference, Thermo, Viscosity, ViscositySwitch,
+    parse_case, parse_case_spec, validate_case, BoundarySpec, Case, CaseSpec, ConductivitySpec,
+    ConductivitySwitchSpec, EosSpec, KernelSpec, Limits, Reference, SmoothingSpec, Thermo,
+    ViscositySpec, ViscositySwitchSpec,
 };
 
 fn preset(name: &str) -> String {
@@ -27,7 +28,7 @@ fn sod_1d_is_the_lecture_exercise() {
     let case = case("sod_1d");
     assert_eq!(case.name, "sod_1d");
     assert_eq!(case.dimension, 1);
-    assert_eq!(case.domain.boundaries, vec![Boundary::Wall]);
+    assert_eq!(case.domain.boundaries, vec![BoundarySpec::Wall]);
     assert_eq!(case.blocks[0].counts, vec![400]);
     assert_eq!(case.blocks[1].counts, vec![50]);
     assert_eq!(case.particle_count(), 450);
@@ -40,29 +41,29 @@ fn sod_1d_is_the_lecture_exercise() {
     assert_eq!(case.blocks[0].velocity, vec![0.0]);
     // The first particle sits half a spacing inside the box.
     assert!(close(case.blocks[0].position(&[0])[0], -0.5 + 0.000625));
-    assert_eq!(case.physics.eos, Eos::IdealGas { gamma: 1.4 });
+    assert_eq!(case.physics.eos, EosSpec::IdealGas { gamma: 1.4 });
     assert_eq!(
         case.physics.viscosity,
-        Viscosity::Monaghan1997 {
+        ViscositySpec::Monaghan1997 {
             alpha: 1.0,
             beta: 2.0
         }
     );
     assert_eq!(
         case.physics.conductivity,
-        Conductivity::Price2008 { alpha_u: 1.0 }
+        ConductivitySpec::Price2008 { alpha_u: 1.0 }
     );
     assert_eq!(case.physics.gravity, None);
     // The presets use the quintic M6 spline at its default η = 1.0 (ARCHITECTURE.md).
-    assert_eq!(case.sph.kernel, Kernel::QuinticSpline);
+    assert_eq!(case.sph.kernel, KernelSpec::QuinticSpline);
     assert_eq!(case.sph.eta, 1.0);
-    assert!(case.sph.adaptive_h);
+    assert_eq!(case.sph.smoothing_length, SmoothingSpec::Adaptive);
     assert_eq!(case.sph.h_tolerance, 1e-6);
     assert_eq!(case.time.end, 0.2);
     assert_eq!(case.time.cfl, 0.3);
     assert_eq!(case.time.acceleration_factor, 0.25);
-    assert_eq!(case.time.fixed_dt, None);
-    assert!(close(case.time.dt_min, 0.2e-10));
+    assert_eq!(case.time.dt, None);
+    assert!(close(case.time.resolved_dt_min(), 0.2e-10));
     assert_eq!(case.time.max_steps, 10_000_000);
     assert_eq!(case.output.frame_interval, 0.01);
     let Some(Reference::ShockTube {
@@ -92,7 +93,7 @@ fn sod_2d_has_a_mass_ratio_of_two() {
     assert_eq!(case.dimension, 2);
     assert_eq!(
         case.domain.boundaries,
-        vec![Boundary::Wall, Boundary::Periodic]
+        vec![BoundarySpec::Wall, BoundarySpec::Periodic]
     );
     assert_eq!(case.blocks[0].counts, vec![100, 20]);
     assert_eq!(case.blocks[1].counts, vec![50, 10]);
@@ -129,14 +130,14 @@ fn sod_1d_pysph_is_pysphs_setup_with_both_switches() {
     assert_eq!(case.time.end, 0.15);
     assert_eq!(
         case.physics.viscosity_switch,
-        ViscositySwitch::MorrisMonaghan1997 {
+        ViscositySwitchSpec::MorrisMonaghan1997 {
             alpha_min: 0.1,
             decay: 0.1
         }
     );
     assert_eq!(
         case.physics.conductivity_switch,
-        ConductivitySwitch::Price2008 {
+        ConductivitySwitchSpec::Price2008 {
             alpha_u_min: 0.0,
             decay: 0.1
         }
@@ -180,20 +181,20 @@ fn omitted_sections_take_their_documented_defaults() {
     assert_eq!(case.blocks[0].counts, vec![4, 4]);
     assert_eq!(case.blocks[0].velocity, vec![0.0, 0.0]);
     assert_eq!(case.blocks[0].initial, Thermo::InternalEnergy(1.5));
-    assert_eq!(case.physics.eos, Eos::IdealGas { gamma: 1.4 });
+    assert_eq!(case.physics.eos, EosSpec::IdealGas { gamma: 1.4 });
     assert_eq!(
         case.physics.viscosity,
-        Viscosity::Monaghan1997 {
+        ViscositySpec::Monaghan1997 {
             alpha: 1.0,
             beta: 2.0
         }
     );
     assert_eq!(
         case.physics.conductivity,
-        Conductivity::Price2008 { alpha_u: 1.0 }
+        ConductivitySpec::Price2008 { alpha_u: 1.0 }
     );
     assert_eq!(case.sph.eta, 1.5);
-    assert!(!case.sph.adaptive_h);
+    assert_eq!(case.sph.smoothing_length, SmoothingSpec::Fixed);
     assert_eq!(case.output.frame_interval, 0.1);
     assert_eq!(case.reference, None);
 }
@@ -207,7 +208,7 @@ fn variant_parameters_have_defaults() {
     let case = parse_case(&json, &Limits::default()).unwrap();
     assert_eq!(
         case.physics.viscosity,
-        Viscosity::Monaghan1992 {
+        ViscositySpec::Monaghan1992 {
             alpha: 1.0,
             beta: 2.0,
             epsilon: 0.01

@@ -55,7 +55,7 @@ fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
     let fluid = case
         .blocks
         .iter()
-        .filter(|b| b.kind == proto::BlockKind::Fluid);
+        .filter(|b| b.kind == proto::BlockKindSpec::Fluid);
     let (lo, hi) = fluid.fold((f64::MAX, f64::MIN), |(l, h), b| {
         (l.min(b.min[axis]), h.max(b.max[axis]))
     });
@@ -65,7 +65,7 @@ fn fluid_extent(case: &proto::Case, axis: usize) -> Option<(f64, f64)> {
 fn fluid_spacing(case: &proto::Case) -> Option<f64> {
     case.blocks
         .iter()
-        .find(|b| b.kind == proto::BlockKind::Fluid)
+        .find(|b| b.kind == proto::BlockKindSpec::Fluid)
         .map(|b| b.spacing)
 }
 
@@ -85,7 +85,7 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
             .flatten()
             .map(CaseReference::ShockTube),
         proto::Reference::Hydrostatic { surface, axis } => {
-            let proto::Eos::Tait { rho0, .. } = case.physics.eos else {
+            let proto::EosSpec::Tait { rho0, .. } = case.physics.eos else {
                 return None;
             };
             let (bottom, _) = fluid_extent(case, *axis)?;
@@ -165,7 +165,7 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
             density,
             centre,
         } => {
-            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+            let proto::EosSpec::IdealGas { gamma } = case.physics.eos else {
                 return None;
             };
             Some(CaseReference::Sedov {
@@ -184,7 +184,7 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
             density,
             centre,
         } => {
-            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+            let proto::EosSpec::IdealGas { gamma } = case.physics.eos else {
                 return None;
             };
             Some(CaseReference::Noh(Noh {
@@ -196,14 +196,14 @@ pub fn case_reference(case: &proto::Case) -> Option<CaseReference> {
             }))
         }
         &proto::Reference::KelvinHelmholtz { linear_phase } => {
-            let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+            let proto::EosSpec::IdealGas { gamma } = case.physics.eos else {
                 return None;
             };
             let (block, field) = case.blocks.iter().find_map(|b| match b.velocity_field {
-                Some(f @ proto::VelocityField::ShearLayers { .. }) => Some((b, f)),
+                Some(f @ proto::VelocityFieldSpec::ShearLayers { .. }) => Some((b, f)),
                 _ => None,
             })?;
-            let proto::VelocityField::ShearLayers {
+            let proto::VelocityFieldSpec::ShearLayers {
                 speed_difference,
                 thickness,
                 seed_amplitude,
@@ -243,7 +243,7 @@ fn padded(x: &[f64]) -> [f64; 3] {
 fn finest_spacing(case: &proto::Case) -> Option<f64> {
     case.blocks
         .iter()
-        .filter(|b| b.kind == proto::BlockKind::Fluid)
+        .filter(|b| b.kind == proto::BlockKindSpec::Fluid)
         .map(|b| b.spacing)
         .min_by(f64::total_cmp)
 }
@@ -255,7 +255,7 @@ fn channel(
     width: f64,
     axis: usize,
 ) -> Option<CaseReference> {
-    let proto::PhysicalViscosity::Morris1997 { nu } = case.physics.physical_viscosity else {
+    let proto::PhysicalViscositySpec::Morris1997 { nu } = case.physics.physical_viscosity else {
         return None;
     };
     let (lower_plate, _) = fluid_extent(case, axis)?;

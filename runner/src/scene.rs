@@ -1,71 +1,184 @@
 //! Maps a validated case (`sph-proto`) onto the engine's scene and reference solution. This is
-//! the only place that knows both vocabularies.
+//! the only place that knows both vocabularies: one small function per concept, each from the
+//! case's type to the engine's.
 
 use sph_engine::physics::{
-    Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, MorrisMonaghan1997,
-    Price2008, Price2008Switch, Tait, TransportVelocity, Viscosity, WallSlip,
+    Cleary1998, DeltaSph, Edac, Eos, Gravity, IdealGas, Monaghan1992, Monaghan1997, Morris1997,
+    MorrisMonaghan1997, Price2008, Price2008Switch, Tait, Terms, TransportVelocity, Viscosity,
+    WallSlip,
 };
 use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity, VelocityField};
 use sph_engine::{
-    Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
+    Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Numerics, Scene, SmoothingLength,
+    TimeControl,
 };
 use sph_proto as proto;
 
 /// The engine scene of a case.
 pub fn scene_from_case(case: &proto::Case) -> Scene {
-    let blocks = case
-        .blocks
-        .iter()
-        .map(|b| LatticeBlock {
-            min: b.min.clone(),
-            counts: b.counts.clone(),
-            spacing: b.spacing,
-            density: b.density,
-            thermo: match b.initial {
-                proto::Thermo::Pressure(p) => InitialThermo::Pressure(p),
-                proto::Thermo::InternalEnergy(u) => InitialThermo::InternalEnergy(u),
-                proto::Thermo::FromDensity => InitialThermo::Density,
-            },
-            velocity: b.velocity.clone(),
-            kind: match b.kind {
-                proto::BlockKind::Fluid => BlockKind::Fluid,
-                proto::BlockKind::Wall => BlockKind::Wall,
-            },
-            hydrostatic: b.hydrostatic,
-            energy_injection: b.energy_injection.as_ref().map(|e| EnergyInjection {
-                centre: e.centre.clone(),
-                radius: e.radius,
-                energy: e.energy,
-            }),
-            radial_velocity: b.radial_velocity.as_ref().map(|r| RadialVelocity {
-                centre: r.centre.clone(),
-                speed: r.speed,
-            }),
-            velocity_field: b.velocity_field.map(|f| match f {
-                proto::VelocityField::TaylorGreen { amplitude } => {
-                    VelocityField::TaylorGreen { amplitude }
-                }
-                proto::VelocityField::ShearLayers {
-                    speed_difference,
-                    thickness,
-                    seed_amplitude,
-                    seed_modes,
-                } => VelocityField::ShearLayers {
-                    speed_difference,
-                    thickness,
-                    seed_amplitude,
-                    seed_modes,
-                },
-            }),
-            jitter: b.jitter,
-        })
-        .collect();
+    Scene {
+        dimension: case.dimension,
+        domain_min: case.domain.min.clone(),
+        domain_max: case.domain.max.clone(),
+        boundaries: case
+            .domain
+            .boundaries
+            .iter()
+            .map(|&b| boundary(b))
+            .collect(),
+        blocks: case.blocks.iter().map(block).collect(),
+        numerics: numerics(case),
+        terms: terms(case),
+    }
+}
+
+fn boundary(b: proto::BoundarySpec) -> Boundary {
+    match b {
+        proto::BoundarySpec::Periodic => Boundary::Periodic,
+        proto::BoundarySpec::Wall => Boundary::Wall,
+        proto::BoundarySpec::Solid => Boundary::Solid,
+        proto::BoundarySpec::None => Boundary::None,
+    }
+}
+
+fn block(b: &proto::Block) -> LatticeBlock {
+    LatticeBlock {
+        min: b.min.clone(),
+        counts: b.counts.clone(),
+        spacing: b.spacing,
+        density: b.density,
+        thermo: match b.initial {
+            proto::Thermo::Pressure(p) => InitialThermo::Pressure(p),
+            proto::Thermo::InternalEnergy(u) => InitialThermo::InternalEnergy(u),
+            proto::Thermo::FromDensity => InitialThermo::Density,
+        },
+        velocity: b.velocity.clone(),
+        kind: match b.kind {
+            proto::BlockKindSpec::Fluid => BlockKind::Fluid,
+            proto::BlockKindSpec::Wall => BlockKind::Wall,
+        },
+        hydrostatic: b.hydrostatic,
+        energy_injection: b.energy_injection.as_ref().map(|e| EnergyInjection {
+            centre: e.centre.clone(),
+            radius: e.radius,
+            energy: e.energy,
+        }),
+        radial_velocity: b.radial_velocity.as_ref().map(|r| RadialVelocity {
+            centre: r.centre.clone(),
+            speed: r.speed,
+        }),
+        velocity_field: b.velocity_field.map(velocity_field),
+        jitter: b.jitter,
+    }
+}
+
+fn velocity_field(f: proto::VelocityFieldSpec) -> VelocityField {
+    match f {
+        proto::VelocityFieldSpec::TaylorGreen { amplitude } => {
+            VelocityField::TaylorGreen { amplitude }
+        }
+        proto::VelocityFieldSpec::ShearLayers {
+            speed_difference,
+            thickness,
+            seed_amplitude,
+            seed_modes,
+        } => VelocityField::ShearLayers {
+            speed_difference,
+            thickness,
+            seed_amplitude,
+            seed_modes,
+        },
+    }
+}
+
+fn numerics(case: &proto::Case) -> Numerics {
     let sph = &case.sph;
-    let transport_velocity = sph.shifting == proto::Shifting::TransportVelocity;
-    let eos = match case.physics.eos {
-        proto::Eos::IdealGas { gamma } => Eos::IdealGas(IdealGas { gamma }),
-        proto::Eos::Tait {
+    Numerics {
+        kernel: kernel(sph.kernel),
+        eta: sph.eta,
+        smoothing: match sph.smoothing_length {
+            proto::SmoothingSpec::Adaptive => SmoothingLength::Adaptive {
+                tolerance: sph.h_tolerance,
+            },
+            proto::SmoothingSpec::Fixed => SmoothingLength::Fixed,
+        },
+        density: match sph.density {
+            proto::DensitySpec::Summation => DensityMethod::Summation {
+                shepard: sph.shepard,
+            },
+            proto::DensitySpec::Continuity => DensityMethod::Continuity,
+        },
+        integrator: match sph.integrator {
+            proto::IntegratorSpec::VerletDkd => Integrator::VerletDkd,
+            proto::IntegratorSpec::LeapfrogKdk => Integrator::LeapfrogKdk,
+        },
+        time: time(&case.time),
+        shepard_every: sph.shepard_every,
+    }
+}
+
+fn kernel(k: proto::KernelSpec) -> Kernel {
+    match k {
+        proto::KernelSpec::CubicSpline => Kernel::CubicSpline,
+        proto::KernelSpec::QuinticSpline => Kernel::QuinticSpline,
+        proto::KernelSpec::WendlandC2 => Kernel::WendlandC2,
+        proto::KernelSpec::WendlandC4 => Kernel::WendlandC4,
+    }
+}
+
+fn time(t: &proto::TimeSpec) -> TimeControl {
+    TimeControl {
+        end: t.end,
+        cfl: t.cfl,
+        acceleration_factor: t.acceleration_factor,
+        fixed_dt: t.dt,
+        dt_min: t.resolved_dt_min(),
+        max_steps: t.max_steps,
+    }
+}
+
+/// The terms of a case. δ-SPH and EDAC take the sound speed of the tait equation of state, as
+/// validation resolved it (given, or 10 × the expected maximum speed).
+fn terms(case: &proto::Case) -> Terms {
+    let physics = &case.physics;
+    let c0 = case.sound_speed();
+    Terms {
+        eos: eos(case),
+        viscosity: viscosity(physics.viscosity),
+        viscosity_switch: viscosity_switch(physics),
+        conductivity: match physics.conductivity {
+            proto::ConductivitySpec::None => None,
+            proto::ConductivitySpec::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
+        },
+        conductivity_switch: conductivity_switch(physics),
+        gravity: physics.gravity.as_deref().map(Gravity::from_components),
+        physical_viscosity: match physics.physical_viscosity {
+            proto::PhysicalViscositySpec::None => None,
+            proto::PhysicalViscositySpec::Morris1997 { nu } => Some(Morris1997 { nu }),
+        },
+        delta_sph: case
+            .sph
+            .delta_sph
+            .zip(c0)
+            .map(|(delta, c0)| DeltaSph { delta, c0 }),
+        wall_slip: match physics.wall.slip {
+            proto::WallSlipSpec::NoSlip => WallSlip::NoSlip,
+            proto::WallSlipSpec::FreeSlip => WallSlip::FreeSlip,
+        },
+        xsph: case.sph.xsph,
+        transport: transport(case),
+        edac: match (case.sph.pressure, c0) {
+            (proto::PressureSpec::Edac { alpha }, Some(c0)) => Some(Edac { alpha, c0 }),
+            _ => None,
+        },
+    }
+}
+
+fn eos(case: &proto::Case) -> Eos {
+    match case.physics.eos {
+        proto::EosSpec::IdealGas { gamma } => Eos::IdealGas(IdealGas { gamma }),
+        proto::EosSpec::Tait {
             rho0,
             gamma,
             background_pressure,
@@ -77,135 +190,81 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             gamma,
             // With the transport velocity the background pressure drives only the transport
             // correction (Adami et al. 2013), not the momentum equation.
-            background_pressure: if transport_velocity {
+            background_pressure: if transport(case).is_some() {
                 0.0
             } else {
                 background_pressure
             },
         }),
-    };
-    Scene {
-        dimension: case.dimension,
-        domain_min: case.domain.min.clone(),
-        domain_max: case.domain.max.clone(),
-        boundaries: case
-            .domain
-            .boundaries
-            .iter()
-            .map(|b| match b {
-                proto::Boundary::Periodic => Boundary::Periodic,
-                proto::Boundary::Wall => Boundary::Wall,
-                proto::Boundary::Solid => Boundary::Solid,
-                proto::Boundary::None => Boundary::None,
-            })
-            .collect(),
-        blocks,
-        kernel: match sph.kernel {
-            proto::Kernel::CubicSpline => Kernel::CubicSpline,
-            proto::Kernel::QuinticSpline => Kernel::QuinticSpline,
-            proto::Kernel::WendlandC2 => Kernel::WendlandC2,
-            proto::Kernel::WendlandC4 => Kernel::WendlandC4,
-        },
-        eta: sph.eta,
-        smoothing: if sph.adaptive_h {
-            SmoothingLength::Adaptive {
-                tolerance: sph.h_tolerance,
-            }
-        } else {
-            SmoothingLength::Fixed
-        },
-        density: match sph.density {
-            proto::DensityMethod::Summation => DensityMethod::Summation {
-                shepard: sph.shepard,
-            },
-            proto::DensityMethod::Continuity => DensityMethod::Continuity,
-        },
-        integrator: match sph.integrator {
-            proto::Integrator::VerletDkd => Integrator::VerletDkd,
-            proto::Integrator::LeapfrogKdk => Integrator::LeapfrogKdk,
-        },
-        time: TimeControl {
-            end: case.time.end,
-            cfl: case.time.cfl,
-            acceleration_factor: case.time.acceleration_factor,
-            fixed_dt: case.time.fixed_dt,
-            dt_min: case.time.dt_min,
-            max_steps: case.time.max_steps,
-        },
-        eos,
-        viscosity: match case.physics.viscosity {
-            proto::Viscosity::None => None,
-            proto::Viscosity::Monaghan1992 {
-                alpha,
-                beta,
-                epsilon,
-            } => Some(Viscosity::Monaghan1992(Monaghan1992 {
-                alpha,
-                beta,
-                epsilon,
-            })),
-            proto::Viscosity::Cleary1998 { alpha, epsilon } => {
-                Some(Viscosity::Cleary1998(Cleary1998 { alpha, epsilon }))
-            }
-            proto::Viscosity::Monaghan1997 { alpha, beta } => {
-                Some(Viscosity::Monaghan1997(Monaghan1997 { alpha, beta }))
-            }
-        },
-        viscosity_switch: match (case.physics.viscosity_switch, case.physics.viscosity) {
-            (
-                proto::ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay },
-                proto::Viscosity::Monaghan1992 { alpha, .. }
-                | proto::Viscosity::Monaghan1997 { alpha, .. },
-            ) => Some(MorrisMonaghan1997 {
-                alpha_min,
-                alpha_max: alpha,
-                decay,
-            }),
-            _ => None,
-        },
-        conductivity: match case.physics.conductivity {
-            proto::Conductivity::None => None,
-            proto::Conductivity::Price2008 { alpha_u } => Some(Price2008 { alpha_u }),
-        },
-        conductivity_switch: match (case.physics.conductivity_switch, case.physics.conductivity) {
-            (
-                proto::ConductivitySwitch::Price2008 { alpha_u_min, decay },
-                proto::Conductivity::Price2008 { alpha_u },
-            ) => Some(Price2008Switch {
-                alpha_min: alpha_u_min,
-                alpha_max: alpha_u,
-                decay,
-            }),
-            _ => None,
-        },
-        gravity: case.physics.gravity.clone(),
-        physical_viscosity: match case.physics.physical_viscosity {
-            proto::PhysicalViscosity::None => None,
-            proto::PhysicalViscosity::Morris1997 { nu } => Some(Morris1997 { nu }),
-        },
-        delta_sph: sph.delta_sph,
-        wall_slip: match case.physics.wall_slip {
-            proto::WallSlip::NoSlip => WallSlip::NoSlip,
-            proto::WallSlip::FreeSlip => WallSlip::FreeSlip,
-        },
-        xsph: sph.xsph,
-        shepard_every: sph.shepard_every,
-        edac: match sph.pressure {
-            proto::Pressure::EquationOfState => None,
-            proto::Pressure::Edac { alpha } => Some(alpha),
-        },
-        transport: match (transport_velocity, case.physics.eos) {
-            (
-                true,
-                proto::Eos::Tait {
-                    background_pressure,
-                    ..
-                },
-            ) => Some(TransportVelocity {
+    }
+}
+
+/// The transport velocity, with the tait background pressure it corrects by.
+fn transport(case: &proto::Case) -> Option<TransportVelocity> {
+    match (case.sph.shifting, case.physics.eos) {
+        (
+            proto::ShiftingSpec::TransportVelocity,
+            proto::EosSpec::Tait {
                 background_pressure,
-            }),
-            _ => None,
-        },
+                ..
+            },
+        ) => Some(TransportVelocity {
+            background_pressure,
+        }),
+        _ => None,
+    }
+}
+
+fn viscosity(v: proto::ViscositySpec) -> Option<Viscosity> {
+    match v {
+        proto::ViscositySpec::None => None,
+        proto::ViscositySpec::Monaghan1992 {
+            alpha,
+            beta,
+            epsilon,
+        } => Some(Viscosity::Monaghan1992(Monaghan1992 {
+            alpha,
+            beta,
+            epsilon,
+        })),
+        proto::ViscositySpec::Cleary1998 { alpha, epsilon } => {
+            Some(Viscosity::Cleary1998(Cleary1998 { alpha, epsilon }))
+        }
+        proto::ViscositySpec::Monaghan1997 { alpha, beta } => {
+            Some(Viscosity::Monaghan1997(Monaghan1997 { alpha, beta }))
+        }
+    }
+}
+
+/// The viscosity switch, whose ceiling is the viscosity's α (validation allows it only with a
+/// viscosity that has one).
+fn viscosity_switch(physics: &proto::Physics) -> Option<MorrisMonaghan1997> {
+    match (physics.viscosity_switch, physics.viscosity) {
+        (
+            proto::ViscositySwitchSpec::MorrisMonaghan1997 { alpha_min, decay },
+            proto::ViscositySpec::Monaghan1992 { alpha, .. }
+            | proto::ViscositySpec::Monaghan1997 { alpha, .. },
+        ) => Some(MorrisMonaghan1997 {
+            alpha_min,
+            alpha_max: alpha,
+            decay,
+        }),
+        _ => None,
+    }
+}
+
+/// The conductivity switch, whose ceiling is the conductivity's α_u.
+fn conductivity_switch(physics: &proto::Physics) -> Option<Price2008Switch> {
+    match (physics.conductivity_switch, physics.conductivity) {
+        (
+            proto::ConductivitySwitchSpec::Price2008 { alpha_u_min, decay },
+            proto::ConductivitySpec::Price2008 { alpha_u },
+        ) => Some(Price2008Switch {
+            alpha_min: alpha_u_min,
+            alpha_max: alpha_u,
+            decay,
+        }),
+        _ => None,
     }
 }
 
@@ -221,7 +280,7 @@ pub fn reference_from_case(case: &proto::Case) -> Result<Option<ShockTube>, Stri
     else {
         return Ok(None);
     };
-    let proto::Eos::IdealGas { gamma } = case.physics.eos else {
+    let proto::EosSpec::IdealGas { gamma } = case.physics.eos else {
         return Err(
             "/reference/shock_tube: a shock tube needs the ideal_gas equation of state".into(),
         );

@@ -58,9 +58,7 @@ pub fn run(
     steps: Option<u64>,
     json: bool,
 ) -> Result<(), Failure> {
-    let case = crate::load_case(path)?;
-    let case_json = std::fs::read_to_string(path)
-        .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
+    let (case, case_json) = crate::read_case(path)?;
     let csv = output.is_some_and(|o| o.extension().is_some_and(|e| e == "csv"));
     let recording = output.filter(|_| !csv);
     if let Some(r) = recording {

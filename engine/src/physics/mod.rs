@@ -6,6 +6,7 @@
 pub mod adami2012_wall;
 pub mod adami2013_transport;
 pub mod cleary1998_viscosity;
+pub mod gravity;
 pub mod ideal_gas;
 pub mod molteni2009_delta;
 pub mod monaghan1992_viscosity;
@@ -20,6 +21,7 @@ pub mod tait;
 pub use adami2012_wall::WallSlip;
 pub use adami2013_transport::TransportVelocity;
 pub use cleary1998_viscosity::Cleary1998;
+pub use gravity::Gravity;
 pub use ideal_gas::IdealGas;
 pub use molteni2009_delta::DeltaSph;
 pub use monaghan1992_viscosity::Monaghan1992;
@@ -113,21 +115,24 @@ impl Viscosity {
     }
 }
 
-/// The terms a scene enables, built once from its configuration.
+/// The terms a scene enables, independent of the dimension. The combinations a case may not
+/// ask for are refused by the case's validation (`proto/src/validate.rs`), at their JSON
+/// pointers; the engine does not check them again.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Terms<const D: usize> {
+pub struct Terms {
     pub eos: Eos,
     pub viscosity: Option<Viscosity>,
-    /// Per-particle viscosity coefficients α (only with a viscosity that has an α).
+    /// Per-particle viscosity coefficients α (only with a viscosity that has an α: Monaghan
+    /// 1992 or 1997).
     pub viscosity_switch: Option<MorrisMonaghan1997>,
     pub conductivity: Option<Price2008>,
     /// Per-particle conductivity coefficients α_u (only with a conductivity).
     pub conductivity_switch: Option<Price2008Switch>,
     /// Uniform body acceleration; potential energy `−Σ m g·x`.
-    pub gravity: Option<crate::particles::Vector<D>>,
+    pub gravity: Option<Gravity>,
     /// Laminar viscosity.
     pub physical_viscosity: Option<Morris1997>,
-    /// δ-SPH density diffusion (continuity density only).
+    /// δ-SPH density diffusion (continuity density only), with the Tait c0 it diffuses at.
     pub delta_sph: Option<DeltaSph>,
     /// How wall particles act on the fluid's viscous terms.
     pub wall_slip: WallSlip,

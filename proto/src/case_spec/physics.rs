@@ -44,7 +44,7 @@ pub struct PhysicsSpec {
 }
 
 /// Equation of state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum EosSpec {
     /// Ideal gas, `p = (γ − 1)·ρ·u`.
@@ -84,7 +84,7 @@ impl Default for EosSpec {
 }
 
 /// Artificial viscosity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ViscositySpec {
     /// No artificial viscosity.
@@ -133,7 +133,7 @@ impl Default for ViscositySpec {
 }
 
 /// Artificial-viscosity switch.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ViscositySwitchSpec {
     /// The viscosity's α everywhere.
@@ -153,7 +153,7 @@ pub enum ViscositySwitchSpec {
 }
 
 /// Artificial-conductivity switch.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ConductivitySwitchSpec {
     /// The conductivity's α_u everywhere.
@@ -173,7 +173,7 @@ pub enum ConductivitySwitchSpec {
 }
 
 /// Artificial thermal conductivity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ConductivitySpec {
     /// No artificial conductivity.
@@ -196,7 +196,7 @@ impl Default for ConductivitySpec {
 }
 
 /// Physical (laminar) viscosity.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum PhysicalViscositySpec {
     /// An inviscid fluid.
@@ -213,7 +213,7 @@ pub enum PhysicalViscositySpec {
 /// Solid walls: wall blocks and the layers of `"solid"` axes, as boundary particles with the
 /// generalised wall condition of Adami, Hu & Adams (2012), J. Comput. Phys. 231, 7057: the
 /// pressure extrapolated from the fluid.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct WallSpec {
     /// The tangential condition at walls. Default: `"no_slip"`.

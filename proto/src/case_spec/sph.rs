@@ -79,6 +79,18 @@ pub enum KernelSpec {
     WendlandC4,
 }
 
+impl KernelSpec {
+    /// The η used when the case gives none.
+    pub fn default_eta(self) -> f64 {
+        match self {
+            KernelSpec::CubicSpline => 1.2,
+            KernelSpec::QuinticSpline => 1.0,
+            KernelSpec::WendlandC2 => 1.3,
+            KernelSpec::WendlandC4 => 1.5,
+        }
+    }
+}
+
 /// How the smoothing length evolves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]

@@ -132,23 +132,8 @@ impl Checker {
     }
 }
 
-/// A computed number, short: `0.5029999999999999` prints as `0.503`, `1e12` as `1e12`.
-pub(crate) fn short(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return x.to_string();
-    }
-    let a = x.abs();
-    if (1e-4..1e9).contains(&a) {
-        let s = format!("{x:.9}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        let s = format!("{x:.6e}");
-        match s.split_once('e') {
-            Some((mantissa, exp)) => {
-                let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-                format!("{mantissa}e{exp}")
-            }
-            None => s,
-        }
-    }
+/// Whether every check of `checks` (each a checked value, `None` when it was refused) passed:
+/// a rule that only checks its part of the case returns the part as given when this holds.
+pub(crate) fn passed(checks: &[Option<f64>]) -> bool {
+    checks.iter().all(Option::is_some)
 }

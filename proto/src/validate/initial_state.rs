@@ -2,8 +2,9 @@
 //! injection (a point explosion) and a radial velocity (an implosion).
 
 use super::check::Checker;
-use crate::case::{EnergyInjection, RadialVelocity};
-use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec};
+use crate::case_spec::{
+    BlockKindSpec, BlockSpec, EnergyInjectionSpec, EosSpec, RadialVelocitySpec,
+};
 
 /// A fluid block of an ideal gas with an `internal_energy`; a centre inside the box, radius
 /// and energy > 0, and a lattice point within the radius. `Some(None)` when there is none.
@@ -14,7 +15,7 @@ pub(crate) fn energy_injection(
     eos: &EosSpec,
     dimension: Option<usize>,
     lattice: Option<(&[f64], f64, &[usize])>,
-) -> Option<Option<EnergyInjection>> {
+) -> Option<Option<EnergyInjectionSpec>> {
     let Some(inj) = &spec.energy_injection else {
         return Some(None);
     };
@@ -72,7 +73,7 @@ pub(crate) fn energy_injection(
             ok = false;
         }
     }
-    ok.then_some(Some(EnergyInjection {
+    ok.then_some(Some(EnergyInjectionSpec {
         centre,
         radius,
         energy,
@@ -86,7 +87,7 @@ pub(crate) fn radial_velocity(
     p: &str,
     spec: &BlockSpec,
     dimension: Option<usize>,
-) -> Option<Option<RadialVelocity>> {
+) -> Option<Option<RadialVelocitySpec>> {
     let Some(rv) = &spec.radial_velocity else {
         return Some(None);
     };
@@ -113,5 +114,5 @@ pub(crate) fn radial_velocity(
     let centre = c.vector(&format!("{p}/centre"), &rv.centre, dimension);
     let speed = c.finite(&format!("{p}/speed"), rv.speed);
     let (centre, speed) = (centre?, speed?);
-    ok.then_some(Some(RadialVelocity { centre, speed }))
+    ok.then_some(Some(RadialVelocitySpec { centre, speed }))
 }

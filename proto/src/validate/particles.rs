@@ -5,10 +5,13 @@
 //! is allocated, so an absurd spacing (`1e-12`) is a clear error, never an overflow or an
 //! out-of-memory abort.
 
-use super::check::{short, Checker};
+use super::check::{passed, Checker};
 use super::initial_state::{energy_injection, radial_velocity};
-use crate::case::{Block, BlockKind, Domain, Limits, Thermo, VelocityField};
-use crate::case_spec::{BlockKindSpec, BlockSpec, EosSpec, PhysicsSpec, VelocityFieldSpec};
+use crate::case::{Block, Limits, Thermo};
+use crate::case_spec::{
+    BlockKindSpec, BlockSpec, DomainSpec, EosSpec, PhysicsSpec, VelocityFieldSpec,
+};
+use crate::numbers::short;
 
 /// Relative tolerance of the lattice fit: `|n·spacing − extent| ≤ 1e-6·extent + 1e-9`.
 const LATTICE_RTOL: f64 = 1e-6;
@@ -28,7 +31,7 @@ pub(crate) fn blocks(
     specs: &[BlockSpec],
     physics: &PhysicsSpec,
     dimension: Option<usize>,
-    domain: Option<&Domain>,
+    domain: Option<&DomainSpec>,
     limits: &Limits,
 ) -> Option<Vec<Block>> {
     if specs.is_empty() {
@@ -109,10 +112,7 @@ pub(crate) fn blocks(
             jitter,
         ) {
             blocks.push(Block {
-                kind: match spec.kind {
-                    BlockKindSpec::Fluid => BlockKind::Fluid,
-                    BlockKindSpec::Wall => BlockKind::Wall,
-                },
+                kind: spec.kind,
                 min: l.min.clone(),
                 max: l.max.clone(),
                 spacing,
@@ -209,7 +209,7 @@ fn velocity_field(
     spec: &BlockSpec,
     dimension: Option<usize>,
     region: Option<&Lattice>,
-) -> Option<Option<VelocityField>> {
+) -> Option<Option<VelocityFieldSpec>> {
     let Some(field) = &spec.velocity_field else {
         return Some(None);
     };
@@ -247,8 +247,7 @@ fn velocity_field(
                     ok = false;
                 }
             }
-            let amplitude = amplitude?;
-            ok.then_some(Some(VelocityField::TaylorGreen { amplitude }))
+            (ok && passed(&[amplitude])).then_some(Some(*field))
         }
         VelocityFieldSpec::ShearLayers {
             speed_difference,
@@ -268,14 +267,7 @@ fn velocity_field(
                 c.push(&pointer, "the shear_layers need dimension 2");
                 ok = false;
             }
-            let (speed_difference, thickness, seed_amplitude) =
-                (speed_difference?, thickness?, seed_amplitude?);
-            ok.then_some(Some(VelocityField::ShearLayers {
-                speed_difference,
-                thickness,
-                seed_amplitude,
-                seed_modes: *seed_modes,
-            }))
+            (ok && passed(&[speed_difference, thickness, seed_amplitude])).then_some(Some(*field))
         }
     }
 }
@@ -410,7 +402,7 @@ fn counts(
 }
 
 /// The box lies inside the domain, up to `1e-9` of the domain's extent.
-fn inside(c: &mut Checker, p: &str, l: &Lattice, domain: &Domain) {
+fn inside(c: &mut Checker, p: &str, l: &Lattice, domain: &DomainSpec) {
     for axis in 0..l.min.len() {
         let (lo, hi) = (domain.min[axis], domain.max[axis]);
         let tol = GEOMETRY_RTOL * (hi - lo);
@@ -427,7 +419,13 @@ fn inside(c: &mut Checker, p: &str, l: &Lattice, domain: &Domain) {
 }
 
 /// The box shares no positive volume with an earlier block's box.
-fn overlaps(c: &mut Checker, p: &str, l: &Lattice, earlier: &[Option<Lattice>], domain: &Domain) {
+fn overlaps(
+    c: &mut Checker,
+    p: &str,
+    l: &Lattice,
+    earlier: &[Option<Lattice>],
+    domain: &DomainSpec,
+) {
     for (j, other) in earlier.iter().enumerate() {
         let Some(other) = other else { continue };
         let overlap = (0..l.min.len()).all(|axis| {

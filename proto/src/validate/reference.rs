@@ -1,15 +1,17 @@
 //! Validation of the reference (exact) solution a run is compared with.
 
 use super::check::Checker;
-use crate::case::{BlockKind, Case, Domain, Eos, Reference, RiemannState, VelocityField};
-use crate::case_spec::{ReferenceSpec, RiemannStateSpec};
+use crate::case::{Case, Reference, RiemannState};
+use crate::case_spec::{
+    BlockKindSpec, DomainSpec, EosSpec, ReferenceSpec, RiemannStateSpec, VelocityFieldSpec,
+};
 
 /// Checks the reference against the dimension and the domain; resolves the default region.
 pub(crate) fn reference(
     c: &mut Checker,
     spec: &ReferenceSpec,
     dimension: Option<usize>,
-    domain: Option<&Domain>,
+    domain: Option<&DomainSpec>,
 ) -> Option<Reference> {
     match spec {
         ReferenceSpec::ShockTube {
@@ -238,12 +240,15 @@ pub(crate) fn kelvin_helmholtz_needs(c: &mut Checker, case: &Case) {
         return;
     };
     let p = "/reference/kelvin_helmholtz";
-    if !matches!(case.physics.eos, Eos::IdealGas { .. }) {
+    if !matches!(case.physics.eos, EosSpec::IdealGas { .. }) {
         c.push(p, "needs the ideal_gas equation of state");
     }
     let seeded = case.blocks.iter().any(|b| {
-        b.kind == BlockKind::Fluid
-            && matches!(b.velocity_field, Some(VelocityField::ShearLayers { .. }))
+        b.kind == BlockKindSpec::Fluid
+            && matches!(
+                b.velocity_field,
+                Some(VelocityFieldSpec::ShearLayers { .. })
+            )
     });
     if !seeded {
         c.push(p, "needs a fluid block with a shear_layers velocity_field");
@@ -265,7 +270,7 @@ fn point_inside(
     pointer: &str,
     point: &[f64],
     dimension: Option<usize>,
-    domain: Option<&Domain>,
+    domain: Option<&DomainSpec>,
 ) -> Option<Vec<f64>> {
     let point = c.vector(pointer, point, dimension)?;
     let domain = domain?;

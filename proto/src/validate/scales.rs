@@ -5,8 +5,10 @@
 //! density of 5e-324 gives a mass of 0, then an h of 0 and NaN densities) or overflows to ∞; such
 //! a case is refused here, at the pointer of the input that causes it, naming the quantity.
 
-use super::check::{short, Checker};
-use crate::case::{Case, Eos, Thermo};
+use super::check::Checker;
+use crate::case::{Case, Thermo};
+use crate::case_spec::EosSpec;
+use crate::numbers::short;
 
 /// Smallest positive normal `f64`: below it a quantity has lost its precision (subnormal) or is 0.
 const NORMAL_MIN: f64 = f64::MIN_POSITIVE;
@@ -64,7 +66,7 @@ pub(crate) fn derived_scales(c: &mut Checker, case: &Case) {
         ) {
             continue;
         }
-        if let Eos::IdealGas { gamma } = case.physics.eos {
+        if let EosSpec::IdealGas { gamma } = case.physics.eos {
             let (pointer, u) = match b.initial {
                 Thermo::Pressure(pressure) => (
                     format!("{p}/pressure"),
@@ -96,7 +98,7 @@ pub(crate) fn derived_scales(c: &mut Checker, case: &Case) {
             return;
         }
     }
-    if let Eos::Tait {
+    if let EosSpec::Tait {
         rho0, gamma, c0, ..
     } = case.physics.eos
     {

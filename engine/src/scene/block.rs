@@ -1,0 +1,299 @@
+//! A scene's blocks: boxes filled with a lattice of fluid or wall particles, and how each
+//! becomes initial particles (its density under gravity or a velocity field, a seeded jitter,
+//! a radial velocity, an injected energy).
+
+use super::velocity_field::VelocityField;
+use super::{vector, SETUP_POLL};
+use crate::cancel::Cancel;
+use crate::error::EngineError;
+use crate::particles::Vector;
+use crate::physics::{Eos, Tait, Terms};
+use crate::simulation::{InitialParticles, InitialThermo};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// What a block's particles are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlockKind {
+    Fluid,
+    /// Fixed boundary particles; `velocity` is the wall's (it slides along itself).
+    Wall,
+}
+
+/// A box filled with a lattice: particles at `min + (i + ½) spacing` for `i < counts` on every
+/// axis, each of mass `density · spacing^d`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LatticeBlock {
+    pub min: Vec<f64>,
+    pub counts: Vec<usize>,
+    pub spacing: f64,
+    pub density: f64,
+    pub thermo: InitialThermo,
+    pub velocity: Vec<f64>,
+    pub kind: BlockKind,
+    /// A liquid at rest under gravity: the density follows `p = ρ0 |g| (H − z)` through the
+    /// Tait EOS, H the block's top against gravity, and each particle's mass is `ρ(z) Δx^d`.
+    pub hydrostatic: bool,
+    /// Energy added near a point (a point explosion); the block's thermo must be an internal
+    /// energy.
+    pub energy_injection: Option<EnergyInjection>,
+    /// A radial initial velocity, replacing `velocity`.
+    pub radial_velocity: Option<RadialVelocity>,
+    /// A velocity field replacing `velocity` (fluid blocks).
+    pub velocity_field: Option<VelocityField>,
+    /// Each particle displaced from its site by a uniform random offset in `[−a/2, a/2]·spacing`
+    /// per axis, seeded by the block's index (reproducible).
+    pub jitter: Option<f64>,
+}
+
+/// `energy` shared among a block's particles within `radius` of `centre` in proportion to their
+/// mass: each gains the specific internal energy `energy / M_inside`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyInjection {
+    pub centre: Vec<f64>,
+    pub radius: f64,
+    pub energy: f64,
+}
+
+/// The initial velocity `speed (x − centre)/|x − centre|`, zero at the centre itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadialVelocity {
+    pub centre: Vec<f64>,
+    pub speed: f64,
+}
+
+/// A hydrostatic column: the Tait EOS, the unit vector against gravity, the height of the
+/// block's top along it, and |g|.
+#[derive(Clone, Copy)]
+struct Column<const D: usize> {
+    tait: Tait,
+    up: Vector<D>,
+    top: f64,
+    g: f64,
+}
+
+/// The block in `D` dimensions, as its particles need it.
+struct Lattice<const D: usize> {
+    min: Vector<D>,
+    velocity: Vector<D>,
+    /// The box's extent per axis.
+    size: Vector<D>,
+    volume: f64,
+    column: Option<Column<D>>,
+    radial: Option<(Vector<D>, f64)>,
+}
+
+impl LatticeBlock {
+    /// Appends the particles of this block, the `b`-th of its scene, to `init`.
+    pub(super) fn fill<const D: usize>(
+        &self,
+        b: usize,
+        terms: &Terms,
+        gravity: Vector<D>,
+        init: &mut InitialParticles<D>,
+        cancel: Cancel<'_>,
+    ) -> Result<(), EngineError> {
+        let lattice = self.lattice::<D>(b, terms.eos, gravity)?;
+        let injection = match &self.energy_injection {
+            Some(e) => Some((
+                vector::<D>(&e.centre, &format!("block {b} injection centre"))?,
+                e,
+            )),
+            None => None,
+        };
+        let first = init.x.len();
+        let mut jitter = self
+            .jitter
+            .map(|a| (a * self.spacing, ChaCha8Rng::seed_from_u64(b as u64)));
+        let mut injected: Vec<usize> = Vec::new();
+        let total: usize = self.counts.iter().product();
+        let mut idx = [0usize; D];
+        for made in 0..total {
+            if made.is_multiple_of(SETUP_POLL) {
+                cancel.check(0)?;
+            }
+            let mut x = lattice.min;
+            for k in 0..D {
+                x[k] += (idx[k] as f64 + 0.5) * self.spacing;
+            }
+            if let Some((amplitude, rng)) = &mut jitter {
+                for k in 0..D {
+                    x[k] += *amplitude * (rng.gen::<f64>() - 0.5);
+                }
+            }
+            let (rho, thermo) = self.state_at(&x, &lattice, terms)?;
+            let vel = lattice.velocity_at(&x);
+            match self.kind {
+                BlockKind::Fluid => {
+                    if let Some((c, e)) = &injection {
+                        if (x - c).norm() <= e.radius {
+                            injected.push(init.x.len());
+                        }
+                    }
+                    init.x.push(x);
+                    init.v.push(match &self.velocity_field {
+                        Some(field) => field.velocity(&x, &lattice.min, &lattice.size)?,
+                        None => vel,
+                    });
+                    init.m.push(rho * lattice.volume);
+                    init.rho.push(rho);
+                    init.thermo.push(thermo);
+                }
+                BlockKind::Wall => {
+                    init.wall_x.push(x);
+                    init.wall_v.push(vel);
+                    init.wall_m.push(rho * lattice.volume);
+                    init.wall_rho.push(rho);
+                }
+            }
+            for k in 0..D {
+                idx[k] += 1;
+                if idx[k] < self.counts[k] {
+                    break;
+                }
+                idx[k] = 0;
+            }
+        }
+        if let Some((_, e)) = injection {
+            inject(init, b, first, &injected, e)?;
+        }
+        Ok(())
+    }
+
+    /// The block's vectors in `D` dimensions, and its hydrostatic column if it has one.
+    fn lattice<const D: usize>(
+        &self,
+        b: usize,
+        eos: Eos,
+        gravity: Vector<D>,
+    ) -> Result<Lattice<D>, EngineError> {
+        let min = vector::<D>(&self.min, &format!("block {b} min"))?;
+        let velocity = vector::<D>(&self.velocity, &format!("block {b} velocity"))?;
+        if self.counts.len() != D {
+            return Err(EngineError::InvalidScene(format!("block {b} counts")));
+        }
+        // Hydrostatic column: height measured against gravity, H the block's top.
+        let column = match (self.hydrostatic, eos) {
+            (true, Eos::Tait(tait)) if gravity.norm() > 0.0 => {
+                let up = -gravity / gravity.norm();
+                let top: f64 = (0..(1usize << D))
+                    .map(|mask| {
+                        let mut c = min;
+                        for k in 0..D {
+                            if mask & (1 << k) != 0 {
+                                c[k] += self.counts[k] as f64 * self.spacing;
+                            }
+                        }
+                        up.dot(&c)
+                    })
+                    .fold(f64::MIN, f64::max);
+                Some(Column {
+                    tait,
+                    up,
+                    top,
+                    g: gravity.norm(),
+                })
+            }
+            (true, _) => {
+                return Err(EngineError::InvalidScene(format!(
+                    "block {b} is hydrostatic without gravity and the tait EOS"
+                )))
+            }
+            _ => None,
+        };
+        let radial = match &self.radial_velocity {
+            Some(r) => Some((
+                vector::<D>(&r.centre, &format!("block {b} radial centre"))?,
+                r.speed,
+            )),
+            None => None,
+        };
+        Ok(Lattice {
+            min,
+            velocity,
+            size: Vector::<D>::from_fn(|k, _| self.counts[k] as f64 * self.spacing),
+            volume: self.spacing.powi(D as i32),
+            column,
+            radial,
+        })
+    }
+
+    /// The density and thermodynamic state of the particle at `x`: from the depth in a
+    /// hydrostatic column, from the pressure of a liquid's velocity field, else the block's.
+    fn state_at<const D: usize>(
+        &self,
+        x: &Vector<D>,
+        lattice: &Lattice<D>,
+        terms: &Terms,
+    ) -> Result<(f64, InitialThermo), EngineError> {
+        let side = lattice.size[0];
+        let min = &lattice.min;
+        Ok(match (lattice.column, &self.velocity_field, terms.eos) {
+            (Some(Column { tait, up, top, g }), _, _) => (
+                tait.density(tait.rho0 * g * (top - up.dot(x)) + tait.background_pressure),
+                self.thermo,
+            ),
+            // EDAC carries the field's pressure itself; the liquid stays at its density.
+            (None, Some(field), Eos::Tait(t)) if terms.edac.is_some() => (
+                self.density,
+                InitialThermo::Pressure(field.pressure(x, min, side, t.rho0)?),
+            ),
+            (None, Some(field), Eos::Tait(t)) => (
+                t.density(field.pressure(x, min, side, t.rho0)? + t.background_pressure),
+                self.thermo,
+            ),
+            _ => (self.density, self.thermo),
+        })
+    }
+}
+
+impl<const D: usize> Lattice<D> {
+    /// The block's uniform velocity, or its radial velocity at `x`.
+    fn velocity_at(&self, x: &Vector<D>) -> Vector<D> {
+        match self.radial {
+            Some((c, speed)) => {
+                let r = x - c;
+                let n = r.norm();
+                if n > 0.0 {
+                    r * (speed / n)
+                } else {
+                    Vector::zeros()
+                }
+            }
+            None => self.velocity,
+        }
+    }
+}
+
+/// Adds `e.energy` to the particles `injected` of block `b` (whose first particle is `first`),
+/// in proportion to their mass.
+fn inject<const D: usize>(
+    init: &mut InitialParticles<D>,
+    b: usize,
+    first: usize,
+    injected: &[usize],
+    e: &EnergyInjection,
+) -> Result<(), EngineError> {
+    let mass: f64 = injected.iter().map(|&i| init.m[i]).sum();
+    if injected.is_empty() || mass <= 0.0 {
+        return Err(EngineError::InvalidScene(format!(
+            "block {b}: no particle within the energy injection radius {}",
+            e.radius
+        )));
+    }
+    let du = e.energy / mass;
+    for &i in injected {
+        match init.thermo[i] {
+            InitialThermo::InternalEnergy(u) => {
+                init.thermo[i] = InitialThermo::InternalEnergy(u + du)
+            }
+            _ => {
+                return Err(EngineError::InvalidScene(format!(
+                    "block {b}: an energy injection needs an internal energy (particle {})",
+                    i - first
+                )))
+            }
+        }
+    }
+    Ok(())
+}

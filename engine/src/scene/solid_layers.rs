@@ -1,0 +1,85 @@
+//! The wall layers the engine generates outside the faces of `solid` axes.
+
+use super::block::BlockKind;
+use super::{vector, Scene, SETUP_POLL};
+use crate::boundary::Boundary;
+use crate::cancel::Cancel;
+use crate::error::EngineError;
+use crate::particles::Vector;
+use crate::physics::Eos;
+use crate::simulation::InitialParticles;
+
+impl Scene {
+    /// Wall particles just outside the faces of every `solid` axis: `⌈ζ η⌉` layers at the first
+    /// fluid block's spacing, covering the face; a corner belongs to the slab of the higher axis.
+    pub(super) fn solid_layers<const D: usize>(
+        &self,
+        init: &mut InitialParticles<D>,
+        cancel: Cancel<'_>,
+    ) -> Result<(), EngineError> {
+        if !self.boundaries.contains(&Boundary::Solid) {
+            return Ok(());
+        }
+        let Some(fluid) = self.blocks.iter().find(|b| b.kind == BlockKind::Fluid) else {
+            return Err(EngineError::InvalidScene(
+                "solid faces need a fluid block".into(),
+            ));
+        };
+        let dx = fluid.spacing;
+        let layers = (self.numerics.kernel.support() * self.numerics.eta).ceil() as i64;
+        let rho = match self.terms.eos {
+            Eos::Tait(t) => t.rho0,
+            Eos::IdealGas(_) => fluid.density,
+        };
+        let (lo, hi) = (
+            vector::<D>(&self.domain_min, "domain min")?,
+            vector::<D>(&self.domain_max, "domain max")?,
+        );
+        for k in 0..D {
+            if self.boundaries[k] != Boundary::Solid {
+                continue;
+            }
+            // Per axis, the lattice coordinates the slab covers.
+            let mut ranges: Vec<Vec<f64>> = Vec::with_capacity(D);
+            for j in 0..D {
+                let n = ((hi[j] - lo[j]) / dx).round() as i64;
+                let cells: Vec<i64> = if j == k {
+                    (-layers..0).chain(n..n + layers).collect()
+                } else if self.boundaries[j] == Boundary::Solid && j < k {
+                    (-layers..n + layers).collect()
+                } else {
+                    (0..n).collect()
+                };
+                ranges.push(
+                    cells
+                        .iter()
+                        .map(|&i| lo[j] + (i as f64 + 0.5) * dx)
+                        .collect(),
+                );
+            }
+            let mut idx = [0usize; D];
+            'slab: loop {
+                if init.wall_x.len().is_multiple_of(SETUP_POLL) {
+                    cancel.check(0)?;
+                }
+                let mut x = Vector::<D>::zeros();
+                for j in 0..D {
+                    x[j] = ranges[j][idx[j]];
+                }
+                init.wall_x.push(x);
+                init.wall_v.push(Vector::zeros());
+                init.wall_m.push(rho * dx.powi(D as i32));
+                init.wall_rho.push(rho);
+                for j in 0..D {
+                    idx[j] += 1;
+                    if idx[j] < ranges[j].len() {
+                        continue 'slab;
+                    }
+                    idx[j] = 0;
+                }
+                break;
+            }
+        }
+        Ok(())
+    }
+}
