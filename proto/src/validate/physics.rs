@@ -22,7 +22,7 @@ fn eos(c: &mut Checker, spec: &EosSpec) -> Option<EosSpec> {
             let t = "/physics/eos/tait";
             let rho0 = c.positive(&format!("{t}/rho0"), rho0);
             // Without c0 there is nothing to check here: it is derived (`Case::sound_speed`).
-            let c0 = c0.map_or(true, |c0| c.positive(&format!("{t}/c0"), c0).is_some());
+            let c0 = c0.is_none_or(|c0| c.positive(&format!("{t}/c0"), c0).is_some());
             let gamma = c.greater(&format!("{t}/gamma"), gamma, 1.0);
             let background_pressure =
                 c.non_negative(&format!("{t}/background_pressure"), background_pressure);
