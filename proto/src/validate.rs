@@ -7,24 +7,17 @@
 mod check;
 mod initial_state;
 mod particles;
+mod physics;
 mod reference;
 mod scales;
+mod sph;
 
-pub(crate) use check::short;
-use check::Checker;
+use check::{passed, Checker};
 
-use crate::case::{
-    Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain, Eos, Integrator,
-    Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure, Shifting, Sph, Time, Viscosity,
-    ViscositySwitch, WallSlip,
-};
-use crate::case_spec::{
-    BoundarySpec, CaseSpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, EosSpec,
-    IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec,
-    ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec, ViscositySpec, ViscositySwitchSpec,
-    WallSlipSpec,
-};
+use crate::case::{Case, Limits, Output};
+use crate::case_spec::{CaseSpec, DomainSpec, EosSpec, OutputSpec, TimeSpec};
 use crate::error::ValidationErrors;
+use crate::numbers::short;
 
 /// Longest accepted case name, in characters.
 const MAX_NAME_LEN: usize = 128;
@@ -49,8 +42,8 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
         domain.as_ref(),
         limits,
     );
-    let physics = physics(&mut c, &spec.physics, dimension);
-    let sph = sph(&mut c, &spec.sph, &spec.physics.eos);
+    let physics = physics::physics(&mut c, &spec.physics, dimension);
+    let sph = sph::sph(&mut c, &spec.sph, &spec.physics.eos);
     let time = time(&mut c, &spec.time, limits);
     let output = output(&mut c, &spec.output, time.as_ref(), limits);
     let reference = match &spec.reference {
@@ -102,7 +95,7 @@ fn derived_sound_speed(c: &mut Checker, case: &Case) {
     if !g.iter().map(|x| x * x).sum::<f64>().is_finite() {
         return;
     }
-    if let Eos::Tait { c0: None, .. } = case.physics.eos {
+    if let EosSpec::Tait { c0: None, .. } = case.physics.eos {
         if case.expected_max_speed() <= 0.0 {
             c.push(
                 "/physics/eos/tait",
@@ -146,352 +139,17 @@ fn name(c: &mut Checker, name: &str) -> Option<String> {
     Some(name.to_string())
 }
 
-fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<Domain> {
+fn domain(c: &mut Checker, spec: &CaseSpec, dimension: Option<usize>) -> Option<DomainSpec> {
     let d = &spec.domain;
     let min = c.vector("/domain/min", &d.min, dimension);
     let max = c.vector("/domain/max", &d.max, dimension);
-    let boundaries = c
-        .length("/domain/boundaries", d.boundaries.len(), dimension)
-        .then(|| {
-            d.boundaries
-                .iter()
-                .map(|b| match b {
-                    BoundarySpec::Periodic => Boundary::Periodic,
-                    BoundarySpec::Wall => Boundary::Wall,
-                    BoundarySpec::None => Boundary::None,
-                    BoundarySpec::Solid => Boundary::Solid,
-                })
-                .collect()
-        });
+    let boundaries = c.length("/domain/boundaries", d.boundaries.len(), dimension);
     let (min, max) = (min?, max?);
     let non_empty = c.non_empty("/domain", "domain", &min, &max);
-    let boundaries = boundaries?;
-    non_empty.then_some(Domain {
-        min,
-        max,
-        boundaries,
-    })
+    (boundaries && non_empty).then(|| d.clone())
 }
 
-fn eos(c: &mut Checker, spec: &EosSpec) -> Option<Eos> {
-    match *spec {
-        EosSpec::IdealGas { gamma } => c
-            .greater("/physics/eos/ideal_gas/gamma", gamma, 1.0)
-            .map(|gamma| Eos::IdealGas { gamma }),
-        EosSpec::Tait {
-            rho0,
-            c0,
-            gamma,
-            background_pressure,
-        } => {
-            let t = "/physics/eos/tait";
-            let rho0 = c.positive(&format!("{t}/rho0"), rho0);
-            let c0 = match c0 {
-                Some(c0) => c.positive(&format!("{t}/c0"), c0).map(Some),
-                None => Some(None),
-            };
-            let gamma = c.greater(&format!("{t}/gamma"), gamma, 1.0);
-            let background_pressure =
-                c.non_negative(&format!("{t}/background_pressure"), background_pressure);
-            Some(Eos::Tait {
-                rho0: rho0?,
-                c0: c0?,
-                gamma: gamma?,
-                background_pressure: background_pressure?,
-            })
-        }
-    }
-}
-
-fn viscosity(c: &mut Checker, spec: &ViscositySpec) -> Option<Viscosity> {
-    let v = "/physics/viscosity";
-    match *spec {
-        ViscositySpec::None => Some(Viscosity::None),
-        ViscositySpec::Monaghan1992 {
-            alpha,
-            beta,
-            epsilon,
-        } => {
-            let alpha = c.non_negative(&format!("{v}/monaghan1992/alpha"), alpha);
-            let beta = c.non_negative(&format!("{v}/monaghan1992/beta"), beta);
-            let epsilon = c.positive(&format!("{v}/monaghan1992/epsilon"), epsilon);
-            Some(Viscosity::Monaghan1992 {
-                alpha: alpha?,
-                beta: beta?,
-                epsilon: epsilon?,
-            })
-        }
-        ViscositySpec::Cleary1998 { alpha, epsilon } => {
-            let alpha = c.non_negative(&format!("{v}/cleary1998/alpha"), alpha);
-            let epsilon = c.positive(&format!("{v}/cleary1998/epsilon"), epsilon);
-            Some(Viscosity::Cleary1998 {
-                alpha: alpha?,
-                epsilon: epsilon?,
-            })
-        }
-        ViscositySpec::Monaghan1997 { alpha, beta } => {
-            let alpha = c.non_negative(&format!("{v}/monaghan1997/alpha"), alpha);
-            let beta = c.non_negative(&format!("{v}/monaghan1997/beta"), beta);
-            Some(Viscosity::Monaghan1997 {
-                alpha: alpha?,
-                beta: beta?,
-            })
-        }
-    }
-}
-
-fn viscosity_switch(
-    c: &mut Checker,
-    spec: &ViscositySwitchSpec,
-    viscosity: &ViscositySpec,
-) -> Option<ViscositySwitch> {
-    let ViscositySwitchSpec::MorrisMonaghan1997 { alpha_min, decay } = *spec else {
-        return Some(ViscositySwitch::None);
-    };
-    let s = "/physics/viscosity_switch/morris_monaghan1997";
-    let ceiling = match *viscosity {
-        ViscositySpec::Monaghan1992 { alpha, .. } | ViscositySpec::Monaghan1997 { alpha, .. } => {
-            alpha
-        }
-        ViscositySpec::None | ViscositySpec::Cleary1998 { .. } => {
-            c.push(
-                "/physics/viscosity_switch",
-                "a switch sets the coefficient alpha of the viscosity per particle: it needs \
-                 monaghan1992 or monaghan1997",
-            );
-            return None;
-        }
-    };
-    let decay = c.positive(&format!("{s}/decay"), decay);
-    let alpha_min = c
-        .non_negative(&format!("{s}/alpha_min"), alpha_min)
-        .filter(|&a| {
-            let fits = a <= ceiling;
-            if !fits {
-                c.push(
-                    format!("{s}/alpha_min"),
-                    format!(
-                        "must not exceed the viscosity's alpha ({ceiling}), the switch's ceiling"
-                    ),
-                );
-            }
-            fits
-        });
-    let (alpha_min, decay) = (alpha_min?, decay?);
-    Some(ViscositySwitch::MorrisMonaghan1997 { alpha_min, decay })
-}
-
-fn conductivity_switch(
-    c: &mut Checker,
-    spec: &ConductivitySwitchSpec,
-    conductivity: Option<Conductivity>,
-) -> Option<ConductivitySwitch> {
-    let ConductivitySwitchSpec::Price2008 { alpha_u_min, decay } = *spec else {
-        return Some(ConductivitySwitch::None);
-    };
-    let s = "/physics/conductivity_switch/price2008";
-    let ceiling = match conductivity? {
-        Conductivity::Price2008 { alpha_u } => alpha_u,
-        Conductivity::None => {
-            c.push(
-                "/physics/conductivity_switch",
-                "a switch sets the coefficient alpha_u of the conductivity per particle: it \
-                 needs a conductivity",
-            );
-            return None;
-        }
-    };
-    let decay = c.positive(&format!("{s}/decay"), decay);
-    let alpha_u_min = c
-        .non_negative(&format!("{s}/alpha_u_min"), alpha_u_min)
-        .filter(|&a| {
-            let fits = a <= ceiling;
-            if !fits {
-                c.push(
-                    format!("{s}/alpha_u_min"),
-                    format!(
-                        "must not exceed the conductivity's alpha_u ({ceiling}), the switch's \
-                         ceiling"
-                    ),
-                );
-            }
-            fits
-        });
-    let (alpha_u_min, decay) = (alpha_u_min?, decay?);
-    Some(ConductivitySwitch::Price2008 { alpha_u_min, decay })
-}
-
-fn physics(c: &mut Checker, spec: &PhysicsSpec, dimension: Option<usize>) -> Option<Physics> {
-    // Each part in its own function, so that a `?` there never skips the checks after it.
-    let eos = eos(c, &spec.eos);
-    let viscosity = viscosity(c, &spec.viscosity);
-    let viscosity_switch = viscosity_switch(c, &spec.viscosity_switch, &spec.viscosity);
-    let tait = matches!(spec.eos, EosSpec::Tait { .. });
-    let conductivity = match (&spec.conductivity, tait) {
-        (None, true) | (Some(ConductivitySpec::None), _) => Some(Conductivity::None),
-        (None, false) => Some(Conductivity::Price2008 { alpha_u: 1.0 }),
-        (Some(ConductivitySpec::Price2008 { .. }), true) => {
-            c.push(
-                "/physics/conductivity",
-                "not used with the tait equation of state: there is no energy equation; \
-                 give \"none\" or leave it out",
-            );
-            None
-        }
-        (Some(ConductivitySpec::Price2008 { alpha_u }), false) => c
-            .non_negative("/physics/conductivity/price2008/alpha_u", *alpha_u)
-            .map(|alpha_u| Conductivity::Price2008 { alpha_u }),
-    };
-    let conductivity_switch = conductivity_switch(c, &spec.conductivity_switch, conductivity);
-    let physical_viscosity = match spec.physical_viscosity {
-        PhysicalViscositySpec::None => Some(PhysicalViscosity::None),
-        PhysicalViscositySpec::Morris1997 { nu } => c
-            .positive("/physics/physical_viscosity/morris1997/nu", nu)
-            .map(|nu| PhysicalViscosity::Morris1997 { nu }),
-    };
-    let gravity = match &spec.gravity {
-        Some(g) => c.vector("/physics/gravity", g, dimension).map(Some),
-        None => Some(None),
-    };
-    let wall_slip = match spec.wall.slip {
-        WallSlipSpec::NoSlip => WallSlip::NoSlip,
-        WallSlipSpec::FreeSlip => WallSlip::FreeSlip,
-    };
-    let expected_max_speed = match spec.expected_max_speed {
-        Some(v) => c.positive("/physics/expected_max_speed", v).map(Some),
-        None => Some(None),
-    };
-    Some(Physics {
-        eos: eos?,
-        viscosity: viscosity?,
-        viscosity_switch: viscosity_switch?,
-        conductivity: conductivity?,
-        conductivity_switch: conductivity_switch?,
-        physical_viscosity: physical_viscosity?,
-        gravity: gravity?,
-        wall_slip,
-        expected_max_speed: expected_max_speed?,
-    })
-}
-
-fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
-    let kernel = match spec.kernel {
-        KernelSpec::CubicSpline => Kernel::CubicSpline,
-        KernelSpec::QuinticSpline => Kernel::QuinticSpline,
-        KernelSpec::WendlandC2 => Kernel::WendlandC2,
-        KernelSpec::WendlandC4 => Kernel::WendlandC4,
-    };
-    let eta = match spec.eta {
-        Some(eta) => c.within("/sph/eta", eta, (0.5, 4.0), true),
-        None => Some(kernel.default_eta()),
-    };
-    let h_tolerance = c.within("/sph/h_tolerance", spec.h_tolerance, (0.0, 0.1), false);
-    let continuity = spec.density == DensitySpec::Continuity;
-    let delta_sph = match spec.delta_sph {
-        None => Some(None),
-        Some(delta) => {
-            let delta = c.within("/sph/delta_sph", delta, (0.0, 1.0), true);
-            continuity_only(c, "/sph/delta_sph", "δ-SPH diffuses", continuity);
-            delta.filter(|_| continuity).map(Some)
-        }
-    };
-    let shepard_every = match spec.shepard_every {
-        None => Some(None),
-        Some(0) => {
-            c.push("/sph/shepard_every", "must be ≥ 1, got 0");
-            None
-        }
-        Some(k) => {
-            continuity_only(c, "/sph/shepard_every", "it re-initialises", continuity);
-            continuity.then_some(Some(k))
-        }
-    };
-    let xsph = match spec.xsph {
-        None => Some(None),
-        Some(eps) => c.within("/sph/xsph", eps, (0.0, 1.0), true).map(Some),
-    };
-    let shifting = match spec.shifting {
-        ShiftingSpec::None => Some(Shifting::None),
-        ShiftingSpec::TransportVelocity => match *eos {
-            EosSpec::Tait {
-                background_pressure,
-                ..
-            } if background_pressure > 0.0 => Some(Shifting::TransportVelocity),
-            EosSpec::Tait {
-                background_pressure,
-                ..
-            } => {
-                c.push(
-                    "/sph/shifting",
-                    format!(
-                        "transport_velocity needs background_pressure > 0 in the tait \
-                         equation of state (/physics/eos/tait/background_pressure), got \
-                         {background_pressure}"
-                    ),
-                );
-                None
-            }
-            EosSpec::IdealGas { .. } => {
-                c.push(
-                    "/sph/shifting",
-                    "transport_velocity needs the tait equation of state with \
-                     background_pressure > 0",
-                );
-                None
-            }
-        },
-    };
-    let pressure = match spec.pressure {
-        PressureSpec::EquationOfState => Some(Pressure::EquationOfState),
-        PressureSpec::Edac { alpha } => {
-            let alpha = c.within("/sph/pressure/edac/alpha", alpha, (0.0, 10.0), false);
-            if !matches!(eos, EosSpec::Tait { .. }) {
-                c.push(
-                    "/sph/pressure",
-                    "edac evolves a liquid's pressure: it needs the tait equation of state",
-                );
-                None
-            } else {
-                alpha.map(|alpha| Pressure::Edac { alpha })
-            }
-        }
-    };
-    Some(Sph {
-        kernel,
-        eta: eta?,
-        adaptive_h: spec.smoothing_length == SmoothingSpec::Adaptive,
-        h_tolerance: h_tolerance?,
-        density: match spec.density {
-            DensitySpec::Summation => DensityMethod::Summation,
-            DensitySpec::Continuity => DensityMethod::Continuity,
-        },
-        shepard: spec.shepard,
-        integrator: match spec.integrator {
-            IntegratorSpec::VerletDkd => Integrator::VerletDkd,
-            IntegratorSpec::LeapfrogKdk => Integrator::LeapfrogKdk,
-        },
-        delta_sph: delta_sph?,
-        shepard_every: shepard_every?,
-        xsph: xsph?,
-        shifting: shifting?,
-        pressure: pressure?,
-    })
-}
-
-/// An option of the continuity density, given with the summation density.
-fn continuity_only(c: &mut Checker, pointer: &str, what: &str, continuity: bool) {
-    if !continuity {
-        c.push(
-            pointer,
-            format!(
-                "only used with density \"continuity\" ({what} the integrated density), \
-                 got \"summation\""
-            ),
-        );
-    }
-}
-
-fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {
+fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<TimeSpec> {
     let end = c.positive("/time/end", spec.end);
     let cfl = c.within("/time/cfl", spec.cfl, (0.0, 1.0), false);
     let acceleration_factor = c.within(
@@ -500,57 +158,51 @@ fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<Time> {
         (0.0, 1.0),
         false,
     );
-    let fixed_dt = match spec.dt {
-        None => Some(None),
+    let dt = match spec.dt {
+        None => true,
         Some(dt) => match (c.positive("/time/dt", dt), end) {
             (Some(dt), Some(end)) if dt > end => {
                 c.push("/time/dt", format!("must be ≤ end ({end}), got {dt}"));
-                None
+                false
             }
-            (dt, _) => dt.map(Some),
+            (dt, _) => dt.is_some(),
         },
     };
-    let dt_min = match (spec.dt_min, end) {
-        (None, end) => end.map(|end| end * 1e-10),
-        (Some(dt_min), end) => match (c.positive("/time/dt_min", dt_min), end) {
+    let dt_min = match spec.dt_min {
+        // The default, end·1e-10, is below any valid end.
+        None => true,
+        Some(dt_min) => match (c.positive("/time/dt_min", dt_min), end) {
             (Some(dt_min), Some(end)) if dt_min >= end => {
                 c.push(
                     "/time/dt_min",
                     format!("must be < end ({end}), got {dt_min}"),
                 );
-                None
+                false
             }
-            (dt_min, _) => dt_min,
+            (dt_min, _) => dt_min.is_some(),
         },
     };
     let max_steps = match spec.max_steps {
         0 => {
             c.push("/time/max_steps", "must be ≥ 1, got 0");
-            None
+            false
         }
         n if n > limits.max_steps => {
             c.push(
                 "/time/max_steps",
                 format!("must be ≤ {} (the limit), got {n}", limits.max_steps),
             );
-            None
+            false
         }
-        n => Some(n),
+        _ => true,
     };
-    Some(Time {
-        end: end?,
-        cfl: cfl?,
-        acceleration_factor: acceleration_factor?,
-        fixed_dt: fixed_dt?,
-        dt_min: dt_min?,
-        max_steps: max_steps?,
-    })
+    (passed(&[end, cfl, acceleration_factor]) && dt && dt_min && max_steps).then(|| spec.clone())
 }
 
 fn output(
     c: &mut Checker,
     spec: &OutputSpec,
-    time: Option<&Time>,
+    time: Option<&TimeSpec>,
     limits: &Limits,
 ) -> Option<Output> {
     let pointer = "/output/frame_interval";
