@@ -79,9 +79,8 @@ fn print_job(j: &JobInfo, json: bool) {
 }
 
 pub fn submit(api: &Api, path: &Path, follow: bool, json: bool) -> Result<(), Failure> {
-    crate::load_case(path)?; // refuse locally what the server would refuse, with the same pointers
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
+    // Refuse locally what the server would refuse, with the same pointers; send the text as read.
+    let (_, text) = crate::read_case(path)?;
     let job = api.submit(&text)?;
     if !follow {
         print_job(&job, json);

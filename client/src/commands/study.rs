@@ -67,12 +67,9 @@ pub fn study(
     out: &Path,
     json: bool,
 ) -> Result<(), Failure> {
-    crate::load_case(case_path)?;
-    let base: Value = serde_json::from_str(
-        &std::fs::read_to_string(case_path)
-            .map_err(|e| Failure::usage(format!("{}: {e}", case_path.display())))?,
-    )
-    .map_err(|e| Failure::usage(format!("{}: {e}", case_path.display())))?;
+    let (_, text) = crate::read_case(case_path)?;
+    let base: Value = serde_json::from_str(&text)
+        .map_err(|e| Failure::usage(format!("{}: {e}", case_path.display())))?;
     let varies = vary
         .iter()
         .map(|v| study::parse_vary(v))
