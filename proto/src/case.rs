@@ -14,6 +14,7 @@
 //! - a tait case's blocks carry no pressure ([`Thermo::FromDensity`]), a hydrostatic block has
 //!   gravity and the tait equation of state, and there is at least one fluid block.
 
+use crate::case_spec::{ReferenceOf, RiemannStateSpec};
 use crate::error::FieldError;
 use crate::validate::short;
 
@@ -609,101 +610,23 @@ pub struct Output {
     pub frame_interval: f64,
 }
 
-/// An exact solution to compare with.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Reference {
-    /// A Riemann problem along one axis.
-    ShockTube {
-        /// Diaphragm position, strictly inside the domain along `axis`.
-        diaphragm: f64,
-        /// Tube axis, < dimension.
-        axis: usize,
-        /// State below the diaphragm.
-        left: RiemannState,
-        /// State above the diaphragm.
-        right: RiemannState,
-        /// `[from, to]` inside the domain along `axis`, from < to.
-        region: [f64; 2],
-    },
-    /// A liquid at rest: `p = ρ0·|g|·(surface − z)`.
-    Hydrostatic {
-        /// Free-surface height along `axis` (m), inside the domain.
-        surface: f64,
-        /// Vertical axis, < dimension.
-        axis: usize,
-    },
-    /// Collapse of a liquid column, against Martin & Moyce (1952); dimension ≥ 2.
-    DamBreak {
-        /// Column width a (m), > 0.
-        column_width: f64,
-        /// Column height (m), > 0.
-        column_height: f64,
-    },
-    /// Plane Poiseuille flow (Morris et al. 1997); dimension ≥ 2.
-    Poiseuille {
-        /// Body force per unit mass (m/s²), finite and not 0.
-        body_force: f64,
-        /// Plate distance (m), > 0.
-        width: f64,
-        /// Axis across the channel, < dimension.
-        axis: usize,
-    },
-    /// Plane Couette flow; dimension ≥ 2.
-    Couette {
-        /// Velocity of the moving plate (m/s), finite and not 0.
-        wall_velocity: f64,
-        /// Plate distance (m), > 0.
-        width: f64,
-        /// Axis across the channel, < dimension.
-        axis: usize,
-    },
-    /// Decaying Taylor–Green vortex; dimension 2.
-    TaylorGreen {
-        /// Initial amplitude (m/s), > 0.
-        u0: f64,
-        /// Reynolds number, > 0.
-        reynolds: f64,
-    },
-    /// Lid-driven cavity against Ghia et al. (1982); dimension 2.
-    LidDrivenCavity {
-        /// Reynolds number, > 0.
-        reynolds: f64,
-        /// Lid velocity (m/s), finite and not 0.
-        lid_velocity: f64,
-    },
-    /// The Sedov–Taylor point explosion (ideal gas).
-    Sedov {
-        /// Energy released, > 0.
-        energy: f64,
-        /// Undisturbed density, > 0.
-        density: f64,
-        /// The point of the explosion, inside the domain.
-        centre: Vec<f64>,
-    },
-    /// Noh's implosion (ideal gas); dimension 2 or 3.
-    Noh {
-        /// Inflow speed, > 0.
-        speed: f64,
-        /// Initial density, > 0.
-        density: f64,
-        /// The point of convergence, inside the domain.
-        centre: Vec<f64>,
-    },
-    /// Growth of the seeded Kelvin–Helmholtz mode of a `shear_layers` block; dimension 2,
-    /// ideal gas.
-    KelvinHelmholtz {
-        /// The linear phase, 0 ≤ t0 < t1 ≤ time.end.
-        linear_phase: [f64; 2],
-    },
-}
+/// An exact solution to compare with: the wire's [`ReferenceOf`] with its shock tube
+/// validated. Every other variant's values are checked (finite, positive or non-zero as its
+/// fields say, axes below the dimension, points inside the domain) but keep their spec shape.
+pub type Reference = ReferenceOf<ShockTube>;
 
-/// A uniform gas state; density and pressure > 0.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RiemannState {
-    /// Density.
-    pub density: f64,
-    /// Velocity along the tube.
-    pub velocity: f64,
-    /// Pressure.
-    pub pressure: f64,
+/// A Riemann problem along one axis, validated: both states have density and pressure > 0.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct ShockTube {
+    /// Diaphragm position, strictly inside the domain along `axis`.
+    pub diaphragm: f64,
+    /// Tube axis, < dimension.
+    pub axis: usize,
+    /// State below the diaphragm.
+    pub left: RiemannStateSpec,
+    /// State above the diaphragm.
+    pub right: RiemannStateSpec,
+    /// `[from, to]` inside the domain along `axis`, from < to (the domain when not given).
+    pub region: [f64; 2],
 }

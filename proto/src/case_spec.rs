@@ -8,11 +8,17 @@
 //! (`proto/case.schema.json`, `GET /v1/schema/case`).
 
 mod physics;
+mod reference;
 mod sph;
 
 pub use physics::{
     ConductivitySpec, ConductivitySwitchSpec, EosSpec, PhysicalViscositySpec, PhysicsSpec,
     ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+};
+pub use reference::{
+    CouetteSpec, DamBreakSpec, HydrostaticSpec, KelvinHelmholtzSpec, LidDrivenCavitySpec, NohSpec,
+    PoiseuilleSpec, ReferenceOf, ReferenceSpec, RiemannStateSpec, SedovSpec, ShockTubeSpec,
+    TaylorGreenSpec,
 };
 pub use sph::{
     DensitySpec, IntegratorSpec, KernelSpec, PressureSpec, ShiftingSpec, SmoothingSpec, SphSpec,
@@ -261,133 +267,6 @@ pub struct OutputSpec {
     /// t = 0 and at the end. Default: end/20.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame_interval: Option<f64>,
-}
-
-/// An exact solution to compare the run with.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum ReferenceSpec {
-    /// The exact solution of a Riemann problem (shock tube) along one axis.
-    ShockTube {
-        /// Initial position of the diaphragm along `axis`, strictly inside the domain.
-        diaphragm: f64,
-        /// The axis of the tube, less than `dimension`. Default: 0.
-        #[serde(default)]
-        axis: usize,
-        /// State on the low side of the diaphragm.
-        left: RiemannStateSpec,
-        /// State on the high side of the diaphragm.
-        right: RiemannStateSpec,
-        /// Interval `[from, to]` along `axis` over which errors are measured, inside the
-        /// domain. Default: the domain along `axis`.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        region: Option<[f64; 2]>,
-    },
-    /// A liquid at rest under gravity (Adami et al. 2012's tank): `p = ρ0·|g|·(surface − z)`
-    /// below the free surface, and no velocity.
-    Hydrostatic {
-        /// Height of the free surface along `axis` (m), inside the domain.
-        surface: f64,
-        /// The vertical axis (gravity along −axis), less than `dimension`.
-        axis: usize,
-    },
-    /// The collapse of a liquid column against a wall: the surge front `Z/a` against
-    /// `T = t·sqrt(2|g|/a)`, measured by Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, 312.
-    /// Needs `dimension` ≥ 2.
-    DamBreak {
-        /// Initial width a of the column (m, > 0), from the wall it stands against.
-        column_width: f64,
-        /// Initial height of the column (m, > 0); Martin & Moyce's columns are 2a high.
-        column_height: f64,
-    },
-    /// Plane Poiseuille flow between plates at rest, started from rest by a body force: the
-    /// series solution of Morris et al. (1997). The profile is the velocity along the flow as
-    /// a function of the distance from the plate at the domain's lower face along `axis`.
-    /// Needs `dimension` ≥ 2.
-    Poiseuille {
-        /// The body force per unit mass F driving the flow (m/s², not 0), as given in
-        /// `physics.gravity` along the flow.
-        body_force: f64,
-        /// Distance L between the plates (m, > 0).
-        width: f64,
-        /// The axis across the channel (normal to the plates), less than `dimension`.
-        axis: usize,
-    },
-    /// Plane Couette flow started from rest by the upper plate: the series solution
-    /// `v(y, t) = V0·y/L + Σ 2V0(−1)ⁿ/(nπ)·sin(nπy/L)·exp(−n²π²νt/L²)`, y from the plate at
-    /// rest at the domain's lower face along `axis`. Needs `dimension` ≥ 2.
-    Couette {
-        /// Velocity V0 of the moving plate along the flow (m/s, not 0).
-        wall_velocity: f64,
-        /// Distance L between the plates (m, > 0).
-        width: f64,
-        /// The axis across the channel (normal to the plates), less than `dimension`.
-        axis: usize,
-    },
-    /// The decaying Taylor–Green vortex in the periodic unit box:
-    /// `u = −U·e^{bt}·cos 2πx·sin 2πy`, `v = U·e^{bt}·sin 2πx·cos 2πy`, `b = −8π²/Re`. Needs
-    /// `dimension` 2.
-    TaylorGreen {
-        /// Initial velocity amplitude U (m/s, > 0).
-        u0: f64,
-        /// Reynolds number Re (> 0).
-        reynolds: f64,
-    },
-    /// The lid-driven square cavity: u on the vertical centre line against the table of Ghia,
-    /// Ghia & Shin (1982), J. Comput. Phys. 48, 387, in units of the lid velocity. Needs
-    /// `dimension` 2.
-    LidDrivenCavity {
-        /// Reynolds number Re (> 0); Ghia et al. tabulate Re = 100 to 10000.
-        reynolds: f64,
-        /// Velocity of the lid along the x axis (m/s, not 0).
-        lid_velocity: f64,
-    },
-    /// The Sedov–Taylor point explosion in a cold uniform gas: the shock at
-    /// `R = ξ0·(E·t²/ρ0)^(1/(d+2))`, ξ0 computed for the gas's gamma from the similarity
-    /// solution, and the self-similar density profile behind it. Needs the ideal gas.
-    Sedov {
-        /// The energy E released (> 0), as given in the block's `energy_injection`.
-        energy: f64,
-        /// Density ρ0 of the undisturbed gas (> 0).
-        density: f64,
-        /// The point of the explosion, `dimension` entries, inside the domain.
-        centre: Vec<f64>,
-    },
-    /// Noh's implosion (Noh 1987, J. Comput. Phys. 72, 78): cold gas streaming radially into
-    /// `centre` at `speed` stagnates behind a shock moving out at `(γ−1)·speed/2`, with the
-    /// density `ρ0·((γ+1)/(γ−1))^d` behind it (16 in 2D for γ = 5/3). Needs the ideal gas
-    /// and `dimension` 2 or 3.
-    Noh {
-        /// Inflow speed (> 0), as given (negative) in the block's `radial_velocity`.
-        speed: f64,
-        /// Initial density ρ0 (> 0).
-        density: f64,
-        /// The point the gas converges on, `dimension` entries, inside the domain.
-        centre: Vec<f64>,
-    },
-    /// The Kelvin–Helmholtz instability of a block's `shear_layers`: the growth rate of the
-    /// seeded mode, fitted to `ln M(t)` over the linear phase (M the mode amplitude of McNally
-    /// et al. 2012, measured on every output frame), against the linear rate of the tanh layer
-    /// at the gas's sound speed (see `engine/src/reference/kelvin_helmholtz.rs`). Needs
-    /// `dimension` 2, the ideal gas and a fluid block with a `shear_layers` velocity field.
-    KelvinHelmholtz {
-        /// The linear phase `[t0, t1]` (s), 0 ≤ t0 < t1 ≤ `time.end`: after the start-up
-        /// transient, before saturation.
-        linear_phase: [f64; 2],
-    },
-}
-
-/// A uniform gas state on one side of a Riemann problem.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RiemannStateSpec {
-    /// Density (> 0).
-    pub density: f64,
-    /// Velocity along the tube axis. Default: 0.
-    #[serde(default)]
-    pub velocity: f64,
-    /// Pressure (> 0).
-    pub pressure: f64,
 }
 
 fn default_cfl() -> f64 {

@@ -58,7 +58,7 @@ mod validate;
 pub use case::{
     Block, BlockKind, Boundary, Case, Conductivity, ConductivitySwitch, DensityMethod, Domain,
     EnergyInjection, Eos, Integrator, Kernel, Limits, Output, PhysicalViscosity, Physics, Pressure,
-    RadialVelocity, Reference, RiemannState, Shifting, Sph, Thermo, Time, VelocityField, Viscosity,
+    RadialVelocity, Reference, Shifting, ShockTube, Sph, Thermo, Time, VelocityField, Viscosity,
     ViscositySwitch, WallSlip,
 };
 pub use case_spec::{
@@ -67,6 +67,10 @@ pub use case_spec::{
     KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec,
     ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
     VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+};
+pub use case_spec::{
+    CouetteSpec, DamBreakSpec, HydrostaticSpec, KelvinHelmholtzSpec, LidDrivenCavitySpec, NohSpec,
+    PoiseuilleSpec, ReferenceOf, SedovSpec, ShockTubeSpec, TaylorGreenSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

@@ -5,7 +5,7 @@ mod common;
 
 use common::refused;
 use serde_json::{json, Value};
-use sph_proto::{parse_case, Limits, Reference};
+use sph_proto::{parse_case, Limits, NohSpec, Reference, SedovSpec};
 
 fn extreme(name: &str) -> Value {
     let path = format!(
@@ -20,10 +20,12 @@ fn the_blast_presets_validate_with_their_references() {
     let sedov = parse_case(&extreme("sedov_2d").to_string(), &Limits::default()).unwrap();
     let inj = sedov.blocks[0].energy_injection.as_ref().unwrap();
     assert_eq!((inj.energy, inj.radius), (1.0, 0.02));
-    assert!(matches!(sedov.reference, Some(Reference::Sedov { energy, .. }) if energy == 1.0));
+    assert!(
+        matches!(sedov.reference, Some(Reference::Sedov(SedovSpec { energy, .. })) if energy == 1.0)
+    );
     let noh = parse_case(&extreme("noh_2d").to_string(), &Limits::default()).unwrap();
     assert_eq!(noh.blocks[0].radial_velocity.as_ref().unwrap().speed, -1.0);
-    assert!(matches!(noh.reference, Some(Reference::Noh { speed, .. }) if speed == 1.0));
+    assert!(matches!(noh.reference, Some(Reference::Noh(NohSpec { speed, .. })) if speed == 1.0));
 }
 
 #[test]

@@ -5,7 +5,7 @@ mod common;
 
 use common::refused;
 use serde_json::{json, Value};
-use sph_proto::{parse_case, Limits, Reference, VelocityField};
+use sph_proto::{parse_case, KelvinHelmholtzSpec, Limits, Reference, VelocityField};
 
 fn preset() -> Value {
     let path = format!(
@@ -31,9 +31,9 @@ fn the_preset_validates() {
     );
     assert_eq!(
         case.reference,
-        Some(Reference::KelvinHelmholtz {
+        Some(Reference::KelvinHelmholtz(KelvinHelmholtzSpec {
             linear_phase: [0.5, 1.6]
-        })
+        }))
     );
     // The streams at ±Δv/2 plus the seed bound the speed.
     assert!((case.expected_max_speed() - 0.51).abs() < 1e-12);

@@ -8,8 +8,9 @@ use common::{errors, malformed, refused, sod_1d, sod_2d};
 use serde_json::{json, Value};
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, BlockKind, Boundary, Case, CaseSpec, Conductivity,
-    DensityMethod, Eos, FieldError, Limits, PhysicalViscosity, Pressure, Reference, Shifting,
-    Thermo, WallSlip,
+    CouetteSpec, DamBreakSpec, DensityMethod, Eos, FieldError, HydrostaticSpec,
+    LidDrivenCavitySpec, Limits, PhysicalViscosity, PoiseuilleSpec, Pressure, Reference, Shifting,
+    TaylorGreenSpec, Thermo, WallSlip,
 };
 
 const G: f64 = 9.81;
@@ -445,47 +446,47 @@ fn liquid_references_validate_their_shape() {
     let ok = [
         (
             json!({ "hydrostatic": { "surface": 0.56, "axis": 1 } }),
-            Reference::Hydrostatic {
+            Reference::Hydrostatic(HydrostaticSpec {
                 surface: 0.56,
                 axis: 1,
-            },
+            }),
         ),
         (
             json!({ "dam_break": { "column_width": 1.0, "column_height": 2.0 } }),
-            Reference::DamBreak {
+            Reference::DamBreak(DamBreakSpec {
                 column_width: 1.0,
                 column_height: 2.0,
-            },
+            }),
         ),
         (
             json!({ "poiseuille": { "body_force": 1e-4, "width": 1e-3, "axis": 1 } }),
-            Reference::Poiseuille {
+            Reference::Poiseuille(PoiseuilleSpec {
                 body_force: 1e-4,
                 width: 1e-3,
                 axis: 1,
-            },
+            }),
         ),
         (
             json!({ "couette": { "wall_velocity": 1.25e-5, "width": 1e-3, "axis": 1 } }),
-            Reference::Couette {
+            Reference::Couette(CouetteSpec {
                 wall_velocity: 1.25e-5,
                 width: 1e-3,
                 axis: 1,
-            },
+            }),
         ),
         (
             json!({ "taylor_green": { "u0": 1.0, "reynolds": 100.0 } }),
-            Reference::TaylorGreen {
+            Reference::TaylorGreen(TaylorGreenSpec {
                 u0: 1.0,
                 reynolds: 100.0,
-            },
+            }),
         ),
         (
             json!({ "lid_driven_cavity": { "reynolds": 100.0, "lid_velocity": 1.0 } }),
-            Reference::LidDrivenCavity {
+            Reference::LidDrivenCavity(LidDrivenCavitySpec {
                 reynolds: 100.0,
                 lid_velocity: 1.0,
-            },
+            }),
         ),
     ];
     for (json, expected) in ok {

@@ -3,7 +3,8 @@
 
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, Boundary, Case, CaseSpec, Conductivity,
-    ConductivitySwitch, Eos, Kernel, Limits, Reference, Thermo, Viscosity, ViscositySwitch,
+    ConductivitySwitch, Eos, Kernel, Limits, Reference, ShockTube, Thermo, Viscosity,
+    ViscositySwitch,
 };
 
 fn preset(name: &str) -> String {
@@ -65,13 +66,14 @@ fn sod_1d_is_the_lecture_exercise() {
     assert!(close(case.time.dt_min, 0.2e-10));
     assert_eq!(case.time.max_steps, 10_000_000);
     assert_eq!(case.output.frame_interval, 0.01);
-    let Some(Reference::ShockTube {
+    let Some(Reference::ShockTube(ShockTube {
         diaphragm,
         axis,
         left,
         right,
         region,
-    }) = case.reference
+        ..
+    })) = case.reference
     else {
         panic!("sod_1d has a shock-tube reference");
     };
