@@ -36,16 +36,16 @@ fn parse(case: &Value) -> sph_proto::Case {
 /// lie outside the fluid, the plates' surfaces half a spacing beyond the last fluid rows).
 fn channel(case: &sph_proto::Case) -> ChannelFlow {
     let (drive, width, axis) = match case.reference {
-        Some(sph_proto::Reference::Poiseuille {
+        Some(sph_proto::Reference::Poiseuille(sph_proto::PoiseuilleSpec {
             body_force,
             width,
             axis,
-        }) => (ChannelDrive::Poiseuille { body_force }, width, axis),
-        Some(sph_proto::Reference::Couette {
+        })) => (ChannelDrive::Poiseuille { body_force }, width, axis),
+        Some(sph_proto::Reference::Couette(sph_proto::CouetteSpec {
             wall_velocity,
             width,
             axis,
-        }) => (ChannelDrive::Couette { wall_velocity }, width, axis),
+        })) => (ChannelDrive::Couette { wall_velocity }, width, axis),
         _ => panic!("not a channel flow"),
     };
     let sph_proto::PhysicalViscosity::Morris1997 { nu } = case.physics.physical_viscosity else {

@@ -19,10 +19,10 @@ fn parse(case: &Value) -> sph_proto::Case {
 /// The dam break a case declares: column from its reference, wall and floor at the domain's
 /// lower faces (x against the wall, y up), spacing of its fluid block.
 fn dam_break(case: &sph_proto::Case) -> DamBreak {
-    let Some(sph_proto::Reference::DamBreak {
+    let Some(sph_proto::Reference::DamBreak(sph_proto::DamBreakSpec {
         column_width,
         column_height,
-    }) = case.reference
+    })) = case.reference
     else {
         panic!("not a dam break case");
     };

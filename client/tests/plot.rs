@@ -12,7 +12,7 @@ use std::path::Path;
 use sph_client::plot::{self, PlotInput};
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
-use sph_runner::reference::CaseReference;
+use sph_runner::reference::{CaseReference, ChannelSlabs};
 use sph_runner::{Observer, ObserverError};
 
 /// Collects every step's diagnostics.
@@ -354,7 +354,7 @@ fn channel_flow_plot(name: &str, flow: &str) {
     let svg = plot_svg(&recording, &kept_or(dir.path()), name);
     let rec = sph_runner::recording::read(&recording).unwrap();
     let parsed = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
-    let Some(CaseReference::ChannelFlow { channel, slabs, .. }) =
+    let Some(CaseReference::ChannelFlow(ChannelSlabs { channel, slabs, .. })) =
         sph_runner::reference::case_reference(&parsed)
     else {
         panic!("{name} declares a channel flow");

@@ -7,13 +7,14 @@ use common::preset_json;
 
 use serde_json::Value;
 use sph_engine::reference::ShockTube;
+use sph_runner::reference::CaseReference;
 use sph_runner::{self as runner, Quiet, RunSummary};
 
 fn run(case: &Value) -> (RunSummary, ShockTube) {
     let case = sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap();
-    let tube = sph_runner::scene::reference_from_case(&case)
-        .unwrap()
-        .unwrap();
+    let Some(CaseReference::ShockTube(tube)) = CaseReference::from_case(&case).unwrap() else {
+        panic!("a shock tube case");
+    };
     (runner::run(&case, &mut Quiet).unwrap(), tube)
 }
 

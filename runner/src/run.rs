@@ -4,13 +4,13 @@
 
 use std::time::{Duration, Instant};
 
-use sph_engine::reference::{ShockTube, ShockTubeErrors};
+use sph_engine::reference::ShockTubeErrors;
 use sph_engine::{AnySimulation, Cancel, Diagnostics, EngineError, Frame, PhaseTimes};
 use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
 
 use crate::records::diagnostics_record;
-
-use crate::scene::{reference_from_case, scene_from_case};
+use crate::reference::{CaseReference, ReferenceReport, RunReference};
+use crate::scene::scene_from_case;
 
 /// Why an observer could not take what it was given (a full disk, say); it stops the run.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
@@ -75,7 +75,9 @@ pub struct RunSummary {
     pub shock_tube: Option<ShockTubeErrors>,
     /// The errors against the case's reference, whatever it is (shock tube, hydrostatic,
     /// channel flow, dam break), primary first.
-    pub reference: Option<crate::reference::ReferenceReport>,
+    pub reference: Option<ReferenceReport>,
+    /// The reference the run was measured against, as the run built it (for a plot).
+    pub case_reference: Option<CaseReference>,
 }
 
 impl RunSummary {
@@ -205,7 +207,9 @@ pub fn run_steps(
     observer: &mut dyn Observer,
     steps: Option<u64>,
 ) -> Result<RunSummary, RunError> {
-    let reference: Option<ShockTube> = reference_from_case(case).map_err(RunError::Reference)?;
+    // Built once: the run samples it, measures its final frame against it, and hands it on.
+    let mut reference =
+        RunReference::new(CaseReference::from_case(case).map_err(RunError::Reference)?);
     let started = Instant::now();
     let scene = scene_from_case(case);
     let mut sim = {
@@ -221,11 +225,10 @@ pub fn run_steps(
         .on_diagnostics(&diagnostics_record(&first))
         .map_err(RunError::Output)?;
     let mut recording = Duration::ZERO;
-    let mut case_reference = crate::reference::RunReference::new(case);
     let mut walls = BoundaryWatch::default();
     let t = Instant::now();
     let frame = output_frame(&sim, observer)?;
-    case_reference.observe(&frame);
+    reference.observe(&frame);
     observer.on_frame(&frame).map_err(RunError::Output)?;
     walls.offer(&sim, observer)?;
     recording += t.elapsed();
@@ -253,7 +256,7 @@ pub fn run_steps(
         if clock.due(sim.time()) {
             let t = Instant::now();
             let frame = output_frame(&sim, observer)?;
-            case_reference.observe(&frame);
+            reference.observe(&frame);
             observer.on_frame(&frame).map_err(RunError::Output)?;
             walls.offer(&sim, observer)?;
             recording += t.elapsed();
@@ -262,7 +265,7 @@ pub fn run_steps(
     }
     let t = Instant::now();
     let final_frame = output_frame(&sim, observer)?;
-    case_reference.observe(&final_frame);
+    reference.observe(&final_frame);
     observer.on_frame(&final_frame).map_err(RunError::Output)?;
     walls.offer(&sim, observer)?;
     recording += t.elapsed();
@@ -277,8 +280,12 @@ pub fn run_steps(
         recording,
         first,
         last,
-        shock_tube: reference.map(|r| r.errors(&final_frame)),
-        reference: case_reference.report(&final_frame),
+        shock_tube: reference
+            .reference()
+            .and_then(CaseReference::shock_tube)
+            .map(|tube| tube.errors(&final_frame)),
+        reference: reference.report(&final_frame),
+        case_reference: reference.into_reference(),
         final_frame,
     })
 }

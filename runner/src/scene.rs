@@ -1,11 +1,10 @@
-//! Maps a validated case (`sph-proto`) onto the engine's scene and reference solution. This is
-//! the only place that knows both vocabularies.
+//! Maps a validated case (`sph-proto`) onto the engine's scene. This and the reference rooms
+//! (`reference/`, the case's exact solution) are the only places that know both vocabularies.
 
 use sph_engine::physics::{
     Cleary1998, Eos, IdealGas, Monaghan1992, Monaghan1997, Morris1997, MorrisMonaghan1997,
     Price2008, Price2008Switch, Tait, TransportVelocity, Viscosity, WallSlip,
 };
-use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity, VelocityField};
 use sph_engine::{
     Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Scene, SmoothingLength, TimeControl,
@@ -207,36 +206,4 @@ pub fn scene_from_case(case: &proto::Case) -> Scene {
             _ => None,
         },
     }
-}
-
-/// The exact solution a case declares, if any.
-pub fn reference_from_case(case: &proto::Case) -> Result<Option<ShockTube>, String> {
-    let Some(proto::Reference::ShockTube {
-        diaphragm,
-        axis,
-        left,
-        right,
-        region,
-    }) = &case.reference
-    else {
-        return Ok(None);
-    };
-    let proto::Eos::IdealGas { gamma } = case.physics.eos else {
-        return Err(
-            "/reference/shock_tube: a shock tube needs the ideal_gas equation of state".into(),
-        );
-    };
-    let state = |s: &proto::RiemannState| PrimitiveState {
-        density: s.density,
-        velocity: s.velocity,
-        pressure: s.pressure,
-    };
-    let exact = ExactRiemann::solve(state(left), state(right), gamma)
-        .map_err(|e| format!("/reference/shock_tube: {e}"))?;
-    Ok(Some(ShockTube {
-        exact,
-        axis: *axis,
-        diaphragm: *diaphragm,
-        region: *region,
-    }))
 }

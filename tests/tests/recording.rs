@@ -98,9 +98,11 @@ fn a_server_recording_has_the_layout_and_meets_the_sod_bar() {
     // The final frame, read back from the file, meets the issue #2 bar.
     let case =
         sph_proto::parse_case(rec.case_json.as_deref().unwrap(), &Default::default()).unwrap();
-    let tube = sph_runner::scene::reference_from_case(&case)
-        .unwrap()
-        .unwrap();
+    let Some(sph_runner::reference::CaseReference::ShockTube(tube)) =
+        sph_runner::reference::CaseReference::from_case(&case).unwrap()
+    else {
+        panic!("sod_1d declares a shock tube");
+    };
     let last = rec.frames.last().unwrap();
     assert!((last.t - 0.2).abs() < 1e-12);
     let e = tube.errors(last);

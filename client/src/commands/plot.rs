@@ -4,6 +4,7 @@ use std::path::Path;
 
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
+use sph_runner::reference::CaseReference;
 use sph_runner::{Observer, ObserverError};
 
 use super::Failure;
@@ -15,7 +16,7 @@ pub fn plot(source: &Path, output: &Path) -> Result<(), Failure> {
     let is_case = source
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let (case, diagnostics, frames) = if is_case {
+    let (case, reference, diagnostics, frames) = if is_case {
         run_case(source)?
     } else {
         let rec = sph_runner::recording::read(source)
@@ -24,14 +25,14 @@ pub fn plot(source: &Path, output: &Path) -> Result<(), Failure> {
             .case_json
             .as_deref()
             .and_then(|j| sph_proto::parse_case(j, &Default::default()).ok());
-        (case, rec.diagnostics, rec.frames)
+        let reference = case
+            .as_ref()
+            .and_then(sph_runner::reference::case_reference);
+        (case, reference, rec.diagnostics, rec.frames)
     };
     let title = case
         .as_ref()
         .map_or("recording".to_string(), |c| c.name.clone());
-    let reference = case
-        .as_ref()
-        .and_then(sph_runner::reference::case_reference);
     let input = PlotInput {
         title: &title,
         diagnostics: &diagnostics,
@@ -62,7 +63,13 @@ impl Observer for Collect {
     }
 }
 
-type Run = (Option<sph_proto::Case>, Vec<DiagnosticsRecord>, Vec<Frame>);
+/// The case, its reference (as the run built it), every step's diagnostics and every frame.
+type Run = (
+    Option<sph_proto::Case>,
+    Option<CaseReference>,
+    Vec<DiagnosticsRecord>,
+    Vec<Frame>,
+);
 
 fn run_case(path: &Path) -> Result<Run, Failure> {
     let case = crate::load_case(path)?;
@@ -70,7 +77,12 @@ fn run_case(path: &Path) -> Result<Run, Failure> {
         eprintln!("warning: {w}");
     }
     let mut collect = Collect::default();
-    sph_runner::run(&case, &mut collect)
+    let summary = sph_runner::run(&case, &mut collect)
         .map_err(|e| Failure::failed(format!("{}: run failed: {e}", case.name)))?;
-    Ok((Some(case), collect.diagnostics, collect.frames))
+    Ok((
+        Some(case),
+        summary.case_reference,
+        collect.diagnostics,
+        collect.frames,
+    ))
 }

@@ -4,13 +4,12 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use sph_engine::reference::channel_flow::{ChannelDrive, ChannelFlow};
+use sph_engine::reference::channel_flow::ChannelDrive;
 use sph_engine::Frame;
+use sph_runner::reference::ChannelSlabs;
 
 use super::chart::{xy_chart, Panel, Series, Style, BLACK, PALETTE};
-use super::short;
-
-pub(super) const HEIGHT: u32 = 480;
+use super::{short, Comparison};
 
 /// Samples of the series across the channel.
 const SERIES_SAMPLES: usize = 201;
@@ -40,79 +39,84 @@ fn profile_frames(frames: &[Frame]) -> Vec<&Frame> {
     chosen
 }
 
-pub(super) fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    channel: &ChannelFlow,
-    slabs: usize,
-    frames: &[Frame],
-) -> anyhow::Result<()> {
-    let panels = area.split_evenly((1, 2));
-    let (l, peak) = (channel.width, channel.peak_speed());
-    let (flow, peak_desc) = match channel.drive {
-        ChannelDrive::Poiseuille { .. } => ("Poiseuille", "v / (F L²/8ν)"),
-        ChannelDrive::Couette { .. } => ("Couette", "v / V₀"),
-    };
-    let chosen = profile_frames(frames);
-    let mut profiles = Vec::new();
-    let mut errors = Vec::new();
-    // One legend entry for the SPH dots of every time; the times are the series' colours.
-    profiles.push(Series::new(
-        "SPH (slab means)",
-        BLACK,
-        Style::Dots(3),
-        Vec::new(),
-    ));
-    for (k, f) in chosen.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
-        let e = channel.errors(f, slabs);
-        let label = format!("t = {}", short(f.t));
+impl Comparison for ChannelSlabs {
+    const HEIGHT: u32 = 480;
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        _last: &Frame,
+        frames: &[Frame],
+    ) -> anyhow::Result<()> {
+        let (channel, slabs) = (&self.channel, self.slabs);
+        let panels = area.split_evenly((1, 2));
+        let (l, peak) = (channel.width, channel.peak_speed());
+        let (flow, peak_desc) = match channel.drive {
+            ChannelDrive::Poiseuille { .. } => ("Poiseuille", "v / (F L²/8ν)"),
+            ChannelDrive::Couette { .. } => ("Couette", "v / V₀"),
+        };
+        let chosen = profile_frames(frames);
+        let mut profiles = Vec::new();
+        let mut errors = Vec::new();
+        // One legend entry for the SPH dots of every time; the times are the series' colours.
         profiles.push(Series::new(
-            format!("series, {label}"),
-            color,
-            Style::Line,
-            channel
-                .exact_profile(f.t, SERIES_SAMPLES)
-                .into_iter()
-                .map(|(y, v)| (y / l, v / peak))
-                .collect(),
+            "SPH (slab means)",
+            BLACK,
+            Style::Dots(3),
+            Vec::new(),
         ));
-        profiles.push(
-            Series::new(
-                "",
+        for (k, f) in chosen.iter().enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            let e = channel.errors(f, slabs);
+            let label = format!("t = {}", short(f.t));
+            profiles.push(Series::new(
+                format!("series, {label}"),
                 color,
-                Style::Dots(3),
-                e.bins.iter().map(|b| (b.y / l, b.v / peak)).collect(),
-            )
-            .unlabelled(),
-        );
-        errors.push(Series::new(
-            format!("{label} (max {:.2} %)", 100.0 * e.max),
-            color,
-            Style::LineDots(3),
-            e.bins
-                .iter()
-                .map(|b| (b.y / l, 100.0 * (b.v - b.exact) / peak))
-                .collect(),
-        ));
+                Style::Line,
+                channel
+                    .exact_profile(f.t, SERIES_SAMPLES)
+                    .into_iter()
+                    .map(|(y, v)| (y / l, v / peak))
+                    .collect(),
+            ));
+            profiles.push(
+                Series::new(
+                    "",
+                    color,
+                    Style::Dots(3),
+                    e.bins.iter().map(|b| (b.y / l, b.v / peak)).collect(),
+                )
+                .unlabelled(),
+            );
+            errors.push(Series::new(
+                format!("{label} (max {:.2} %)", 100.0 * e.max),
+                color,
+                Style::LineDots(3),
+                e.bins
+                    .iter()
+                    .map(|b| (b.y / l, 100.0 * (b.v - b.exact) / peak))
+                    .collect(),
+            ));
+        }
+        let caption = format!("{flow}: velocity across the channel, SPH against the series");
+        xy_chart(
+            &panels[0],
+            &Panel {
+                y_include: &[0.0],
+                ..Panel::new(&caption, "y / L", peak_desc)
+            },
+            &profiles,
+            None,
+        )?;
+        let caption = format!("{flow}: SPH − series in each slab");
+        xy_chart(
+            &panels[1],
+            &Panel {
+                y_include: &[0.0],
+                ..Panel::new(&caption, "y / L", "% of the steady peak speed")
+            },
+            &errors,
+            None,
+        )
     }
-    let caption = format!("{flow}: velocity across the channel, SPH against the series");
-    xy_chart(
-        &panels[0],
-        &Panel {
-            y_include: &[0.0],
-            ..Panel::new(&caption, "y / L", peak_desc)
-        },
-        &profiles,
-        None,
-    )?;
-    let caption = format!("{flow}: SPH − series in each slab");
-    xy_chart(
-        &panels[1],
-        &Panel {
-            y_include: &[0.0],
-            ..Panel::new(&caption, "y / L", "% of the steady peak speed")
-        },
-        &errors,
-        None,
-    )
 }

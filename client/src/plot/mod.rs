@@ -1,6 +1,6 @@
 //! `sph plot`: one figure of a run. The top row is the diagnostics against time (energies,
 //! energy drift, momenta; [`diagnostics`]); below it, when the case declares a reference, the
-//! run against that reference, one module per kind of comparison:
+//! run against that reference: each reference implements [`Comparison`] in its own file —
 //!
 //! - [`shock_tube`]: the final profiles along the tube against the exact Riemann solution;
 //! - [`hydrostatic`]: the pressure against depth against `ρ0 g (H − z)`, and the errors in time;
@@ -9,21 +9,23 @@
 //! - [`dam_break`]: the surge front `Z/a` against `T = t·sqrt(2g/a)` from every frame against
 //!   Martin & Moyce (1952);
 //! - [`taylor_green`]: the maximum speed against time against `U e^{−8π² U t/(Re L)}`;
-//! - [`cavity`]: u on the vertical centre line against Ghia et al. (1982).
+//! - [`lid_driven_cavity`]: u on the vertical centre line against Ghia et al. (1982);
+//! - [`kelvin_helmholtz`]: ln M of the seeded mode against the linear growth;
+//! - [`radial`]: Sedov–Taylor and Noh, the density against the distance from the centre.
 //!
-//! The measurements are the engine's reference modules' (the same `sph run` reports), built
-//! from the case by [`sph_runner::reference::case_reference`]. Drawn with `plotters` into SVG or
-//! PNG (chosen by the output's extension). Text is laid out and rasterised with `ab_glyph` from
-//! DejaVu Sans embedded in the binary (`client/assets/DejaVuSans.ttf`, licence beside it), so
-//! plotting needs no system fonts.
+//! The measurements are the engine's reference modules' (the same `sph run` reports), as the
+//! runner built them from the case ([`sph_runner::reference::CaseReference`]). Drawn with
+//! `plotters` into SVG or PNG (chosen by the output's extension). Text is laid out and
+//! rasterised with `ab_glyph` from DejaVu Sans embedded in the binary
+//! (`client/assets/DejaVuSans.ttf`, licence beside it), so plotting needs no system fonts.
 
-mod cavity;
 mod channel_flow;
 mod chart;
 mod dam_break;
 mod diagnostics;
 mod hydrostatic;
 mod kelvin_helmholtz;
+mod lid_driven_cavity;
 mod radial;
 mod shock_tube;
 mod taylor_green;
@@ -39,6 +41,7 @@ use plotters::style::FontStyle;
 
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
+use sph_runner::each_reference;
 use sph_runner::reference::CaseReference;
 
 /// What one figure shows.
@@ -53,6 +56,22 @@ pub struct PlotInput<'a> {
     /// The case's reference; with a non-empty final frame, adds the panels comparing the run
     /// with it.
     pub reference: Option<&'a CaseReference>,
+}
+
+/// The panels comparing a run with its reference, below the diagnostics: one implementation
+/// per reference, in its own file. The runner's list of references ([`each_reference`]) is the
+/// list of comparisons, so a reference without one does not compile.
+pub(crate) trait Comparison {
+    /// The panels' height in pixels.
+    const HEIGHT: u32;
+    /// Draws the panels into `area` from the run's final frame `last` (not empty) and its
+    /// recorded `frames` in time order (`last` among them).
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        last: &Frame,
+        frames: &[Frame],
+    ) -> anyhow::Result<()>;
 }
 
 /// Most points drawn per time-series line: longer series are reduced to the minimum and the
@@ -142,16 +161,10 @@ fn comparison<'a>(input: &PlotInput<'a>) -> Option<(&'a CaseReference, &'a Frame
 }
 
 fn comparison_height(reference: &CaseReference) -> u32 {
-    match reference {
-        CaseReference::ShockTube(_) => shock_tube::HEIGHT,
-        CaseReference::Hydrostatic { .. } => hydrostatic::HEIGHT,
-        CaseReference::ChannelFlow { .. } => channel_flow::HEIGHT,
-        CaseReference::DamBreak(_) => dam_break::HEIGHT,
-        CaseReference::TaylorGreen(_) => taylor_green::HEIGHT,
-        CaseReference::LidDrivenCavity(_) => cavity::HEIGHT,
-        CaseReference::Sedov { .. } | CaseReference::Noh(_) => radial::HEIGHT,
-        CaseReference::KelvinHelmholtz(_) => kelvin_helmholtz::HEIGHT,
+    fn height<C: Comparison>(_: &C) -> u32 {
+        C::HEIGHT
     }
+    each_reference!(reference, r => height(r))
 }
 
 fn draw<DB: DrawingBackend>(
@@ -181,22 +194,7 @@ fn draw<DB: DrawingBackend>(
     let Some((reference, last)) = comparison(input) else {
         return Ok(());
     };
-    let frames = input.frames;
-    match reference {
-        CaseReference::ShockTube(tube) => shock_tube::draw(&bottom, tube, last),
-        CaseReference::Hydrostatic { column, slabs } => {
-            hydrostatic::draw(&bottom, column, *slabs, frames)
-        }
-        CaseReference::ChannelFlow { channel, slabs, .. } => {
-            channel_flow::draw(&bottom, channel, *slabs, frames)
-        }
-        CaseReference::DamBreak(dam) => dam_break::draw(&bottom, dam, frames),
-        CaseReference::TaylorGreen(tg) => taylor_green::draw(&bottom, tg, frames),
-        CaseReference::LidDrivenCavity(cavity) => cavity::draw(&bottom, cavity, last),
-        CaseReference::Sedov { blast, .. } => radial::draw(&bottom, blast, last),
-        CaseReference::Noh(noh) => radial::draw(&bottom, noh, last),
-        CaseReference::KelvinHelmholtz(kh) => kelvin_helmholtz::draw(&bottom, kh, frames),
-    }
+    each_reference!(reference, r => r.draw(&bottom, last, input.frames))
 }
 
 /// The particles of a frame of `n` drawn when at most `max` are: every k-th, and the legend

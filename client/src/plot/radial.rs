@@ -5,17 +5,19 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use sph_engine::reference::{Noh, Sedov};
 use sph_engine::Frame;
+use sph_runner::reference::SedovShells;
 
 use super::chart::{bounds, padded, xy_chart, Panel, Series, Style, BLUE, RED};
-use super::{every_kth, short, MAX_PROFILE_PARTICLES};
+use super::{every_kth, short, Comparison, MAX_PROFILE_PARTICLES};
 
 /// Samples of the exact profile out to the farthest particle.
 const EXACT_SAMPLES: usize = 2000;
 
-pub(super) const HEIGHT: u32 = 520;
+/// The panel's height, shared by both.
+const HEIGHT: u32 = 520;
 
 /// The exact density at a distance and time, and the centre.
-pub(super) trait RadialProfile {
+trait RadialProfile {
     fn name(&self) -> &'static str;
     fn centre(&self) -> [f64; 3];
     fn density(&self, r: f64, t: f64) -> f64;
@@ -45,7 +47,33 @@ impl RadialProfile for Noh {
     }
 }
 
-pub(super) fn draw<DB: DrawingBackend>(
+impl Comparison for SedovShells {
+    const HEIGHT: u32 = HEIGHT;
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        frame: &Frame,
+        _frames: &[Frame],
+    ) -> anyhow::Result<()> {
+        draw(area, &self.blast, frame)
+    }
+}
+
+impl Comparison for Noh {
+    const HEIGHT: u32 = HEIGHT;
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        frame: &Frame,
+        _frames: &[Frame],
+    ) -> anyhow::Result<()> {
+        draw(area, self, frame)
+    }
+}
+
+fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     exact: &dyn RadialProfile,
     frame: &Frame,
