@@ -58,13 +58,17 @@ mod schema;
 mod stream;
 mod validate;
 
-pub use case::{Block, Case, Limits, Output, Physics, Reference, RiemannState, Sph, Thermo};
+pub use case::{Block, Case, Limits, Output, Physics, Reference, ShockTube, Sph, Thermo};
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,
     KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec,
     ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
     VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+};
+pub use case_spec::{
+    CouetteSpec, DamBreakSpec, HydrostaticSpec, KelvinHelmholtzSpec, LidDrivenCavitySpec, NohSpec,
+    PoiseuilleSpec, ReferenceOf, SedovSpec, ShockTubeSpec, TaylorGreenSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{JobInfo, JobList, JobStatus};

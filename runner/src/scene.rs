@@ -1,13 +1,12 @@
-//! Maps a validated case (`sph-proto`) onto the engine's scene and reference solution. This is
-//! the only place that knows both vocabularies: one small function per concept, each from the
-//! case's type to the engine's.
+//! Maps a validated case (`sph-proto`) onto the engine's scene: one small function per concept,
+//! each from the case's type to the engine's. This and the reference rooms (`reference/`, the
+//! case's exact solution) are the only places that know both vocabularies.
 
 use sph_engine::physics::{
     Cleary1998, DeltaSph, Edac, Eos, Gravity, IdealGas, Monaghan1992, Monaghan1997, Morris1997,
     MorrisMonaghan1997, Price2008, Price2008Switch, Tait, Terms, TransportVelocity, Viscosity,
     WallSlip,
 };
-use sph_engine::reference::{ExactRiemann, PrimitiveState, ShockTube};
 use sph_engine::scene::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity, VelocityField};
 use sph_engine::{
     Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Numerics, Scene, SmoothingLength,
@@ -266,36 +265,4 @@ fn conductivity_switch(physics: &proto::Physics) -> Option<Price2008Switch> {
         }),
         _ => None,
     }
-}
-
-/// The exact solution a case declares, if any.
-pub fn reference_from_case(case: &proto::Case) -> Result<Option<ShockTube>, String> {
-    let Some(proto::Reference::ShockTube {
-        diaphragm,
-        axis,
-        left,
-        right,
-        region,
-    }) = &case.reference
-    else {
-        return Ok(None);
-    };
-    let proto::EosSpec::IdealGas { gamma } = case.physics.eos else {
-        return Err(
-            "/reference/shock_tube: a shock tube needs the ideal_gas equation of state".into(),
-        );
-    };
-    let state = |s: &proto::RiemannState| PrimitiveState {
-        density: s.density,
-        velocity: s.velocity,
-        pressure: s.pressure,
-    };
-    let exact = ExactRiemann::solve(state(left), state(right), gamma)
-        .map_err(|e| format!("/reference/shock_tube: {e}"))?;
-    Ok(Some(ShockTube {
-        exact,
-        axis: *axis,
-        diaphragm: *diaphragm,
-        region: *region,
-    }))
 }
