@@ -22,6 +22,7 @@ pub mod simulation;
 pub mod stability;
 pub mod timestep;
 pub mod timing;
+pub mod vector;
 pub mod walls;
 
 pub use boundary::{Boundary, Domain};

@@ -2,14 +2,15 @@
 //!
 //! The first `n_real` entries are the fluid particles, then `n_wall` wall (boundary) particles,
 //! then the ghost particles of the mirror walls (see `boundary.rs`), rebuilt before every
-//! density evaluation. Fields that the case's physics does not use stay empty (never
+//! density evaluation. Fields that the case's numerics do not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
-//! with the continuity equation, `v_wall` only with wall particles, `xsph` only with XSPH,
-//! `alpha`/`dalpha` only with a viscosity switch, `alpha_u`/`dalpha_u` only with a conductivity
-//! switch.
-//! `a_transport`/`v_shift` only with the transport velocity, `dp` only with EDAC.
+//! with the continuity equation, `v_wall` only with wall particles. The terms' own states
+//! (switches, XSPH, transport velocity, EDAC) are `Option`s in [`TermStates`], allocated by
+//! the terms that are on.
 
-use nalgebra::SVector;
+use crate::physics::state::Rated;
+use crate::physics::TermStates;
+pub use crate::vector::Vector;
 
 /// The fewest particles an elementwise parallel pass hands one task: below it a pass runs
 /// on the calling thread alone (waking a second thread for a few microseconds of work costs
@@ -25,9 +26,6 @@ pub fn cut<T>(v: &mut [T], len: usize, count: usize) -> Vec<&mut [T]> {
         v.chunks_mut(len).collect()
     }
 }
-
-/// A vector of the simulation's dimension.
-pub type Vector<const D: usize> = SVector<f64, D>;
 
 /// Structure-of-arrays particle state.
 #[derive(Debug, Clone, Default)]
@@ -62,24 +60,8 @@ pub struct Particles<const D: usize> {
     pub ghost_of: Vec<u32>,
     /// The no-slip velocity ṽ of each wall particle (Adami 2012), `v_wall[w - n_real]`.
     pub v_wall: Vec<Vector<D>>,
-    /// The XSPH velocity correction of each fluid particle.
-    pub xsph: Vec<Vector<D>>,
-    /// Per-particle artificial-viscosity coefficient α (viscosity switch only; fluid, walls and
-    /// ghosts, so pairs can average it).
-    pub alpha: Vec<f64>,
-    /// dα/dt (viscosity switch only; fluid particles).
-    pub dalpha: Vec<f64>,
-    /// Per-particle conductivity coefficient α_u (conductivity switch only; fluid, walls and
-    /// ghosts).
-    pub alpha_u: Vec<f64>,
-    /// dα_u/dt (conductivity switch only; fluid particles).
-    pub dalpha_u: Vec<f64>,
-    /// The background-pressure acceleration â of each fluid particle (transport velocity).
-    pub a_transport: Vec<Vector<D>>,
-    /// ṽ − v of each fluid particle in its last drift (transport velocity).
-    pub v_shift: Vec<Vector<D>>,
-    /// dp/dt of each fluid particle (EDAC only: its pressure is then a state of its own).
-    pub dp: Vec<f64>,
+    /// The per-particle states of the enabled terms.
+    pub states: TermStates<D>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -113,12 +95,7 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.truncate(n);
         }
-        if !self.alpha.is_empty() {
-            self.alpha.truncate(n);
-        }
-        if !self.alpha_u.is_empty() {
-            self.alpha_u.truncate(n);
-        }
+        self.states.remove_ghosts(n);
         self.ghost_of.clear();
     }
 
@@ -137,12 +114,7 @@ impl<const D: usize> Particles<D> {
         if !self.omega.is_empty() {
             self.omega.push(self.omega[of]);
         }
-        if !self.alpha.is_empty() {
-            self.alpha.push(self.alpha[of]);
-        }
-        if !self.alpha_u.is_empty() {
-            self.alpha_u.push(self.alpha_u[of]);
-        }
+        self.states.push_ghost(of);
         self.ghost_of.push(of as u32);
     }
 
@@ -160,13 +132,36 @@ impl<const D: usize> Particles<D> {
             if !self.omega.is_empty() {
                 self.omega[g] = self.omega[of];
             }
-            if !self.alpha.is_empty() {
-                self.alpha[g] = self.alpha[of];
-            }
-            if !self.alpha_u.is_empty() {
-                self.alpha_u[g] = self.alpha_u[of];
+        }
+        let first = self.n_persistent();
+        self.states.refresh_ghosts(first, &self.ghost_of);
+    }
+
+    /// The values the integrators advance by a rate of the pair loop (docs/numerics.md, "Time
+    /// integration"): u by du/dt (energy equation), ρ by dρ/dt (continuity density), and the
+    /// terms' (P by EDAC's dp/dt, the switches' coefficients); only those the case has.
+    pub fn rated(&mut self) -> Vec<Rated<'_>> {
+        let Particles {
+            u,
+            du,
+            rho,
+            drho,
+            p,
+            states,
+            ..
+        } = self;
+        let mut out = Vec::with_capacity(5);
+        for (value, rate) in [(u, &*du), (rho, &*drho)] {
+            if !rate.is_empty() {
+                out.push(Rated {
+                    value: &mut value[..rate.len()],
+                    rate,
+                    bounds: None,
+                });
             }
         }
+        states.rated(p, &mut out);
+        out
     }
 
     /// Bytes held by the particle arrays (capacity), for memory reports.
@@ -183,18 +178,10 @@ impl<const D: usize> Particles<D> {
                 + self.h.capacity()
                 + self.omega.capacity()
                 + self.drho.capacity()
-                + self.v_sig.capacity()
-                + self.alpha.capacity()
-                + self.dalpha.capacity()
-                + self.alpha_u.capacity()
-                + self.dalpha_u.capacity()
-                + self.dp.capacity())
+                + self.v_sig.capacity())
                 * f
-            + (self.v_wall.capacity()
-                + self.xsph.capacity()
-                + self.a_transport.capacity()
-                + self.v_shift.capacity())
-                * v
+            + self.v_wall.capacity() * v
             + (self.neighbours.capacity() + self.ghost_of.capacity()) * 4
+            + self.states.bytes()
     }
 }

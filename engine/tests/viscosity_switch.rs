@@ -45,21 +45,27 @@ fn alpha_is_high_at_the_shock_and_at_the_floor_elsewhere() {
     };
     let p = sim.particles();
     let n = p.n_real;
-    assert_eq!(p.alpha.len(), p.len(), "fluid, walls and ghosts carry α");
-    assert_eq!(p.dalpha.len(), n);
-    assert!(p.alpha[..n]
+    let state = p
+        .states
+        .viscosity_switch
+        .as_ref()
+        .expect("the switch's state");
+    let alpha = &state.alpha;
+    assert_eq!(alpha.len(), p.len(), "fluid, walls and ghosts carry α");
+    assert_eq!(state.dalpha.len(), n);
+    assert!(alpha[..n]
         .iter()
         .all(|&a| (switch.alpha_min..=switch.alpha_max).contains(&a)));
     // Left of the rarefaction head (0.5 − c_L t = 0.38) the gas is at rest: α started at 1 and
     // decays exactly as α_min + 0.9 e^(−t/τ), τ = h/(σ c) = 1.2 · 0.0025 / (0.1 · sqrt(1.4)).
     let quiet = (0..n)
         .filter(|&i| p.x[i][0] < 0.3)
-        .map(|i| p.alpha[i])
+        .map(|i| alpha[i])
         .fold(0.0, f64::max);
     // At the shock (exact position 0.5 + 1.752 t = 0.675) the compression keeps α high.
     let at_shock = (0..n)
         .filter(|&i| (p.x[i][0] - 0.675).abs() < 0.03)
-        .map(|i| p.alpha[i])
+        .map(|i| alpha[i])
         .fold(0.0, f64::max);
     println!("largest α: {quiet:.4} left of x = 0.3, {at_shock:.3} at the shock");
     assert!(
@@ -67,6 +73,14 @@ fn alpha_is_high_at_the_shock_and_at_the_floor_elsewhere() {
         "α left of the rarefaction {quiet}"
     );
     assert!(at_shock > 0.5, "α at the shock {at_shock}");
-    // The conductivity switch's α_u likewise lives only where it is enabled.
-    assert_eq!(p.alpha_u.len(), p.len());
+    // The conductivity switch's α_u likewise; the states of the terms that are off are absent.
+    let alpha_u = &p
+        .states
+        .conductivity_switch
+        .as_ref()
+        .expect("its state")
+        .alpha;
+    assert_eq!(alpha_u.len(), p.len());
+    let s = &p.states;
+    assert!(s.xsph.is_none() && s.transport.is_none() && s.edac.is_none());
 }

@@ -7,7 +7,8 @@
 //! `−α c h v_ab·r_ab / (ρ r²)`, so α has the same meaning. The harmonic mean keeps the
 //! viscous flux continuous across density jumps.
 
-use super::PairState;
+use crate::forces::pair::Pair;
+use crate::forces::term::PiTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cleary1998 {
@@ -15,9 +16,9 @@ pub struct Cleary1998 {
     pub epsilon: f64,
 }
 
-impl Cleary1998 {
-    #[inline]
-    pub fn pi(&self, s: &PairState) -> f64 {
+impl PiTerm for Cleary1998 {
+    #[inline(always)]
+    fn pi<const D: usize>(&self, s: &Pair<D>) -> f64 {
         let mu_a = 0.125 * self.alpha * s.rho_a * s.c_a * s.h_a;
         let mu_b = 0.125 * self.alpha * s.rho_b * s.c_b * s.h_b;
         let sum = mu_a + mu_b;

@@ -6,6 +6,9 @@
 //! which damps the high-frequency pressure noise of weakly compressible SPH. δ ≈ 0.1. In a
 //! hydrostatic column it also diffuses the physical density gradient slightly (Fourtakas 2019).
 
+use crate::forces::pair::{Own, Pair};
+use crate::forces::term::PairTerm;
+
 /// δ-SPH density diffusion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeltaSph {
@@ -15,9 +18,29 @@ pub struct DeltaSph {
 }
 
 impl DeltaSph {
-    /// The pair's contribution to `dρ_a/dt`, `f_mean = ∂W/∂r` of the pair.
-    #[inline]
-    pub fn drho(&self, rho_a: f64, rho_b: f64, m_b: f64, r: f64, f_mean: f64, h_mean: f64) -> f64 {
-        2.0 * self.delta * h_mean * self.c0 * (rho_a - rho_b) / r * f_mean * m_b / rho_b
+    /// The pair's contribution to `dρ_a/dt`.
+    #[inline(always)]
+    pub fn drho<const D: usize>(&self, s: &Pair<D>) -> f64 {
+        2.0 * self.delta * s.h_mean * self.c0 * (s.rho_a - s.rho_b) / s.r * s.f_mean * s.m_b
+            / s.rho_b
     }
+}
+
+impl<const D: usize> PairTerm<D> for DeltaSph {
+    type Sums = ();
+    /// The pair's contribution to `dρ_a/dt`; none from a wall particle, whose density is
+    /// extrapolated, not evolved.
+    type Gives = Option<f64>;
+    type Rate = ();
+
+    #[inline(always)]
+    fn start(&self, _: &Own<D>) {}
+
+    #[inline(always)]
+    fn pair(&self, _: &mut (), pair: &Pair<D>) -> Option<f64> {
+        (!pair.b_is_wall).then(|| self.drho(pair))
+    }
+
+    #[inline(always)]
+    fn finish(&self, _: (), _: &Own<D>) {}
 }

@@ -6,7 +6,8 @@
 //! α (bulk, ~1 for shocks) and β (von Neumann–Richtmyer, ~2, against interpenetration) are
 //! dimensionless; ε ≈ 0.01 keeps μ finite as r → 0. Π has units of P/ρ².
 
-use super::PairState;
+use crate::forces::pair::Pair;
+use crate::forces::term::PiTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Monaghan1992 {
@@ -15,9 +16,9 @@ pub struct Monaghan1992 {
     pub epsilon: f64,
 }
 
-impl Monaghan1992 {
-    #[inline]
-    pub fn pi(&self, s: &PairState) -> f64 {
+impl PiTerm for Monaghan1992 {
+    #[inline(always)]
+    fn pi<const D: usize>(&self, s: &Pair<D>) -> f64 {
         if s.vr >= 0.0 {
             return 0.0;
         }

@@ -6,7 +6,8 @@
 //! Written with the signal speed of a Riemann problem between the two particles, it needs no ε
 //! and its energy term is a proper dissipation. α ≈ 1 and β ≈ 2 for shocks.
 
-use super::PairState;
+use crate::forces::pair::Pair;
+use crate::forces::term::PiTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Monaghan1997 {
@@ -14,9 +15,9 @@ pub struct Monaghan1997 {
     pub beta: f64,
 }
 
-impl Monaghan1997 {
-    #[inline]
-    pub fn pi(&self, s: &PairState) -> f64 {
+impl PiTerm for Monaghan1997 {
+    #[inline(always)]
+    fn pi<const D: usize>(&self, s: &Pair<D>) -> f64 {
         if s.vr >= 0.0 || s.r2 <= 0.0 {
             return 0.0;
         }

@@ -9,6 +9,10 @@
 //! without a clip; Morris & Monaghan's own source is `max(−∇·v, 0)`. Behind a shock and in
 //! smooth flow α falls to α_min within a few τ, so the dissipation stays where it is needed.
 
+use super::switch_state::SwitchState;
+use crate::forces::pair::{Own, Pair};
+use crate::forces::term::PairTerm;
+
 /// Coefficients of the switch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MorrisMonaghan1997 {
@@ -35,6 +39,68 @@ impl MorrisMonaghan1997 {
     #[inline]
     pub fn clamp(&self, alpha: f64) -> f64 {
         alpha.clamp(self.alpha_min, self.alpha_max)
+    }
+
+    /// The state of `total` particles (`n` fluid): α = α_max at t = 0.
+    pub fn allocate(&self, n: usize, total: usize) -> SwitchState {
+        SwitchState::new(n, total, self.alpha_max, (self.alpha_min, self.alpha_max))
+    }
+
+    /// The switch in one pair loop, reading every particle's α from `state`.
+    pub fn in_loop<'a>(&self, state: &'a SwitchState) -> ViscositySwitchLoop<'a> {
+        ViscositySwitchLoop {
+            switch: *self,
+            alpha: &state.alpha,
+        }
+    }
+}
+
+/// The switch in one pair loop: it gives each pair `ᾱ_ab` for the viscosity and sums
+/// `Σ_b m_b v_ab·∇_a W̄_ab = −ρ_a ∇·v_a` for its source.
+#[derive(Debug, Clone, Copy)]
+pub struct ViscositySwitchLoop<'a> {
+    switch: MorrisMonaghan1997,
+    alpha: &'a [f64],
+}
+
+/// α_a and the compression sum of particle a.
+#[derive(Debug)]
+pub struct ViscositySwitchSums {
+    alpha_a: f64,
+    compression: f64,
+}
+
+impl<const D: usize> PairTerm<D> for ViscositySwitchLoop<'_> {
+    type Sums = ViscositySwitchSums;
+    /// `ᾱ_ab`.
+    type Gives = f64;
+    /// `dα_a/dt`.
+    type Rate = f64;
+
+    #[inline(always)]
+    fn start(&self, a: &Own<D>) -> ViscositySwitchSums {
+        ViscositySwitchSums {
+            alpha_a: self.alpha[a.index],
+            compression: 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn pair(&self, s: &mut ViscositySwitchSums, pair: &Pair<D>) -> f64 {
+        s.compression += pair.m_b * pair.f_mean * pair.vr_over_r;
+        // A wall particle has no α of its own: the pair takes the fluid's.
+        let alpha_b = if pair.b_is_wall {
+            s.alpha_a
+        } else {
+            self.alpha[pair.b]
+        };
+        0.5 * (s.alpha_a + alpha_b)
+    }
+
+    #[inline(always)]
+    fn finish(&self, s: ViscositySwitchSums, a: &Own<D>) -> f64 {
+        self.switch
+            .rate(s.alpha_a, -s.compression / a.rho, a.h, a.c)
     }
 }
 

@@ -7,7 +7,8 @@
 //! where `F̄_ab = r̂_ab·∇_a W̄_ab ≤ 0`, so heat flows from the hotter particle to the colder. The
 //! pair terms are antisymmetric: total energy is conserved.
 
-use super::PairState;
+use crate::forces::pair::{Own, Pair};
+use crate::forces::term::PairTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Price2008 {
@@ -21,10 +22,28 @@ impl Price2008 {
         Price2008 { alpha_u }
     }
 
-    /// The pair's contribution to `du_a/dt`, without the factor `m_b`; `f_mean` is F̄_ab.
-    #[inline]
-    pub fn du(&self, s: &PairState, f_mean: f64) -> f64 {
+    /// The pair's contribution to `du_a/dt`, without the factor `m_b`.
+    #[inline(always)]
+    pub fn du<const D: usize>(&self, s: &Pair<D>) -> f64 {
         let v_sig = ((s.p_a - s.p_b).abs() / s.rho_mean).sqrt();
-        self.alpha_u * v_sig * (s.u_a - s.u_b) * f_mean / s.rho_mean
+        self.alpha_u * v_sig * (s.u_a - s.u_b) * s.f_mean / s.rho_mean
     }
+}
+
+impl<const D: usize> PairTerm<D> for Price2008 {
+    type Sums = ();
+    /// The pair's contribution to `du_a/dt`.
+    type Gives = f64;
+    type Rate = ();
+
+    #[inline(always)]
+    fn start(&self, _: &Own<D>) {}
+
+    #[inline(always)]
+    fn pair(&self, _: &mut (), pair: &Pair<D>) -> f64 {
+        pair.m_b * self.du(pair)
+    }
+
+    #[inline(always)]
+    fn finish(&self, _: (), _: &Own<D>) {}
 }

@@ -10,6 +10,10 @@
 //! using `ᾱ_u,ab = ½(α_u,a + α_u,b)`. The factor `(α_u,max − α_u,a)` bounds α_u as in the
 //! viscosity switch (Rosswog et al. 2000); `h|∇²u|/sqrt(u)` is a rate, so both terms scale alike.
 
+use super::switch_state::SwitchState;
+use crate::forces::pair::{Own, Pair};
+use crate::forces::term::PairTerm;
+
 /// Coefficients of the switch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Price2008Switch {
@@ -39,6 +43,67 @@ impl Price2008Switch {
     #[inline]
     pub fn clamp(&self, alpha: f64) -> f64 {
         alpha.clamp(self.alpha_min, self.alpha_max)
+    }
+
+    /// The state of `total` particles (`n` fluid): α_u = α_max at t = 0.
+    pub fn allocate(&self, n: usize, total: usize) -> SwitchState {
+        SwitchState::new(n, total, self.alpha_max, (self.alpha_min, self.alpha_max))
+    }
+
+    /// The switch in one pair loop, reading every particle's α_u from `state`.
+    pub fn in_loop<'a>(&self, state: &'a SwitchState) -> ConductivitySwitchLoop<'a> {
+        ConductivitySwitchLoop {
+            switch: *self,
+            alpha_u: &state.alpha,
+        }
+    }
+}
+
+/// The switch in one pair loop: it gives each pair `ᾱ_u,ab` for the conductivity and sums
+/// `∇²u_a` for its source.
+#[derive(Debug, Clone, Copy)]
+pub struct ConductivitySwitchLoop<'a> {
+    switch: Price2008Switch,
+    alpha_u: &'a [f64],
+}
+
+/// α_u,a and the `∇²u_a` sum of particle a.
+#[derive(Debug)]
+pub struct ConductivitySwitchSums {
+    alpha_a: f64,
+    laplacian_u: f64,
+}
+
+impl<const D: usize> PairTerm<D> for ConductivitySwitchLoop<'_> {
+    type Sums = ConductivitySwitchSums;
+    /// `ᾱ_u,ab`.
+    type Gives = f64;
+    /// `dα_u,a/dt`.
+    type Rate = f64;
+
+    #[inline(always)]
+    fn start(&self, a: &Own<D>) -> ConductivitySwitchSums {
+        ConductivitySwitchSums {
+            alpha_a: self.alpha_u[a.index],
+            laplacian_u: 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn pair(&self, s: &mut ConductivitySwitchSums, pair: &Pair<D>) -> f64 {
+        // A wall particle has no α_u of its own: the pair takes the fluid's.
+        let alpha_b = if pair.b_is_wall {
+            s.alpha_a
+        } else {
+            self.alpha_u[pair.b]
+        };
+        s.laplacian_u += 2.0 * pair.m_b / pair.rho_b * (pair.u_a - pair.u_b) * pair.f_mean / pair.r;
+        0.5 * (s.alpha_a + alpha_b)
+    }
+
+    #[inline(always)]
+    fn finish(&self, s: ConductivitySwitchSums, a: &Own<D>) -> f64 {
+        self.switch.rate(s.alpha_a, s.laplacian_u, a.u, a.h, a.c)
     }
 }
 

@@ -1,0 +1,221 @@
+//! The terms of one evaluation of the pair loop: the list of its rate fields, each enabled
+//! term bound to the per-particle state it reads ([`LoopTerms`]), and the hooks at which the
+//! loop calls the terms that are on for a particle ([`On`]), in the order of the contract of
+//! `forces/mod.rs`. A new term of the pair loop is registered here.
+
+use super::pair::{Own, Pair};
+use super::rates::rate_fields;
+use super::term::{PairTerm, PiTerm};
+use crate::kernel::Kernel;
+use crate::particles::{cut, Particles};
+use crate::physics::{
+    ConductivitySwitchLoop, DeltaSph, EdacLoop, Morris1997Loop, Price2008, Terms, TransportLoop,
+    Viscosity, ViscositySwitchLoop, WallSlip, XsphLoop,
+};
+use crate::vector::Vector;
+
+rate_fields! {
+    a: Vector<D> = Vector::zeros(), in |p| Some(&mut p.a);
+    du: f64 = 0.0, in |p| Some(&mut p.du);
+    drho: f64 = 0.0, in |p| Some(&mut p.drho);
+    /// The fastest signal velocity of the particle's pairs (for the CFL limit).
+    v_sig: f64 = 0.0, in |p| Some(&mut p.v_sig);
+    neighbours: u32 = 0, in |p| Some(&mut p.neighbours);
+    xsph: Vector<D> = Vector::zeros(),
+        in |p| p.states.xsph.as_mut().map(|s| &mut s.correction);
+    dalpha: f64 = 0.0,
+        in |p| p.states.viscosity_switch.as_mut().map(|s| &mut s.dalpha);
+    dalpha_u: f64 = 0.0,
+        in |p| p.states.conductivity_switch.as_mut().map(|s| &mut s.dalpha);
+    a_transport: Vector<D> = Vector::zeros(),
+        in |p| p.states.transport.as_mut().map(|s| &mut s.acceleration);
+    dp: f64 = 0.0, in |p| p.states.edac.as_mut().map(|s| &mut s.dp);
+}
+
+/// Whether the scene enables one of the rarer terms (the `EXTRA` group of [`run_rates`]).
+pub(super) fn has_extra<const D: usize>(terms: &Terms<D>) -> bool {
+    terms.viscosity_switch.is_some()
+        || terms.conductivity.is_some()
+        || terms.conductivity_switch.is_some()
+        || terms.physical_viscosity.is_some()
+        || terms.delta_sph.is_some()
+        || terms.xsph.is_some()
+        || terms.transport.is_some()
+}
+
+/// The enabled terms of one evaluation, bound to the per-particle states they read.
+pub(super) struct LoopTerms<'a, const D: usize> {
+    viscosity: Option<Viscosity>,
+    viscosity_switch: Option<ViscositySwitchLoop<'a>>,
+    conductivity: Option<Price2008>,
+    conductivity_switch: Option<ConductivitySwitchLoop<'a>>,
+    physical_viscosity: Option<Morris1997Loop<'a, D>>,
+    delta_sph: Option<DeltaSph>,
+    xsph: Option<XsphLoop>,
+    transport: Option<TransportLoop<'a, D>>,
+    edac: Option<EdacLoop<'a>>,
+    gravity: Option<Vector<D>>,
+}
+
+impl<'a, const D: usize> LoopTerms<'a, D> {
+    pub(super) fn of(
+        terms: &Terms<D>,
+        p: &'a Particles<D>,
+        kernel: Kernel,
+        unit: &'a [f64],
+    ) -> Self {
+        let s = &p.states;
+        let no_slip = terms.wall_slip == WallSlip::NoSlip;
+        LoopTerms {
+            viscosity: terms.viscosity,
+            viscosity_switch: terms
+                .viscosity_switch
+                .zip(s.viscosity_switch.as_ref())
+                .map(|(t, s)| t.in_loop(s)),
+            conductivity: terms.conductivity,
+            conductivity_switch: terms
+                .conductivity_switch
+                .zip(s.conductivity_switch.as_ref())
+                .map(|(t, s)| t.in_loop(s)),
+            physical_viscosity: terms
+                .physical_viscosity
+                .map(|t| t.in_loop(no_slip, &p.v_wall, p.n_real)),
+            delta_sph: terms.delta_sph,
+            xsph: terms.xsph.map(|_| XsphLoop { kernel }),
+            transport: terms
+                .transport
+                .zip(s.transport.as_ref())
+                .map(|(t, s)| t.in_loop(s)),
+            edac: terms.edac.map(|t| t.in_loop(unit)),
+            gravity: terms.gravity,
+        }
+    }
+}
+
+/// A term that is on for particle a, with its sums over a's pairs.
+type Started<'t, T, const D: usize> = Option<(&'t T, <T as PairTerm<D>>::Sums)>;
+
+/// A term that is on (enabled, and its group `on`), with its sums over particle a's pairs.
+#[inline(always)]
+fn started<'t, T: PairTerm<D>, const D: usize>(
+    term: Option<&'t T>,
+    on: bool,
+    a: &Own<D>,
+) -> Started<'t, T, D> {
+    term.filter(|_| on).map(|t| (t, t.start(a)))
+}
+
+/// The terms that are on for one particle a, with their sums over its pairs.
+pub(super) struct On<'t, 'a, const D: usize> {
+    viscosity_switch: Started<'t, ViscositySwitchLoop<'a>, D>,
+    conductivity: Started<'t, Price2008, D>,
+    conductivity_switch: Started<'t, ConductivitySwitchLoop<'a>, D>,
+    edac: Started<'t, EdacLoop<'a>, D>,
+    physical_viscosity: Started<'t, Morris1997Loop<'a, D>, D>,
+    delta_sph: Started<'t, DeltaSph, D>,
+    xsph: Started<'t, XsphLoop, D>,
+    transport: Started<'t, TransportLoop<'a, D>, D>,
+}
+
+impl<'a, const D: usize> LoopTerms<'a, D> {
+    /// The terms on for particle a: `EDAC`'s group and the `EXTRA` group are compiled in.
+    #[inline(always)]
+    pub(super) fn start<const EDAC: bool, const EXTRA: bool>(&self, a: &Own<D>) -> On<'_, 'a, D> {
+        On {
+            viscosity_switch: started(self.viscosity_switch.as_ref(), EXTRA, a),
+            conductivity: started(self.conductivity.as_ref(), EXTRA, a),
+            conductivity_switch: started(self.conductivity_switch.as_ref(), EXTRA, a),
+            edac: started(self.edac.as_ref(), EDAC, a),
+            physical_viscosity: started(self.physical_viscosity.as_ref(), EXTRA, a),
+            delta_sph: started(self.delta_sph.as_ref(), EXTRA, a),
+            xsph: started(self.xsph.as_ref(), EXTRA, a),
+            transport: started(self.transport.as_ref(), EXTRA, a),
+        }
+    }
+}
+
+impl<const D: usize> On<'_, '_, D> {
+    /// A partner within a's own support, a included; `p_b` its pressure.
+    #[inline(always)]
+    pub(super) fn neighbour(&mut self, p_b: f64) {
+        if let Some((t, s)) = &mut self.edac {
+            t.neighbour(s, p_b);
+        }
+    }
+
+    /// The hooks before the pressure term: the switches' pair coefficients, the conductivity
+    /// (into `du`, before the energy equation), and `Π_ab` of the viscosity, returned.
+    #[inline(always)]
+    pub(super) fn before_pressure(
+        &mut self,
+        terms: &LoopTerms<'_, D>,
+        pair: &Pair<D>,
+        r: &mut Rates<D>,
+    ) -> f64 {
+        let alpha_ab = self.viscosity_switch.as_mut().map(|(t, s)| t.pair(s, pair));
+        if let Some((cond, s)) = &mut self.conductivity {
+            let cond = match &mut self.conductivity_switch {
+                Some((sw, sums)) => cond.with_alpha_u(sw.pair(sums, pair)),
+                None => **cond,
+            };
+            r.du += cond.pair(s, pair);
+        }
+        match (&terms.viscosity, alpha_ab) {
+            (Some(visc), Some(alpha)) => visc.with_alpha(alpha).pi(pair),
+            (Some(visc), None) => visc.pi(pair),
+            (None, _) => 0.0,
+        }
+    }
+
+    /// The hooks after the pressure, energy and continuity terms: EDAC, the physical viscosity
+    /// (into `a`), δ-SPH (into `dρ`), XSPH and the transport velocity (into `a`).
+    #[inline(always)]
+    pub(super) fn after_pressure(&mut self, pair: &Pair<D>, r: &mut Rates<D>) {
+        if let Some((t, s)) = &mut self.edac {
+            t.pair(s, pair);
+        }
+        if let Some(acc) = self
+            .physical_viscosity
+            .as_mut()
+            .and_then(|(t, s)| t.pair(s, pair))
+        {
+            r.a += acc;
+        }
+        if let Some(drho) = self.delta_sph.as_mut().and_then(|(t, s)| t.pair(s, pair)) {
+            r.drho += drho;
+        }
+        if let Some((t, s)) = &mut self.xsph {
+            t.pair(s, pair);
+        }
+        if let Some((t, s)) = &mut self.transport {
+            r.a += t.pair(s, pair);
+        }
+    }
+
+    /// After a's pairs: EDAC's mean pressure, then gravity, into `a`; the terms' own rates.
+    #[inline(always)]
+    pub(super) fn finish(self, terms: &LoopTerms<'_, D>, a: &Own<D>, r: &mut Rates<D>) {
+        if let Some((t, s)) = self.edac {
+            let (mean_pressure, dp) = t.finish(s, a);
+            if let Some(acc) = mean_pressure {
+                r.a += acc;
+            }
+            r.dp = dp;
+        }
+        if let Some(g) = terms.gravity {
+            r.a += g;
+        }
+        if let Some((t, s)) = self.viscosity_switch {
+            r.dalpha = t.finish(s, a);
+        }
+        if let Some((t, s)) = self.conductivity_switch {
+            r.dalpha_u = t.finish(s, a);
+        }
+        if let Some((t, s)) = self.xsph {
+            r.xsph = t.finish(s, a);
+        }
+        if let Some((t, s)) = self.transport {
+            r.a_transport = t.finish(s, a);
+        }
+    }
+}

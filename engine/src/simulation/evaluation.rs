@@ -1,0 +1,237 @@
+//! The evaluation the integrators call: ghosts and the neighbour grid, the density and h, the
+//! EOS, the wall states and the pair loop, each timed in its phase.
+
+use rayon::prelude::*;
+use std::time::Instant;
+
+use crate::boundary::{Boundary, Domain};
+use crate::cancel::Cancel;
+use crate::config::{DensityMethod, SmoothingLength};
+use crate::density::{self, DensityPass};
+use crate::error::EngineError;
+use crate::forces;
+use crate::integrator::Integrated;
+use crate::neighbours::CellGrid;
+use crate::particles::{Particles, Vector, PAR_MIN_LEN};
+use crate::timing::add_since;
+use crate::walls;
+
+use super::Simulation;
+
+/// Margin of the neighbour grid over the current largest support, so h can grow during the
+/// Newton–Raphson iteration without a rebuild.
+const GRID_MARGIN: f64 = 1.25;
+
+impl<const D: usize> Simulation<D> {
+    /// Builds ghosts and the grid, then the density and h of every fluid particle.
+    pub(crate) fn update_density(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
+        let d = D as f64;
+        let zeta = self.cfg.kernel.support();
+        if let DensityMethod::Continuity = self.cfg.density {
+            if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+                for i in 0..self.p.n_real {
+                    self.p.h[i] = self.cfg.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
+                }
+            }
+            let h_max = self.h_max();
+            self.build_grid(zeta * h_max * 1.000001, h_max)?;
+            return Ok(());
+        }
+        let tolerance = match self.cfg.smoothing {
+            SmoothingLength::Adaptive { tolerance } => Some(tolerance),
+            SmoothingLength::Fixed => None,
+        };
+        let mut h_needed = self.h_max();
+        let margin = if tolerance.is_some() {
+            GRID_MARGIN
+        } else {
+            1.000001
+        };
+        let mut h_cap = h_needed * margin;
+        for _ in 0..8 {
+            self.build_grid(zeta * h_cap, h_needed)?;
+            let cap = self.band / zeta;
+            let grid = self.grid.take().expect("grid just built");
+            let t = Instant::now();
+            let pass = density::summation(
+                &mut self.p,
+                &grid,
+                self.cfg.kernel,
+                self.cfg.eta,
+                tolerance,
+                cap,
+                self.step,
+                cancel,
+            );
+            self.grid = Some(grid);
+            add_since(&mut self.timing.density, t);
+            match pass? {
+                DensityPass::Done => {
+                    if let DensityMethod::Summation { shepard: true } = self.cfg.density {
+                        let t = Instant::now();
+                        self.p.refresh_ghosts();
+                        let grid = self.grid.as_ref().expect("grid");
+                        density::shepard(&mut self.p, grid, self.cfg.kernel);
+                        add_since(&mut self.timing.density, t);
+                    }
+                    return Ok(());
+                }
+                DensityPass::NeedsWiderGrid { h } => {
+                    h_needed = h;
+                    h_cap = h * GRID_MARGIN;
+                }
+            }
+        }
+        Err(EngineError::SmoothingLength {
+            step: self.step,
+            particle: 0,
+            iterations: 0,
+            h: h_cap,
+        })
+    }
+
+    fn h_max(&self) -> f64 {
+        self.p.h[..self.p.n_real]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    }
+
+    /// Makes the wall ghosts for a band `radius` wide (the largest support a particle may reach
+    /// during this evaluation; it may shrink to half a periodic width as long as the support of
+    /// `h_needed` still fits) and the neighbour grid.
+    fn build_grid(&mut self, radius: f64, h_needed: f64) -> Result<(), EngineError> {
+        let started = Instant::now();
+        let domain = &self.cfg.domain;
+        let width = domain.width();
+        let zeta = self.cfg.kernel.support();
+        let mut radius = radius;
+        for k in 0..D {
+            if domain.boundaries[k] == Boundary::Periodic && radius > 0.5 * width[k] {
+                let support = zeta * h_needed;
+                if support > 0.5 * width[k] {
+                    return Err(EngineError::PeriodicTooNarrow {
+                        step: self.step,
+                        axis: k,
+                        support,
+                        width: width[k],
+                    });
+                }
+                radius = 0.5 * width[k];
+            }
+        }
+        domain.make_ghosts(&mut self.p, radius);
+        self.band = radius;
+        let (lo, hi) = domain.grid_box(radius);
+        // Cells sized for the smallest support; larger supports span several cells.
+        let h_min = self.p.h[..self.p.n_real]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        self.grid = Some(CellGrid::build_with_h(
+            &self.p.x,
+            Some(&self.p.h),
+            lo,
+            hi,
+            domain.periodic(),
+            zeta * h_min,
+        ));
+        add_since(&mut self.timing.neighbour_search, started);
+        Ok(())
+    }
+
+    /// Pressure and sound speed of the fluid particles from their density and energy. With EDAC
+    /// the pressure is a state of its own and the sound speed is c0.
+    pub(crate) fn apply_eos(&mut self) {
+        let started = Instant::now();
+        if let Some(edac) = self.cfg.terms.edac {
+            self.p.c[..self.p.n_real].fill(edac.c0);
+            add_since(&mut self.timing.density, started);
+            return;
+        }
+        let eos = self.cfg.terms.eos;
+        let n = self.p.n_real;
+        let Particles { p, c, rho, u, .. } = &mut self.p;
+        let u: &[f64] = u;
+        p[..n]
+            .par_iter_mut()
+            .zip(c[..n].par_iter_mut())
+            .zip(rho[..n].par_iter())
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, ((p, c), &rho))| {
+                let u = if u.is_empty() { 0.0 } else { u[i] };
+                (*p, *c) = eos.pressure_and_sound_speed(rho, u);
+            });
+        add_since(&mut self.timing.density, started);
+    }
+
+    /// The velocities of every particle for a force evaluation: the fluid's `v`, or with
+    /// `predict = Some(dt)` the predictor `v + dt a`, then the walls' prescribed velocities and
+    /// the mirrored velocities of the current ghosts.
+    pub(crate) fn velocities_with_ghosts(&self, predict: Option<f64>) -> Vec<Vector<D>> {
+        let p = &self.p;
+        let (n, persistent) = (p.n_real, p.n_persistent());
+        let mut vel: Vec<Vector<D>> = (0..persistent)
+            .into_par_iter()
+            .with_min_len(PAR_MIN_LEN)
+            .map(|i| match predict {
+                Some(dt) if i < n => p.v[i] + dt * p.a[i],
+                _ => p.v[i],
+            })
+            .collect();
+        vel.resize(p.len(), Vector::zeros());
+        self.cfg.domain.mirror_velocities(p, &mut vel);
+        vel
+    }
+
+    /// EOS, wall states, ghost refresh and the pair forces with velocities `vel`.
+    /// A cancelled evaluation skips the rest of its pair loop: the caller checks `cancel` next.
+    pub(crate) fn update_forces(&mut self, vel: &[Vector<D>], cancel: Cancel<'_>) {
+        self.apply_eos();
+        if self.p.n_wall > 0 {
+            let t = Instant::now();
+            let grid = self.grid.as_ref().expect("grid built by update_density");
+            walls::update(&mut self.p, vel, grid, self.cfg.kernel, &self.cfg.terms);
+            add_since(&mut self.timing.walls, t);
+        }
+        let t = Instant::now();
+        self.p.refresh_ghosts();
+        if let SmoothingLength::Adaptive { .. } = self.cfg.smoothing {
+            // The density pass moved h after the grid was built; a fixed h never moves.
+            let grid = self.grid.as_mut().expect("grid built by update_density");
+            grid.refresh_h(&self.p.h);
+        }
+        add_since(&mut self.timing.neighbour_search, t);
+        let t = Instant::now();
+        let grid = self.grid.as_ref().expect("grid built by update_density");
+        forces::compute(
+            &mut self.p,
+            vel,
+            grid,
+            self.cfg.kernel,
+            &self.cfg.terms,
+            cancel,
+        );
+        add_since(&mut self.timing.forces, t);
+        let n = self.p.n_real;
+        let within: u64 = self.p.neighbours[..n].iter().map(|&k| u64::from(k)).sum();
+        // Each particle counts itself among its neighbours.
+        self.timing.pairs += within.saturating_sub(n as u64);
+        self.timing.force_evaluations += 1;
+    }
+}
+
+impl<const D: usize> Integrated<D> for Simulation<D> {
+    fn state(&mut self) -> (&mut Particles<D>, &Domain<D>) {
+        (&mut self.p, &self.cfg.domain)
+    }
+
+    fn evaluate(&mut self, predict: f64, cancel: Cancel<'_>) -> Result<(), EngineError> {
+        self.update_density(cancel)?;
+        cancel.check(self.step)?;
+        let vel = self.velocities_with_ghosts(Some(predict));
+        self.update_forces(&vel, cancel);
+        cancel.check(self.step)
+    }
+}

@@ -1,0 +1,244 @@
+//! The initial state of a simulation: the particles joined with the walls, their smoothing
+//! lengths, the terms' states, and the first density, force and step-limit evaluation.
+
+use crate::cancel::Cancel;
+use crate::config::{Config, DensityMethod, SmoothingLength};
+use crate::diagnostics;
+use crate::error::EngineError;
+use crate::particles::{Particles, Vector};
+use crate::physics::{Eos, TermStates};
+use crate::stability::EnergyWatch;
+use crate::timestep::{self, StepLimit};
+use crate::timing::PhaseTimes;
+
+use super::Simulation;
+
+/// The initial thermodynamic state of one particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InitialThermo {
+    /// The pressure is honoured exactly at t = 0: u is set from it and the summed density.
+    Pressure(f64),
+    InternalEnergy(f64),
+    /// A liquid: the pressure follows from the density (Tait).
+    Density,
+}
+
+/// Initial fluid and wall particles.
+#[derive(Debug, Clone, Default)]
+pub struct InitialParticles<const D: usize> {
+    pub x: Vec<Vector<D>>,
+    pub v: Vec<Vector<D>>,
+    pub m: Vec<f64>,
+    /// The nominal density, which sets the initial h (and ρ with the continuity equation).
+    pub rho: Vec<f64>,
+    pub thermo: Vec<InitialThermo>,
+    /// Wall particles: fixed positions, prescribed velocities (a moving wall slides along
+    /// itself), mass and nominal density.
+    pub wall_x: Vec<Vector<D>>,
+    pub wall_v: Vec<Vector<D>>,
+    pub wall_m: Vec<f64>,
+    pub wall_rho: Vec<f64>,
+}
+
+/// `a` then `b` in one allocation of exactly their length; both inputs are freed.
+fn joined<T: Clone>(a: Vec<T>, b: Vec<T>) -> Vec<T> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    out.extend_from_slice(&a);
+    drop(a);
+    out.extend_from_slice(&b);
+    out
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Sets up the particles, computes the initial densities, pressures and forces.
+    pub fn new(cfg: Config<D>, init: InitialParticles<D>) -> Result<Self, EngineError> {
+        Self::new_cancellable(cfg, init, Cancel::NEVER)
+    }
+
+    /// [`Self::new`], polling `cancel` between the passes of the set-up and inside its long
+    /// ones ([`EngineError::Cancelled`] at step 0).
+    pub fn new_cancellable(
+        cfg: Config<D>,
+        init: InitialParticles<D>,
+        cancel: Cancel<'_>,
+    ) -> Result<Self, EngineError> {
+        check_input(&init, cancel)?;
+        let (p, thermo) = initial_particles(&cfg, init);
+        let mut sim = Simulation {
+            cfg,
+            p,
+            grid: None,
+            step: 0,
+            t: 0.0,
+            last_dt: 0.0,
+            next: StepLimit {
+                dt: 0.0,
+                particle: 0,
+                limiter: "cfl",
+            },
+            band: 0.0,
+            energy_watch: None,
+            timing: PhaseTimes::default(),
+        };
+        cancel.check(0)?;
+        sim.update_density(cancel)?;
+        if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
+            for (i, th) in thermo.iter().enumerate() {
+                if let InitialThermo::Pressure(p0) = *th {
+                    sim.p.u[i] = gas.internal_energy(sim.p.rho[i], p0);
+                }
+            }
+        }
+        drop(thermo);
+        let vel = sim.velocities_with_ghosts(None);
+        sim.update_forces(&vel, cancel);
+        cancel.check(0)?;
+        sim.check()?;
+        sim.next = timestep::next(&sim.p, &sim.cfg.time, &sim.cfg.terms);
+        let first = sim.diagnostics();
+        diagnostics::check_finite(&first)?;
+        sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, first.total_energy);
+        Ok(sim)
+    }
+}
+
+/// Refuses initial particles without fluid, with arrays of different lengths, or with two
+/// fluid particles at one position.
+fn check_input<const D: usize>(
+    init: &InitialParticles<D>,
+    cancel: Cancel<'_>,
+) -> Result<(), EngineError> {
+    let n = init.x.len();
+    if n == 0 {
+        return Err(EngineError::InvalidScene("no particles".into()));
+    }
+    if [
+        init.v.len(),
+        init.m.len(),
+        init.rho.len(),
+        init.thermo.len(),
+    ]
+    .iter()
+    .any(|&l| l != n)
+    {
+        return Err(EngineError::InvalidScene(
+            "particle arrays differ in length".into(),
+        ));
+    }
+    let nw = init.wall_x.len();
+    if [init.wall_v.len(), init.wall_m.len(), init.wall_rho.len()]
+        .iter()
+        .any(|&l| l != nw)
+    {
+        return Err(EngineError::InvalidScene(
+            "wall arrays differ in length".into(),
+        ));
+    }
+    cancel.check(0)?;
+    if let Some((a, b)) = first_coincident(&init.x) {
+        return Err(EngineError::InvalidScene(format!(
+            "particles {a} and {b} coincide at {:?}: a pair at zero distance has no \
+             direction for its pressure force, so the two would never separate",
+            init.x[a].as_slice()
+        )));
+    }
+    cancel.check(0)?;
+    Ok(())
+}
+
+/// The fluid particles joined with the walls, with their smoothing lengths, the arrays the
+/// case's numerics use and the terms' states, confined to the domain; and each fluid
+/// particle's initial thermodynamic state, which the first density pass completes.
+fn initial_particles<const D: usize>(
+    cfg: &Config<D>,
+    init: InitialParticles<D>,
+) -> (Particles<D>, Vec<InitialThermo>) {
+    let (n, nw) = (init.x.len(), init.wall_x.len());
+    let d = D as f64;
+    // Moved apart so that each input is freed as soon as it is joined: at 1e6 particles the
+    // set-up, not the stepping, otherwise sets the peak memory.
+    let InitialParticles {
+        x,
+        v,
+        m,
+        rho,
+        thermo,
+        wall_x,
+        wall_v,
+        wall_m,
+        wall_rho,
+    } = init;
+    let v_wall = if nw > 0 { wall_v.clone() } else { Vec::new() };
+    let (x, v, m, rho) = (
+        joined(x, wall_x),
+        joined(v, wall_v),
+        joined(m, wall_m),
+        joined(rho, wall_rho),
+    );
+    let total = n + nw;
+    let h: Vec<f64> = (0..total)
+        .map(|i| cfg.eta * (m[i] / rho[i]).powf(1.0 / d))
+        .collect();
+    let adaptive = matches!(cfg.smoothing, SmoothingLength::Adaptive { .. });
+    let continuity = cfg.density == DensityMethod::Continuity;
+    let energy = cfg.terms.eos.has_energy_equation();
+    let mut p = Particles {
+        n_real: n,
+        n_wall: nw,
+        x,
+        v,
+        a: vec![Vector::zeros(); n],
+        m,
+        rho,
+        p: vec![0.0; total],
+        c: vec![0.0; total],
+        u: if energy { vec![0.0; total] } else { Vec::new() },
+        du: if energy { vec![0.0; n] } else { Vec::new() },
+        h,
+        omega: if adaptive && !continuity {
+            vec![1.0; total]
+        } else {
+            Vec::new()
+        },
+        drho: if continuity { vec![0.0; n] } else { Vec::new() },
+        neighbours: vec![0; n],
+        v_sig: vec![0.0; n],
+        ghost_of: Vec::new(),
+        v_wall,
+        states: TermStates::new(&cfg.terms, n, total),
+    };
+    // EDAC's pressure is a state: from the initial pressure, or the EOS at the nominal density.
+    if cfg.terms.edac.is_some() {
+        for (i, th) in thermo.iter().enumerate() {
+            p.p[i] = match *th {
+                InitialThermo::Pressure(p0) => p0,
+                _ => cfg.terms.eos.pressure_and_sound_speed(p.rho[i], 0.0).0,
+            };
+        }
+    }
+    for i in 0..n {
+        let (mut x, mut v) = (p.x[i], p.v[i]);
+        cfg.domain.confine(&mut x, &mut v);
+        p.x[i] = x;
+        p.v[i] = v;
+        if let (InitialThermo::InternalEnergy(u), true) = (thermo[i], energy) {
+            p.u[i] = u;
+        }
+    }
+    (p, thermo)
+}
+
+/// The first pair of fluid particles at identical positions, if any (sorted once: O(N log N)).
+fn first_coincident<const D: usize>(x: &[Vector<D>]) -> Option<(usize, usize)> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| {
+        (0..D)
+            .map(|k| x[a][k].total_cmp(&x[b][k]))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    order.windows(2).find_map(|w| {
+        let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+        (x[a] == x[b]).then_some((a, b))
+    })
+}
