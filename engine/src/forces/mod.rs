@@ -223,7 +223,7 @@ impl<const D: usize> PairLoop<'_, D> {
                     return; // self, or a coincident particle: no direction, no force
                 }
                 let pair = partners.pair::<FIXED_H, ENERGY>(&own, &k, b, r_ab, r2, hb);
-                let pi = on.before_pressure(terms, &pair, &mut r);
+                let pi = on.before_pressure(&pair, &mut r);
                 // The pressure and Π in one scalar: splitting the sum would change its rounding.
                 let scalar = pair.f_a * pair.dwa + pair.f_b * pair.dwb + pi * pair.f_mean;
                 r.a -= (pair.m_b * scalar * pair.inv_r) * pair.r_ab;

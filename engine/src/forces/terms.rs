@@ -92,36 +92,39 @@ impl<'a, const D: usize> LoopTerms<'a, D> {
     }
 }
 
-/// A term that is on for particle a, with its sums over a's pairs.
-type Started<'t, T, const D: usize> = Option<(&'t T, <T as PairTerm<D>>::Sums)>;
+/// A term that is on for particle a (copied out of [`LoopTerms`], so that the pair loop reads
+/// its coefficients from registers), with its sums over a's pairs.
+type Started<T, const D: usize> = Option<(T, <T as PairTerm<D>>::Sums)>;
 
 /// A term that is on (enabled, and its group `on`), with its sums over particle a's pairs.
 #[inline(always)]
-fn started<'t, T: PairTerm<D>, const D: usize>(
-    term: Option<&'t T>,
+fn started<T: PairTerm<D> + Copy, const D: usize>(
+    term: Option<&T>,
     on: bool,
     a: &Own<D>,
-) -> Started<'t, T, D> {
-    term.filter(|_| on).map(|t| (t, t.start(a)))
+) -> Started<T, D> {
+    term.filter(|_| on).map(|t| (*t, t.start(a)))
 }
 
 /// The terms that are on for one particle a, with their sums over its pairs.
-pub(super) struct On<'t, 'a, const D: usize> {
-    viscosity_switch: Started<'t, ViscositySwitchLoop<'a>, D>,
-    conductivity: Started<'t, Price2008, D>,
-    conductivity_switch: Started<'t, ConductivitySwitchLoop<'a>, D>,
-    edac: Started<'t, EdacLoop<'a>, D>,
-    physical_viscosity: Started<'t, Morris1997Loop<'a, D>, D>,
-    delta_sph: Started<'t, DeltaSph, D>,
-    xsph: Started<'t, XsphLoop, D>,
-    transport: Started<'t, TransportLoop<'a, D>, D>,
+pub(super) struct On<'a, const D: usize> {
+    viscosity: Option<Viscosity>,
+    viscosity_switch: Started<ViscositySwitchLoop<'a>, D>,
+    conductivity: Started<Price2008, D>,
+    conductivity_switch: Started<ConductivitySwitchLoop<'a>, D>,
+    edac: Started<EdacLoop<'a>, D>,
+    physical_viscosity: Started<Morris1997Loop<'a, D>, D>,
+    delta_sph: Started<DeltaSph, D>,
+    xsph: Started<XsphLoop, D>,
+    transport: Started<TransportLoop<'a, D>, D>,
 }
 
 impl<'a, const D: usize> LoopTerms<'a, D> {
     /// The terms on for particle a: `EDAC`'s group and the `EXTRA` group are compiled in.
     #[inline(always)]
-    pub(super) fn start<const EDAC: bool, const EXTRA: bool>(&self, a: &Own<D>) -> On<'_, 'a, D> {
+    pub(super) fn start<const EDAC: bool, const EXTRA: bool>(&self, a: &Own<D>) -> On<'a, D> {
         On {
+            viscosity: self.viscosity,
             viscosity_switch: started(self.viscosity_switch.as_ref(), EXTRA, a),
             conductivity: started(self.conductivity.as_ref(), EXTRA, a),
             conductivity_switch: started(self.conductivity_switch.as_ref(), EXTRA, a),
@@ -134,7 +137,7 @@ impl<'a, const D: usize> LoopTerms<'a, D> {
     }
 }
 
-impl<const D: usize> On<'_, '_, D> {
+impl<const D: usize> On<'_, D> {
     /// A partner within a's own support, a included; `p_b` its pressure.
     #[inline(always)]
     pub(super) fn neighbour(&mut self, p_b: f64) {
@@ -146,21 +149,16 @@ impl<const D: usize> On<'_, '_, D> {
     /// The hooks before the pressure term: the switches' pair coefficients, the conductivity
     /// (into `du`, before the energy equation), and `Π_ab` of the viscosity, returned.
     #[inline(always)]
-    pub(super) fn before_pressure(
-        &mut self,
-        terms: &LoopTerms<'_, D>,
-        pair: &Pair<D>,
-        r: &mut Rates<D>,
-    ) -> f64 {
+    pub(super) fn before_pressure(&mut self, pair: &Pair<D>, r: &mut Rates<D>) -> f64 {
         let alpha_ab = self.viscosity_switch.as_mut().map(|(t, s)| t.pair(s, pair));
         if let Some((cond, s)) = &mut self.conductivity {
             let cond = match &mut self.conductivity_switch {
                 Some((sw, sums)) => cond.with_alpha_u(sw.pair(sums, pair)),
-                None => **cond,
+                None => *cond,
             };
             r.du += cond.pair(s, pair);
         }
-        match (&terms.viscosity, alpha_ab) {
+        match (&self.viscosity, alpha_ab) {
             (Some(visc), Some(alpha)) => visc.with_alpha(alpha).pi(pair),
             (Some(visc), None) => visc.pi(pair),
             (None, _) => 0.0,
