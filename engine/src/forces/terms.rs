@@ -15,12 +15,17 @@ use crate::physics::{
 use crate::vector::Vector;
 
 rate_fields! {
+    /// dv/dt.
     a: Vector<D> = Vector::zeros(), in |p| Some(&mut p.a);
+    /// du/dt (energy equation only).
     du: f64 = 0.0, in |p| Some(&mut p.du);
+    /// dρ/dt (continuity density only).
     drho: f64 = 0.0, in |p| Some(&mut p.drho);
     /// The fastest signal velocity of the particle's pairs (for the CFL limit).
     v_sig: f64 = 0.0, in |p| Some(&mut p.v_sig);
+    /// Partners within the particle's own support, itself included.
     neighbours: u32 = 0, in |p| Some(&mut p.neighbours);
+    /// The terms' own rates, stored into their states.
     xsph: Vector<D> = Vector::zeros(),
         in |p| p.states.xsph.as_mut().map(|s| &mut s.correction);
     dalpha: f64 = 0.0,
@@ -32,7 +37,7 @@ rate_fields! {
     dp: f64 = 0.0, in |p| p.states.edac.as_mut().map(|s| &mut s.dp);
 }
 
-/// Whether the scene enables one of the rarer terms (the `EXTRA` group of [`run_rates`]).
+/// Whether the scene enables one of the rarer terms (the `EXTRA` group of `forces/mod.rs`).
 pub(super) fn has_extra<const D: usize>(terms: &Terms<D>) -> bool {
     terms.viscosity_switch.is_some()
         || terms.conductivity.is_some()
@@ -58,6 +63,7 @@ pub(super) struct LoopTerms<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> LoopTerms<'a, D> {
+    /// The terms `terms` enables, bound to the states in `p`; `unit` is EDAC's `1/(Ω ρ²)`.
     pub(super) fn of(
         terms: &Terms<D>,
         p: &'a Particles<D>,
