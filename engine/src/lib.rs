@@ -6,6 +6,7 @@
 
 pub mod boundary;
 pub mod cancel;
+pub mod checkpoint;
 pub mod config;
 pub mod density;
 pub mod diagnostics;

@@ -22,7 +22,7 @@
 
 use crate::case_spec::{
     BlockKindSpec, BoundarySpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, DomainSpec,
-    EnergyInjectionSpec, EosSpec, IntegratorSpec, KernelSpec, PhysicalViscositySpec, PressureSpec,
+    EnergyInjectionSpec, EosSpec, InitialStateSpec, IntegratorSpec, KernelSpec, PhysicalViscositySpec, PressureSpec,
     RadialVelocitySpec, ReferenceOf, RiemannStateSpec, ShiftingSpec, SmoothingSpec, TimeSpec,
     VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSpec,
 };
@@ -73,6 +73,8 @@ pub struct Case {
     pub output: Output,
     /// Exact solution to compare with, if any.
     pub reference: Option<Reference>,
+    /// The earlier job and time to branch from, if any (the server resolves it).
+    pub initial_state: Option<InitialStateSpec>,
 }
 
 impl Case {
@@ -351,6 +353,8 @@ pub struct Sph {
 pub struct Output {
     /// Simulation time between frames, > 0.
     pub frame_interval: f64,
+    /// Simulation time between checkpoints, > 0, if the case asks for them.
+    pub checkpoint_interval: Option<f64>,
 }
 
 /// An exact solution to compare with: the wire's [`ReferenceOf`] with its shock tube

@@ -61,6 +61,23 @@ pub struct CaseSpec {
     /// Exact solution to compare the run with. Default: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceSpec>,
+    /// Start from the state of an earlier job of the same server rather than from the blocks
+    /// (a branch): its checkpoint nearest `time`. The particle set must be the source's
+    /// (the same domain and blocks); physics, numerics, time and output may differ.
+    /// Default: none (start from the blocks at t = 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_state: Option<InitialStateSpec>,
+}
+
+/// Where a branch starts: a job and a simulation time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InitialStateSpec {
+    /// The id of the earlier job (a ULID, as `POST /v1/jobs` returned it).
+    #[schemars(length(equal = 26))]
+    pub job: String,
+    /// Simulation time (≥ 0) of the source's state to start from: its checkpoint nearest it.
+    pub time: f64,
 }
 
 /// The simulation domain: an axis-aligned box.
@@ -258,6 +275,10 @@ pub struct TimeSpec {
     /// Default: 10000000.
     #[serde(default = "default_max_steps")]
     pub max_steps: u64,
+    /// Wall-clock budget of the run in seconds (> 0): when it is spent, the run writes a
+    /// checkpoint and stops "paused", to be continued (SWIFT's `max_run_time`). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wall_seconds: Option<f64>,
 }
 
 /// What is recorded.
@@ -268,6 +289,11 @@ pub struct OutputSpec {
     /// t = 0 and at the end. Default: end/20.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame_interval: Option<f64>,
+    /// Simulation time between checkpoints (> 0), besides the server's wall-clock interval
+    /// and the one before the end; each checkpoint lets the run resume bit for bit.
+    /// Default: none (the wall-clock interval alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<f64>,
 }
 
 impl TimeSpec {

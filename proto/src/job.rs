@@ -12,14 +12,18 @@ pub enum JobStatus {
     Succeeded,
     Failed,
     Cancelled,
+    /// Stopped at its wall-clock budget (`time.max_wall_seconds`) with a checkpoint: it runs on
+    /// only when continued.
+    Paused,
 }
 
 impl JobStatus {
-    /// Succeeded, failed or cancelled: nothing more will happen.
+    /// Succeeded, failed, cancelled or paused: the run has ended (a job with a final checkpoint
+    /// may still be continued, as a new run of the same job).
     pub fn is_terminal(self) -> bool {
         matches!(
             self,
-            JobStatus::Succeeded | JobStatus::Failed | JobStatus::Cancelled
+            JobStatus::Succeeded | JobStatus::Failed | JobStatus::Cancelled | JobStatus::Paused
         )
     }
 
@@ -30,6 +34,7 @@ impl JobStatus {
             JobStatus::Succeeded => "succeeded",
             JobStatus::Failed => "failed",
             JobStatus::Cancelled => "cancelled",
+            JobStatus::Paused => "paused",
         }
     }
 }
@@ -52,6 +57,32 @@ pub struct JobInfo {
     pub finished: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// Each time the job was resumed from a checkpoint (after a crash of the server, or when
+    /// continued), oldest first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub resumed: Vec<Resumed>,
+    /// The newest checkpoint the job has written, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint: Option<CheckpointInfo>,
+}
+
+/// One resumption of a job.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Resumed {
+    /// The checkpoint's step: steps after it were computed again.
+    pub from_step: u64,
+    /// RFC 3339 time of the resumption.
+    pub at: String,
+    /// Why: `restart` (the server started again) or `continue`.
+    pub why: String,
+}
+
+/// A checkpoint as the job's info names it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct CheckpointInfo {
+    pub step: u64,
+    pub t: f64,
+    pub bytes: u64,
 }
 
 /// `GET /v1/jobs`: newest first.

@@ -61,7 +61,8 @@ mod validate;
 pub use case::{Block, Case, Limits, Output, Physics, Reference, ShockTube, Sph, Thermo};
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
-    ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, IntegratorSpec,
+    ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, InitialStateSpec,
+    IntegratorSpec,
     KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec,
     ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
     VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
@@ -71,7 +72,7 @@ pub use case_spec::{
     PoiseuilleSpec, ReferenceOf, SedovSpec, ShockTubeSpec, TaylorGreenSpec,
 };
 pub use error::{CaseError, FieldError, ValidationErrors};
-pub use job::{JobInfo, JobList, JobStatus};
+pub use job::{CheckpointInfo, JobInfo, JobList, JobStatus, Resumed};
 pub use schema::{case_schema, case_schema_text};
 pub use stream::{DiagnosticsRecord, StatusRecord, StreamMessage, Vec3};
 pub use validate::validate_case;

@@ -15,7 +15,7 @@ mod sph;
 use check::{passed, Checker};
 
 use crate::case::{Case, Limits, Output};
-use crate::case_spec::{CaseSpec, DomainSpec, EosSpec, OutputSpec, TimeSpec};
+use crate::case_spec::{CaseSpec, DomainSpec, EosSpec, InitialStateSpec, OutputSpec, TimeSpec};
 use crate::error::ValidationErrors;
 use crate::numbers::short;
 
@@ -50,8 +50,12 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
         Some(r) => reference::reference(&mut c, r, dimension, domain.as_ref()).map(Some),
         None => Some(None),
     };
+    let initial_state = match &spec.initial_state {
+        Some(i) => initial_state(&mut c, i).map(Some),
+        None => Some(None),
+    };
     match (
-        name, dimension, domain, blocks, physics, sph, time, output, reference,
+        name, dimension, domain, blocks, physics, sph, time, output, reference, initial_state,
     ) {
         (
             Some(name),
@@ -63,6 +67,7 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
             Some(time),
             Some(output),
             Some(reference),
+            Some(initial_state),
         ) if c.errors.is_empty() => {
             let case = Case {
                 name,
@@ -74,6 +79,7 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
                 time,
                 output,
                 reference,
+                initial_state,
             };
             derived_sound_speed(&mut c, &case);
             scales::derived_scales(&mut c, &case);
@@ -196,7 +202,35 @@ fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<TimeSpec> {
         }
         _ => true,
     };
-    (passed(&[end, cfl, acceleration_factor]) && dt && dt_min && max_steps).then(|| spec.clone())
+    let max_wall = match spec.max_wall_seconds {
+        Some(w) => c.positive("/time/max_wall_seconds", w).is_some(),
+        None => true,
+    };
+    (passed(&[end, cfl, acceleration_factor]) && dt && dt_min && max_steps && max_wall)
+        .then(|| spec.clone())
+}
+
+/// A branch's source: a job id of the server's form and a time ≥ 0 (whether the job exists
+/// and has a state there is the server's to say).
+fn initial_state(c: &mut Checker, spec: &InitialStateSpec) -> Option<InitialStateSpec> {
+    let crockford = |ch: char| ch.is_ascii_digit() || (ch.is_ascii_uppercase() && !"ILOU".contains(ch));
+    let job = if spec.job.len() == 26 && spec.job.chars().all(crockford) {
+        true
+    } else {
+        c.push(
+            "/initial_state/job",
+            format!("must be a job id (26 characters, a ULID), got {:?}", spec.job),
+        );
+        false
+    };
+    let time = spec.time.is_finite() && spec.time >= 0.0;
+    if !time {
+        c.push(
+            "/initial_state/time",
+            format!("must be a finite time ≥ 0, got {}", spec.time),
+        );
+    }
+    (job && time).then(|| spec.clone())
 }
 
 fn output(
@@ -233,5 +267,12 @@ fn output(
             return None;
         }
     }
-    Some(Output { frame_interval })
+    let checkpoint_interval = match spec.checkpoint_interval {
+        Some(i) => Some(c.positive("/output/checkpoint_interval", i)?),
+        None => None,
+    };
+    Some(Output {
+        frame_interval,
+        checkpoint_interval,
+    })
 }

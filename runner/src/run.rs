@@ -8,7 +8,9 @@ use sph_engine::reference::ShockTubeErrors;
 use sph_engine::{AnySimulation, Cancel, Diagnostics, EngineError, Frame, PhaseTimes};
 use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
 
+use crate::checkpoint::{Checkpoint, CheckpointError, CheckpointSchedule, Due, Kind, Written};
 use crate::records::diagnostics_record;
+use crate::resume::{Checkpointing, RunOptions, RunState, Start};
 use crate::reference::{CaseReference, ReferenceReport, RunReference};
 use crate::scene::scene_from_case;
 
@@ -47,6 +49,13 @@ pub trait Observer: Sync {
     fn stop_reason(&self) -> Option<String> {
         None
     }
+    /// Before a checkpoint is written: make what was given so far durable (the recorder flushes,
+    /// so that a run resumed from this checkpoint finds every earlier step in the recording).
+    fn before_checkpoint(&mut self) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    /// A checkpoint was written, of the state at simulation time `t`.
+    fn on_checkpoint(&mut self, _written: &Written, _t: f64) {}
 }
 
 /// An observer that ignores everything.
@@ -108,6 +117,15 @@ pub enum RunError {
     Cancelled { step: u64 },
     #[error("output failed: {0}")]
     Output(ObserverError),
+    /// The wall-clock budget (`time.max_wall_seconds`) is spent; the run stopped after a
+    /// checkpoint.
+    #[error("paused at step {step} (t = {t}): the wall-clock budget is spent")]
+    Paused { step: u64, t: f64 },
+    #[error("{0}")]
+    Checkpoint(CheckpointError),
+    /// The checkpoint does not fit the case or is incomplete.
+    #[error("cannot resume: {0}")]
+    Resume(String),
 }
 
 impl RunError {
@@ -124,12 +142,12 @@ impl RunError {
 /// than accumulated (an accumulated `next += interval` stops growing once the interval is
 /// below the rounding step of t, and the run never leaves its frame loop).
 #[derive(Debug, Clone, Copy)]
-struct FrameClock {
+pub(crate) struct FrameClock {
     t0: f64,
     interval: f64,
     /// The index of the next frame; a float so that it never overflows (past 2^53 frames
     /// `k + 1 == k` and every step gets a frame, which validation's frame limit rules out).
-    next: f64,
+    pub(crate) next: f64,
 }
 
 impl FrameClock {
@@ -178,7 +196,7 @@ impl FrameClock {
 #[derive(Debug, Default)]
 struct BoundaryWatch {
     /// Positions last given; `None` before the first.
-    given: Option<Vec<[f64; 3]>>,
+    pub(crate) given: Option<Vec<[f64; 3]>>,
 }
 
 impl BoundaryWatch {
@@ -198,7 +216,7 @@ impl BoundaryWatch {
 
 /// Runs `case` to its end time.
 pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunSummary, RunError> {
-    run_steps(case, observer, None)
+    run_with(case, observer, RunOptions::default())
 }
 
 /// Runs `case` to its end time, or for `steps` steps if that comes first.
@@ -206,6 +224,24 @@ pub fn run_steps(
     case: &Case,
     observer: &mut dyn Observer,
     steps: Option<u64>,
+) -> Result<RunSummary, RunError> {
+    run_with(
+        case,
+        observer,
+        RunOptions {
+            stop_after_steps: steps,
+            ..RunOptions::default()
+        },
+    )
+}
+
+/// Runs `case` as `options` say: from its blocks or from a checkpoint, writing checkpoints or
+/// not. A restart hands the observer the steps after the checkpoint's, exactly as the run that
+/// wrote it would have.
+pub fn run_with(
+    case: &Case,
+    observer: &mut dyn Observer,
+    options: RunOptions<'_>,
 ) -> Result<RunSummary, RunError> {
     // Built once: the run samples it, measures its final frame against it, and hands it on.
     let mut reference =
@@ -218,27 +254,101 @@ pub fn run_steps(
         AnySimulation::new_cancellable(&scene, Cancel::new(&poll)).map_err(RunError::from_engine)?
     };
     drop(scene);
+    let mut clock = FrameClock::new(0.0, case.output.frame_interval);
+    let mut walls = BoundaryWatch::default();
+    let mut recording = Duration::ZERO;
+    match &options.start {
+        Start::Fresh => {}
+        Start::Restart(c) => c.restore_into(&mut sim, true).map_err(resume_error)?,
+        Start::Branch {
+            checkpoint,
+            reevaluate,
+        } => {
+            checkpoint.restore_into(&mut sim, false).map_err(resume_error)?;
+            if *reevaluate {
+                sim.reevaluate().map_err(resume_error)?;
+            }
+        }
+    }
     let setup = started.elapsed();
     let phases_before = sim.phase_times();
-    let first = sim.diagnostics();
-    observer
-        .on_diagnostics(&diagnostics_record(&first))
-        .map_err(RunError::Output)?;
-    let mut recording = Duration::ZERO;
-    let mut walls = BoundaryWatch::default();
-    let t = Instant::now();
-    let frame = output_frame(&sim, observer)?;
-    reference.observe(&frame);
-    observer.on_frame(&frame).map_err(RunError::Output)?;
-    walls.offer(&sim, observer)?;
-    recording += t.elapsed();
-    let mut clock = FrameClock::new(sim.time(), case.output.frame_interval);
-    let mut last = first;
-    let limit = steps.unwrap_or(u64::MAX);
+    let first = match &options.start {
+        Start::Restart(c) => {
+            let state = RunState::from_image(&c.image).map_err(RunError::Resume)?;
+            // The frames after the checkpoint's come at the times the run would have given
+            // them; the first frame of a branch is its start.
+            clock.next = state.frame_next;
+            reference.set_history(state.history);
+            if state.boundary_given {
+                walls.given = Some(sim.boundary_frame().x);
+            }
+            state.first
+        }
+        _ => {
+            let first = sim.diagnostics();
+            observer
+                .on_diagnostics(&diagnostics_record(&first))
+                .map_err(RunError::Output)?;
+            let t = Instant::now();
+            let frame = output_frame(&sim, observer)?;
+            reference.observe(&frame);
+            observer.on_frame(&frame).map_err(RunError::Output)?;
+            walls.offer(&sim, observer)?;
+            recording += t.elapsed();
+            clock.passed(sim.time());
+            first
+        }
+    };
+    let mut checkpoints = options.checkpoints.map(|c| Checkpointer {
+        schedule: CheckpointSchedule::new(case.output.checkpoint_interval, c.wall_interval, sim.time()),
+        before_end_written: false,
+        settings: c,
+    });
+    let max_wall = case.time.max_wall_seconds.map(Duration::from_secs_f64);
+    let mut last = sim.diagnostics();
+    let limit = options.stop_after_steps.unwrap_or(u64::MAX);
     while !sim.finished() && sim.step_count() < limit {
+        let state = |sim: &AnySimulation| RunState {
+            frame_next: clock.next,
+            history: reference.history().to_vec(),
+            first,
+            boundary_given: walls.given.is_some() && sim.wall_count() > 0,
+        };
         if observer.cancelled() {
+            if let Some(c) = &mut checkpoints {
+                let state = state(&sim);
+                c.write(&mut sim, state, Kind::Kept, observer)?;
+            }
             return Err(RunError::Cancelled {
                 step: sim.step_count(),
+            });
+        }
+        // The state before the end time shortens the last steps: a run continued past the end
+        // goes on from it as a longer run would have. None is written after it: the states of
+        // the shortened steps are this run's alone.
+        if let Some(c) = checkpoints.as_mut().filter(|c| !c.before_end_written) {
+            let due = if sim.next_step_lands_on_end() {
+                c.before_end_written = true;
+                Some(Kind::Kept)
+            } else {
+                c.schedule.due(sim.time()).map(|due| match due {
+                    Due::Interval => Kind::Kept,
+                    Due::Wall => Kind::Rolling,
+                })
+            };
+            if let Some(kind) = due {
+                let state = state(&sim);
+                c.write(&mut sim, state, kind, observer)?;
+            }
+        }
+        if max_wall.is_some_and(|w| started.elapsed() >= w) {
+            if let Some(c) = &mut checkpoints {
+                let state = state(&sim);
+                c.write(&mut sim, state, Kind::Kept, observer)?;
+            }
+            return Err(RunError::Paused {
+                step: sim.step_count(),
+                t: sim.time(),
             });
         }
         last = {
@@ -288,6 +398,38 @@ pub fn run_steps(
         case_reference: reference.into_reference(),
         final_frame,
     })
+}
+
+fn resume_error(e: EngineError) -> RunError {
+    RunError::Resume(e.to_string())
+}
+
+/// Writes the checkpoints of one run.
+struct Checkpointer<'a> {
+    settings: Checkpointing<'a>,
+    schedule: CheckpointSchedule,
+    /// Whether the state before the shortened last steps is written.
+    before_end_written: bool,
+}
+
+impl Checkpointer<'_> {
+    /// Has the observer make its output durable up to this step (the recording a resumed run
+    /// continues), then writes the checkpoint and tells the observer.
+    fn write(
+        &mut self,
+        sim: &mut AnySimulation,
+        state: RunState,
+        kind: Kind,
+        observer: &mut dyn Observer,
+    ) -> Result<(), RunError> {
+        observer.before_checkpoint().map_err(RunError::Output)?;
+        let checkpoint = Checkpoint::capture(sim, state.to_image(), self.settings.case_json)
+            .map_err(RunError::from_engine)?;
+        let written = self.settings.dir.save(&checkpoint, kind).map_err(RunError::Checkpoint)?;
+        self.schedule.written(sim.time());
+        observer.on_checkpoint(&written, sim.time());
+        Ok(())
+    }
 }
 
 /// A frame with densities and pressures at the frame's own positions (the integrator keeps

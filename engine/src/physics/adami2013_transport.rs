@@ -19,6 +19,8 @@
 use rayon::prelude::*;
 
 use super::state::TermState;
+use crate::checkpoint::{visit_vectors, StateVisitor};
+use crate::error::EngineError;
 use crate::forces::pair::{Own, Pair};
 use crate::forces::term::PairTerm;
 use crate::particles::PAR_MIN_LEN;
@@ -90,6 +92,15 @@ impl<const D: usize> TermState<D> for TransportState<D> {
     #[inline(always)]
     fn correct_drift(&self, i: usize, v: &mut Vector<D>) {
         *v += self.shift[i];
+    }
+
+    fn visit(&mut self, visitor: &mut dyn StateVisitor) -> Result<(), EngineError> {
+        visit_vectors(visitor, "acceleration", &mut self.acceleration)?;
+        visit_vectors(visitor, "shift", &mut self.shift)
+    }
+
+    fn lengths_fit(&self, n_fluid: usize, _: usize) -> bool {
+        self.acceleration.len() == n_fluid && self.shift.len() == n_fluid
     }
 
     fn bytes(&self) -> usize {

@@ -7,6 +7,8 @@
 //! particles and ghosts (wall particles do not drift).
 
 use super::state::TermState;
+use crate::checkpoint::{visit_vectors, StateVisitor};
+use crate::error::EngineError;
 use crate::forces::pair::{Own, Pair};
 use crate::forces::term::PairTerm;
 use crate::kernel::Kernel;
@@ -33,6 +35,14 @@ impl<const D: usize> TermState<D> for XsphState<D> {
     #[inline(always)]
     fn correct_drift(&self, i: usize, v: &mut Vector<D>) {
         *v += self.epsilon * self.correction[i];
+    }
+
+    fn visit(&mut self, visitor: &mut dyn StateVisitor) -> Result<(), EngineError> {
+        visit_vectors(visitor, "correction", &mut self.correction)
+    }
+
+    fn lengths_fit(&self, n_fluid: usize, _: usize) -> bool {
+        self.correction.len() == n_fluid
     }
 
     fn bytes(&self) -> usize {

@@ -17,6 +17,8 @@
 
 use super::morris1997_viscosity::LAPLACIAN_EPSILON;
 use super::state::{Rated, TermState};
+use crate::checkpoint::StateVisitor;
+use crate::error::EngineError;
 use crate::forces::pair::{Own, Pair};
 use crate::forces::term::PairTerm;
 use crate::vector::Vector;
@@ -79,6 +81,14 @@ impl<const D: usize> TermState<D> for EdacState {
             rate: &self.dp,
             bounds: None,
         })
+    }
+
+    fn visit(&mut self, visitor: &mut dyn StateVisitor) -> Result<(), EngineError> {
+        visitor.reals("dp", 1, &mut self.dp)
+    }
+
+    fn lengths_fit(&self, n_fluid: usize, _: usize) -> bool {
+        self.dp.len() == n_fluid
     }
 
     fn bytes(&self) -> usize {

@@ -4,6 +4,8 @@
 //! the store carries it onto the ghosts, the pair loop writes its rates, and the integrators
 //! advance it by them (`integrator.rs`).
 
+use crate::checkpoint::StateVisitor;
+use crate::error::EngineError;
 use crate::vector::Vector;
 
 /// Per-particle values the integrators advance by their rates like u: `value += dt · rate`,
@@ -46,6 +48,14 @@ pub trait TermState<const D: usize> {
     /// Adds the term's correction to the drift velocity `v` of fluid particle `i`.
     #[inline]
     fn correct_drift(&self, _i: usize, _v: &mut Vector<D>) {}
+
+    /// Hands every array of the state to a checkpoint's writer or reader (`checkpoint.rs`):
+    /// whatever the next step reads of it.
+    fn visit(&mut self, visitor: &mut dyn StateVisitor) -> Result<(), EngineError>;
+
+    /// Whether the arrays fit `n_fluid` fluid of `n_persistent` fluid and wall particles, the
+    /// ghosts removed (a restored checkpoint is checked before it is stepped).
+    fn lengths_fit(&self, n_fluid: usize, n_persistent: usize) -> bool;
 
     /// Bytes held (capacity), for memory reports.
     fn bytes(&self) -> usize;

@@ -2,6 +2,8 @@
 //! `morris_monaghan1997_switch.rs`; the conductivity's α_u, `price2008_conductivity_switch.rs`).
 
 use super::state::{Rated, TermState};
+use crate::checkpoint::StateVisitor;
+use crate::error::EngineError;
 
 /// Each particle's coefficient and, for the fluid, its rate from the last pair loop.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +49,15 @@ impl<const D: usize> TermState<D> for SwitchState {
             rate: &self.dalpha,
             bounds: Some(self.bounds),
         })
+    }
+
+    fn visit(&mut self, visitor: &mut dyn StateVisitor) -> Result<(), EngineError> {
+        visitor.reals("alpha", 1, &mut self.alpha)?;
+        visitor.reals("dalpha", 1, &mut self.dalpha)
+    }
+
+    fn lengths_fit(&self, n_fluid: usize, n_persistent: usize) -> bool {
+        self.alpha.len() == n_persistent && self.dalpha.len() == n_fluid
     }
 
     fn bytes(&self) -> usize {

@@ -88,6 +88,41 @@ impl AnySimulation {
         each!(self, s => s.time())
     }
 
+    /// The dimension, 1 to 3.
+    pub fn dimension(&self) -> usize {
+        match self {
+            AnySimulation::D1(_) => 1,
+            AnySimulation::D2(_) => 2,
+            AnySimulation::D3(_) => 3,
+        }
+    }
+
+    /// Walks the state the next step depends on, for a checkpoint's writer or reader
+    /// ([`Simulation::visit_state`]).
+    pub fn visit_state(
+        &mut self,
+        visitor: &mut dyn crate::checkpoint::StateVisitor,
+    ) -> Result<(), EngineError> {
+        each!(self, s => s.visit_state(visitor))
+    }
+
+    /// Densities, forces and the step limit again at a restored state ([`Simulation::reevaluate`]).
+    pub fn reevaluate(&mut self) -> Result<(), EngineError> {
+        each!(self, s => s.reevaluate())
+    }
+
+    /// Moves the end time (a run continued past its end, or a restored run whose case ends
+    /// elsewhere); the steps already taken stay.
+    pub fn set_end_time(&mut self, end: f64) {
+        each!(self, s => s.cfg.numerics.time.end = end)
+    }
+
+    /// Whether the next step is shortened to land on the end time ([`Simulation::step`]): the
+    /// last state that a longer run passes through too.
+    pub fn next_step_lands_on_end(&self) -> bool {
+        each!(self, s => s.next_step_lands_on_end())
+    }
+
     pub fn end_time(&self) -> f64 {
         each!(self, s => s.config().numerics.time.end)
     }

@@ -100,6 +100,21 @@ impl<const D: usize> Simulation<D> {
         sim.energy_watch = EnergyWatch::new(&sim.cfg, sim.p.n_wall, first.total_energy);
         Ok(sim)
     }
+
+    /// After the state of another case was restored into this one (a branch that changes the
+    /// physics or numerics): the densities, forces and step limit at the restored positions
+    /// under this case's terms, and the energy watch from the restored energy.
+    pub fn reevaluate(&mut self) -> Result<(), EngineError> {
+        self.update_density(Cancel::NEVER)?;
+        let vel = self.velocities_with_ghosts(None);
+        self.update_forces(&vel, Cancel::NEVER);
+        self.check()?;
+        self.next = timestep::next(&self.p, &self.cfg.numerics.time, &self.cfg.terms);
+        let now = self.diagnostics();
+        diagnostics::check_finite(&now)?;
+        self.energy_watch = EnergyWatch::new(&self.cfg, self.p.n_wall, now.total_energy);
+        Ok(())
+    }
 }
 
 /// Refuses initial particles without fluid, with arrays of different lengths, or with two

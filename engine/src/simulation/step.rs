@@ -50,7 +50,8 @@ impl<const D: usize> Simulation<D> {
             stability::check_fixed_step(&self.p, dt, self.step + 1)?;
         }
         let remaining = time.end - self.t;
-        // Avoid a sliver of a last step: stretch or split the final two evenly.
+        // Avoid a sliver of a last step: stretch or split the final two evenly (keep in step
+        // with `next_step_lands_on_end`).
         let dt = if next.dt >= remaining {
             remaining
         } else if next.dt > 0.5 * remaining {
@@ -104,6 +105,12 @@ impl<const D: usize> Simulation<D> {
             watch.check(&diagnostics)?;
         }
         Ok(diagnostics)
+    }
+
+    /// Whether the next step's dt is set by the end time rather than by its limit: the last
+    /// two steps are stretched or split evenly to land on it.
+    pub fn next_step_lands_on_end(&self) -> bool {
+        self.next.dt > 0.5 * (self.cfg.numerics.time.end - self.t)
     }
 
     /// Recomputes density, pressure and sound speed at the current positions, for output at the

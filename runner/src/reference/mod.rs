@@ -213,6 +213,11 @@ impl RunReference {
         }
     }
 
+    /// Restores the history of a run resumed from a checkpoint.
+    pub fn set_history(&mut self, history: Vec<(f64, f64)>) {
+        self.history = history;
+    }
+
     /// The `(t, sample)` history so far.
     pub fn history(&self) -> &[(f64, f64)] {
         &self.history

@@ -151,6 +151,8 @@ impl Manager {
             started: None,
             finished: None,
             error: None,
+            resumed: Vec::new(),
+            checkpoint: None,
         };
         let hub = Arc::new(Hub::with_tail(
             self.settings.stream_buffer,

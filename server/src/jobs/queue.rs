@@ -113,6 +113,8 @@ mod tests {
             started: None,
             finished: None,
             error: None,
+            resumed: Vec::new(),
+            checkpoint: None,
         };
         Pending {
             job: Arc::new(Job::new(info, None)),

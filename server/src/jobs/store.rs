@@ -201,6 +201,8 @@ impl Store {
             started: None,
             finished: None,
             error: None,
+            resumed: Vec::new(),
+            checkpoint: None,
         };
         apply_status(
             &mut info,
@@ -276,6 +278,8 @@ mod tests {
             started: None,
             finished: None,
             error: None,
+            resumed: Vec::new(),
+            checkpoint: None,
         }
     }
 

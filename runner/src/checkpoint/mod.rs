@@ -1,0 +1,133 @@
+//! Checkpoints: the complete state a run's next step depends on, in a file of its own
+//! (docs/checkpoints.md). `image.rs` the state as named values and the engine's visitors that
+//! fill it and restore from it; `format.rs` the bytes (magic, version, JSON header, payload,
+//! CRC-32); `store.rs` a job's folder of them (atomic writes, the newest K kept, the newest valid
+//! one found); `schedule.rs` when the next is due. The run loop (`run.rs`) adds its own state —
+//! the frame schedule, the reference's history, the first diagnostics — under `run.` names.
+
+mod format;
+mod image;
+mod schedule;
+mod store;
+
+use std::path::{Path, PathBuf};
+
+use sph_engine::AnySimulation;
+
+pub use format::{decode_header, FormatError, Header, VERSION};
+pub use image::{Capture, Restore, StateImage, Value};
+pub use schedule::{CheckpointSchedule, Due};
+pub use store::{CheckpointDir, Kind, Written};
+
+/// One checkpoint in memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    /// The case as submitted.
+    pub case_json: String,
+    pub dimension: usize,
+    pub image: StateImage,
+}
+
+/// Why a checkpoint could not be written or read, naming its file.
+#[derive(Debug, thiserror::Error)]
+#[error("checkpoint {}: {reason}", path.display())]
+pub struct CheckpointError {
+    pub path: PathBuf,
+    pub reason: String,
+    /// The file system's error, when that was the cause (a full disk is told apart by it).
+    #[source]
+    pub io: Option<std::io::Error>,
+}
+
+impl CheckpointError {
+    pub fn io(path: &Path, e: std::io::Error) -> Self {
+        CheckpointError {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+            io: Some(e),
+        }
+    }
+
+    pub fn format(path: &Path, reason: impl std::fmt::Display) -> Self {
+        CheckpointError {
+            path: path.to_path_buf(),
+            reason: reason.to_string(),
+            io: None,
+        }
+    }
+}
+
+impl Checkpoint {
+    /// The state of `sim` (its ghosts are dropped: the next step rebuilds them) and of the run
+    /// (`run`, under `run.` names) for the case `case_json`.
+    pub fn capture(
+        sim: &mut AnySimulation,
+        run: StateImage,
+        case_json: &str,
+    ) -> Result<Self, sph_engine::EngineError> {
+        let mut capture = Capture::default();
+        sim.visit_state(&mut capture)?;
+        let mut image = capture.image;
+        image.values.extend(run.values);
+        Ok(Checkpoint {
+            case_json: case_json.to_string(),
+            dimension: sim.dimension(),
+            image,
+        })
+    }
+
+    /// Restores `sim` (built from this checkpoint's case, or a branch's) from it: `exact` for a
+    /// restart, which must find every value it needs; a branch keeps what the checkpoint lacks.
+    pub fn restore_into(
+        &self,
+        sim: &mut AnySimulation,
+        exact: bool,
+    ) -> Result<(), sph_engine::EngineError> {
+        if sim.dimension() != self.dimension {
+            return Err(sph_engine::EngineError::InvalidScene(format!(
+                "checkpoint: a {}D state, the case is {}D",
+                self.dimension,
+                sim.dimension()
+            )));
+        }
+        sim.visit_state(&mut Restore::new(&self.image, exact))
+    }
+
+    pub fn step(&self) -> u64 {
+        self.image.count("step").unwrap_or(0)
+    }
+
+    pub fn time(&self) -> f64 {
+        self.image.real("t").unwrap_or(0.0)
+    }
+
+    pub fn to_bytes(&self) -> Vec<u8> {
+        format::encode(
+            &self.case_json,
+            self.dimension,
+            self.step(),
+            self.time(),
+            &self.image,
+        )
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, FormatError> {
+        let (header, image) = format::decode(bytes)?;
+        if image.count("step").ok() != Some(header.step) {
+            return Err(FormatError::Header(
+                "the header's step is not the state's".into(),
+            ));
+        }
+        Ok(Checkpoint {
+            case_json: header.case,
+            dimension: header.dimension,
+            image,
+        })
+    }
+
+    /// Reads and checks the checkpoint file at `path`.
+    pub fn read(path: &Path) -> Result<Self, CheckpointError> {
+        let bytes = std::fs::read(path).map_err(|e| CheckpointError::io(path, e))?;
+        Self::from_bytes(&bytes).map_err(|e| CheckpointError::format(path, e))
+    }
+}
