@@ -46,6 +46,7 @@ pub async fn diagnostics(
                 hub,
                 store.partial(&job.id),
                 store.recording(&job.id),
+                0,
                 Some(reader::STALL_TIMEOUT),
                 permit,
             )

@@ -1,5 +1,5 @@
-//! WebSockets: `/stream` (a job's messages from step 0, then live) and `/replay` (a finished
-//! job's recording, paced by simulation time).
+//! WebSockets: `/stream` (a job's messages from step 0, or from `from_step`, then live) and
+//! `/replay` (a finished job's recording, paced by simulation time).
 
 use axum::extract::rejection::QueryRejection;
 use axum::extract::ws::{rejection::WebSocketUpgradeRejection, WebSocketUpgrade};
@@ -12,13 +12,18 @@ use super::data::open_recording;
 use super::{heavy_read, job_id};
 use crate::error::ApiError;
 use crate::state::AppState;
-use crate::stream::{reader, send_live, send_recorded, Event, Item, Live, Start, Timed};
+use crate::stream::{
+    reader, send_live, send_recorded, Decimator, Event, Item, Live, Start, Timed,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StreamParams {
     /// Only diagnostics whose step is a multiple of this (and the last one). Default 1.
     every: Option<u64>,
+    /// No diagnostics of an earlier step (a watcher reconnecting after the last step it saw);
+    /// the statuses are sent all the same. Default 0.
+    from_step: Option<u64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -45,7 +50,8 @@ fn upgrade(
         .map_err(|e| ApiError::BadRequest(format!("a WebSocket is needed here: {}", e.body_text())))
 }
 
-/// `GET /v1/jobs/{id}/stream?every=N`.
+/// `GET /v1/jobs/{id}/stream?every=N&from_step=K`. A non-integer or negative parameter is
+/// refused by the query's parsing (400, naming it).
 pub async fn stream(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -54,6 +60,8 @@ pub async fn stream(
 ) -> Result<Response, ApiError> {
     let Query(params) = params.map_err(|e| ApiError::BadRequest(e.body_text()))?;
     let every = every(params.every)?;
+    let from_step = params.from_step.unwrap_or(0);
+    let decimator = Decimator::new(every, from_step);
     let job = state.jobs.get(&job_id(id)?)?;
     let ws = upgrade(ws)?;
     if let Some(hub) = job.hub() {
@@ -67,13 +75,14 @@ pub async fn stream(
                     hub,
                     store.partial(&job.id),
                     store.recording(&job.id),
+                    from_step,
                     None,
                     permit,
                 );
                 Live::Recording { head, events }
             }
         };
-        return Ok(ws.on_upgrade(move |socket| send_live(socket, start, every)));
+        return Ok(ws.on_upgrade(move |socket| send_live(socket, start, decimator)));
     }
     // Finished (possibly before a restart): serve the recording, or at least the final status.
     let last = final_status(&job.info());
@@ -81,7 +90,7 @@ pub async fn stream(
         Ok(Some(file)) => reader::finished(file, false, None, heavy_read(&state)?),
         Ok(None) | Err(_) => tokio::sync::mpsc::channel(1).1,
     };
-    Ok(ws.on_upgrade(move |socket| send_recorded(socket, None, events, 0.0, every, last)))
+    Ok(ws.on_upgrade(move |socket| send_recorded(socket, None, events, 0.0, decimator, last)))
 }
 
 /// `GET /v1/jobs/{id}/replay?speed=X&every=N`: 409 unless the job has finished, 404 when it
@@ -129,7 +138,8 @@ pub async fn replay(
         first => first,
     };
     let last = final_status(&job.info());
-    Ok(ws.on_upgrade(move |socket| send_recorded(socket, first, events, speed, every, last)))
+    let decimator = Decimator::new(every, 0);
+    Ok(ws.on_upgrade(move |socket| send_recorded(socket, first, events, speed, decimator, last)))
 }
 
 /// The terminal status of a job, as its stream's last message.

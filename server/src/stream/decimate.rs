@@ -1,21 +1,24 @@
-//! `?every=N`: diagnostics whose step is a multiple of N, plus the last one before the
-//! terminal status; every status and `lagged` message passes, in order.
+//! `?from_step=K&every=N`: diagnostics from step K on whose step is a multiple of N, plus the
+//! last one before the terminal status; every status and `lagged` message passes, in order.
 
 use super::hub::{Item, Kind};
 
-/// Filters a watcher's messages; keeps the latest skipped diagnostics so that the stream's last
-/// diagnostics is always the job's last step.
+/// Filters a watcher's messages; keeps the latest skipped diagnostics (from `from_step` on) so
+/// that the stream's last diagnostics is always the job's last step.
 #[derive(Debug)]
 pub struct Decimator {
     every: u64,
+    /// Diagnostics of earlier steps are dropped (a watcher resuming after a reconnect).
+    from_step: u64,
     pending: Option<Item>,
 }
 
 impl Decimator {
-    /// `every` ≥ 1; 1 passes everything.
-    pub fn new(every: u64) -> Decimator {
+    /// `every` ≥ 1; 1 and `from_step` 0 pass everything.
+    pub fn new(every: u64, from_step: u64) -> Decimator {
         Decimator {
             every: every.max(1),
+            from_step,
             pending: None,
         }
     }
@@ -23,6 +26,7 @@ impl Decimator {
     /// Pushes what `item` releases, in order, onto `out`.
     pub fn push(&mut self, item: Item, out: &mut Vec<Item>) {
         match item.kind {
+            Kind::Diagnostics { step } if step < self.from_step => {}
             Kind::Diagnostics { step } if step % self.every != 0 => self.pending = Some(item),
             Kind::Diagnostics { .. } => {
                 self.pending = None;
@@ -43,7 +47,11 @@ mod tests {
     use sph_proto::JobStatus;
 
     fn run(every: u64, last_step: u64) -> Vec<Kind> {
-        let mut d = Decimator::new(every);
+        run_from(every, 0, last_step)
+    }
+
+    fn run_from(every: u64, from_step: u64, last_step: u64) -> Vec<Kind> {
+        let mut d = Decimator::new(every, from_step);
         let mut out = Vec::new();
         d.push(Item::new(&status(JobStatus::Running)), &mut out);
         for s in 0..=last_step {
@@ -79,5 +87,19 @@ mod tests {
     #[test]
     fn every_one_passes_everything() {
         assert_eq!(steps(&run(1, 7)), (0..=7).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn from_step_drops_earlier_steps_and_keeps_the_statuses() {
+        let out = run_from(1, 5, 9);
+        assert_eq!(steps(&out), [5, 6, 7, 8, 9]);
+        assert_eq!(out[0], Kind::Status { terminal: false });
+        assert_eq!(out.last(), Some(&Kind::Status { terminal: true }));
+        // With `every`: the multiples from K on, and the last step.
+        assert_eq!(steps(&run_from(10, 15, 37)), [20, 30, 37]);
+        // K beyond the last step: only the statuses.
+        let out = run_from(1, 100, 9);
+        assert!(steps(&out).is_empty());
+        assert_eq!(out.len(), 2);
     }
 }

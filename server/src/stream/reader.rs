@@ -6,8 +6,9 @@
 //! - [`finished`]: a finished job's recording, every `/status` and `/diagnostics` message as
 //!   recorded, then [`Event::Unreadable`] if it stops being readable before its end.
 //! - [`catch_up`]: a running job's steps from its `.partial` (the part flushed so far, then
-//!   whatever the flusher writes out while it reads), until the hub's tail reaches back to the
-//!   next step; then [`Event::Resume`] with the tail after it and the live receiver.
+//!   whatever the flusher writes out while it reads), from a given step on, until the hub's
+//!   tail reaches back to the next step; then [`Event::Resume`] with the tail after it and the
+//!   live receiver.
 
 use std::fs::File;
 use std::ops::ControlFlow;
@@ -152,23 +153,35 @@ pub fn finished(
 }
 
 /// Catches a watcher of a running job up from its recording (`partial`, or `path` once it has
-/// been renamed) to the hub's tail; see the module's documentation. The permit is held until
-/// the watcher is handed over to the hub (or it takes no message for `stall`).
+/// been renamed) to the hub's tail, sending the steps from `from_step` on; see the module's
+/// documentation. The permit is held until the watcher is handed over to the hub (or it takes
+/// no message for `stall`).
 pub fn catch_up(
     hub: Arc<Hub>,
     partial: PathBuf,
     path: PathBuf,
+    from_step: u64,
     stall: Option<Duration>,
     permit: OwnedSemaphorePermit,
 ) -> mpsc::Receiver<Event> {
     let (tx, rx) = Out::new(stall);
     tokio::task::spawn_blocking(move || {
         let _permit = permit;
-        let mut next = 0u64;
-        let mut resumed = None;
+        let mut next = from_step;
+        // A watcher resuming at a step the tail still holds (or one not reached yet) needs
+        // nothing from the file.
+        let mut resumed = if from_step > 0 && hub.reaches(from_step) {
+            hub.try_resume(from_step)
+        } else {
+            None
+        };
         let mut gone = false;
         // The partial is renamed when the job ends; an open file reads on across the rename.
-        if let Ok(file) = File::open(&partial).or_else(|_| File::open(&path)) {
+        let file = match resumed {
+            Some(_) => None,
+            None => File::open(&partial).or_else(|_| File::open(&path)).ok(),
+        };
+        if let Some(file) = file {
             // Once the job is finished the file is final: one more read, then its end is the end.
             let mut finished_seen = false;
             let mut wait = || {

@@ -52,12 +52,12 @@ struct Outlet {
 }
 
 impl Outlet {
-    fn new(socket: WebSocket, every: u64) -> Outlet {
+    fn new(socket: WebSocket, decimator: Decimator) -> Outlet {
         let (sink, inbox) = socket.split();
         Outlet {
             sink,
             inbox,
-            decimator: Decimator::new(every),
+            decimator,
             ended: false,
         }
     }
@@ -110,9 +110,10 @@ async fn closed(inbox: &mut SplitStream<WebSocket>) {
 }
 
 /// Streams a live job: its messages so far (from the hub, or the recording and then the hub),
-/// then live messages; `lagged` when the watcher fell behind.
-pub async fn send_live(socket: WebSocket, start: Live, every: u64) {
-    let mut out = Outlet::new(socket, every);
+/// then live messages; `lagged` when the watcher fell behind. `decimator` picks the steps
+/// (`from_step`, `every`).
+pub async fn send_live(socket: WebSocket, start: Live, decimator: Decimator) {
+    let mut out = Outlet::new(socket, decimator);
     let (subscription, next) = match start {
         Live::Memory(subscription) => (subscription, 0),
         Live::Recording { head, mut events } => {
@@ -184,7 +185,7 @@ pub async fn send_live(socket: WebSocket, start: Live, every: u64) {
 }
 
 /// Streams a recording's messages from a reader (`first` already taken from it), paced by simulation time divided by `speed`
-/// (0: no pauses). A recording that does not end with a terminal status (unreadable from some
+/// (0: no pauses), the steps `decimator` picks. A recording that does not end with a terminal status (unreadable from some
 /// point, or cut short) is followed by `last`, the job's terminal status; an unreadable one
 /// is then closed with code 1011 and the reason.
 pub async fn send_recorded(
@@ -192,10 +193,10 @@ pub async fn send_recorded(
     mut first: Option<Event>,
     mut events: mpsc::Receiver<Event>,
     speed: f64,
-    every: u64,
+    decimator: Decimator,
     last: Timed,
 ) {
-    let mut out = Outlet::new(socket, every);
+    let mut out = Outlet::new(socket, decimator);
     let start = Instant::now();
     let mut t0 = None;
     let mut unreadable = None;
