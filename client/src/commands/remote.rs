@@ -7,7 +7,7 @@ use sph_proto::JobInfo;
 
 use super::Failure;
 use crate::api::Api;
-use crate::follow::{read_stream, Display};
+use crate::follow::{follow_job, Backoff, Display};
 
 /// `sph submit`'s arguments.
 #[derive(Debug, Args)]
@@ -92,11 +92,24 @@ pub fn submit(api: &Api, path: &Path, follow: bool, json: bool) -> Result<(), Fa
     watch_job(api, &job, None, json)
 }
 
+/// Follows the job's stream to its end, reconnecting (from the next step) when the connection
+/// drops before it; exit 1 unless the job succeeded.
 fn watch_job(api: &Api, job: &JobInfo, every: Option<u64>, json: bool) -> Result<(), Failure> {
-    let mut display = Display::new(json, job.t_end);
-    let query = every.map(|n| format!("every={n}")).unwrap_or_default();
-    let url = api.ws_url(&format!("/v1/jobs/{}/stream", job.id), &query);
-    read_stream(&url, api.token(), |m| display.show(m)).map_err(Failure::failed)?;
+    let url = api.ws_url(&format!("/v1/jobs/{}/stream", job.id), "");
+    let display = std::cell::RefCell::new(Display::new(json, job.t_end));
+    let followed = follow_job(
+        &url,
+        api.token(),
+        every,
+        Backoff::DEFAULT,
+        |line| display.borrow().note(line),
+        |m| display.borrow_mut().show(m),
+    );
+    let display = display.into_inner();
+    if let Err(e) = followed {
+        display.clear();
+        return Err(Failure::failed(format!("job {}: {e}", job.id)));
+    }
     if display.finish() {
         Ok(())
     } else {
