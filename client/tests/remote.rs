@@ -180,3 +180,137 @@ fn the_cli_sends_its_token_for_requests_and_streams() {
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("holds no token"), "{}", text(&o));
 }
+
+/// Not a test of its own: the `sphd` that `common::ChildSphd` runs in a child process (this
+/// binary run again), which a test can kill; a no-op in the test run itself.
+#[test]
+fn child_sphd() {
+    common::serve_if_child();
+}
+
+/// The dam break run long enough to be killed in the middle (about 6000 steps).
+fn long_dam_break() -> String {
+    let mut case: serde_json::Value =
+        serde_json::from_str(&common::preset("dam_break_2d")).unwrap();
+    case["time"]["end"] = 1.0.into();
+    case["output"]["frame_interval"] = 0.5.into();
+    case.to_string()
+}
+
+#[test]
+fn watch_sees_every_step_once_across_a_server_restart() {
+    use std::io::{BufRead, BufReader, Read};
+    use std::process::Stdio;
+    use std::sync::mpsc;
+    use std::time::{Duration, Instant};
+
+    let data = tempfile::tempdir().unwrap();
+    let port = common::free_port();
+    let sphd = common::ChildSphd::spawn("child_sphd", data.path(), port);
+    let r = reqwest::blocking::Client::new()
+        .post(format!("{}/v1/jobs", sphd.url))
+        .body(long_dam_break())
+        .send()
+        .unwrap();
+    assert_eq!(r.status().as_u16(), 202);
+    let job: sph_proto::JobInfo = r.json().unwrap();
+
+    let mut watcher = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["--server", &sphd.url, "--json", "watch", &job.id])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (tx, lines) = mpsc::channel();
+    let stdout = watcher.stdout.take().unwrap();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines() {
+            if tx.send(line.unwrap()).is_err() {
+                break;
+            }
+        }
+    });
+    let mut stderr = watcher.stderr.take().unwrap();
+    let stderr = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = stderr.read_to_string(&mut text);
+        text
+    });
+    let step_of = |line: &str| -> Option<u64> {
+        let m: serde_json::Value = serde_json::from_str(line).unwrap();
+        (m["type"] == "diagnostics").then(|| m["step"].as_u64().unwrap())
+    };
+
+    // Kill the server once the watcher has seen a few steps, and start another on its port.
+    let deadline = Instant::now() + Duration::from_secs(180);
+    let mut seen = Vec::new();
+    while seen.iter().filter_map(|l: &String| step_of(l)).count() < 50 {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match lines.recv_timeout(left) {
+            Ok(line) => seen.push(line),
+            Err(e) => panic!("the watcher saw {} lines: {e}", seen.len()),
+        }
+    }
+    let before_crash = seen.len();
+    sphd.kill();
+    let sphd = common::ChildSphd::spawn("child_sphd", data.path(), port);
+
+    // The watcher goes on to the job's terminal status, then exits.
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match lines.recv_timeout(left) {
+            Ok(line) => seen.push(line),
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            Err(e) => {
+                let _ = watcher.kill();
+                panic!("the watcher did not end: {e}; {} lines", seen.len());
+            }
+        }
+    }
+    let exit = loop {
+        if let Some(exit) = watcher.try_wait().unwrap() {
+            break exit;
+        }
+        assert!(Instant::now() < deadline, "the watcher did not exit");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let stderr = stderr.join().unwrap();
+    let after = reqwest::blocking::get(format!("{}/v1/jobs/{}", sphd.url, job.id))
+        .unwrap()
+        .json::<sph_proto::JobInfo>()
+        .unwrap();
+
+    assert!(
+        stderr.contains("connection lost; reconnecting (attempt 1)"),
+        "{stderr}"
+    );
+    assert!(seen.len() > before_crash, "nothing after the restart");
+    // Every step exactly once, in order, from 0.
+    let steps: Vec<u64> = seen.iter().filter_map(|l| step_of(l)).collect();
+    assert_eq!(steps, (0..steps.len() as u64).collect::<Vec<_>>());
+    // Each status once, the terminal one last: the job's status after the restart.
+    let statuses: Vec<serde_json::Value> = seen
+        .iter()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|m| m["type"] == "status")
+        .collect();
+    let last: serde_json::Value = serde_json::from_str(seen.last().unwrap()).unwrap();
+    assert_eq!(last["type"], "status", "{last}");
+    assert_eq!(last["status"], after.status.as_str());
+    assert!(after.status.is_terminal(), "{after:?}");
+    for (i, s) in statuses.iter().enumerate() {
+        assert!(!statuses[..i].contains(s), "{s} twice");
+    }
+    assert_eq!(statuses[0]["status"], "queued");
+    if after.status == sph_proto::JobStatus::Succeeded {
+        // A job resumed after the crash: it ran to its end and the watcher saw all of it.
+        assert!(exit.success(), "{stderr}");
+        assert_eq!(steps.last(), Some(&after.step));
+    } else {
+        // Failed "interrupted" at the last step it recorded: exit 1, the reason on stderr.
+        assert_eq!(after.status, sph_proto::JobStatus::Failed);
+        assert_eq!(exit.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("failed"), "{stderr}");
+        assert!(steps.len() >= 50);
+    }
+}

@@ -137,6 +137,102 @@ impl Drop for Server {
     }
 }
 
+/// A free port on 127.0.0.1 (bound, then released) for a server that must come back on it.
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// Where [`serve_if_child`] finds its data directory and port.
+const CHILD_DATA: &str = "SPH_E2E_CHILD_SPHD_DATA";
+const CHILD_PORT: &str = "SPH_E2E_CHILD_SPHD_PORT";
+
+/// A `sphd` in a child process, which a test can kill (SIGKILL) as a crash would: the test
+/// binary itself run again with only its test `test_name`, whose body is [`serve_if_child`].
+/// Killed when dropped.
+#[derive(Debug)]
+pub struct ChildSphd {
+    process: std::process::Child,
+    pub url: String,
+}
+
+impl ChildSphd {
+    /// Starts it on `data` and 127.0.0.1:`port` and waits (at most 30 s) until it answers.
+    pub fn spawn(test_name: &str, data: &std::path::Path, port: u16) -> ChildSphd {
+        let process = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([test_name, "--exact", "--nocapture", "--test-threads=1"])
+            .env(CHILD_DATA, data)
+            .env(CHILD_PORT, port.to_string())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut child = ChildSphd {
+            process,
+            url: format!("http://127.0.0.1:{port}"),
+        };
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while reqwest::blocking::get(format!("{}/v1/health", child.url))
+            .map(|r| r.status().as_u16())
+            .ok()
+            != Some(200)
+        {
+            if let Some(exit) = child.process.try_wait().unwrap() {
+                panic!("the child sphd exited: {exit}");
+            }
+            assert!(Instant::now() < deadline, "the child sphd did not come up");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        child
+    }
+
+    /// SIGKILL: no shutdown sequence, as in a crash; returns once the process is gone.
+    pub fn kill(mut self) {
+        self.stop();
+    }
+
+    fn stop(&mut self) {
+        let _ = self.process.kill();
+        let _ = self.process.wait();
+    }
+}
+
+impl Drop for ChildSphd {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+/// The body of the test that [`ChildSphd::spawn`] runs: in that child, serves on its data
+/// directory and port until killed; in the test run itself, returns at once.
+pub fn serve_if_child() {
+    let (Ok(data), Ok(port)) = (std::env::var(CHILD_DATA), std::env::var(CHILD_PORT)) else {
+        return;
+    };
+    let port: u16 = port.parse().unwrap();
+    let mut config = sph_server::Config::with_data(std::path::Path::new(&data));
+    config.threads = 1;
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    rt.block_on(async move {
+        // The port of a killed predecessor may take a moment to be free again.
+        let deadline = Instant::now() + Duration::from_secs(20);
+        let listener = loop {
+            match tokio::net::TcpListener::bind(("127.0.0.1", port)).await {
+                Ok(listener) => break listener,
+                Err(e) => {
+                    assert!(Instant::now() < deadline, "cannot bind port {port}: {e}");
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                }
+            }
+        };
+        sph_server::serve_until(listener, config, std::future::pending::<()>())
+            .await
+            .unwrap();
+    });
+}
+
 /// Reads a whole stream: every message until the server closes.
 pub async fn read_all(url: &str, mut on: impl FnMut(&StreamMessage)) -> Vec<StreamMessage> {
     use futures_util::StreamExt;
