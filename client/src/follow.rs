@@ -210,7 +210,9 @@ fn follow_with(
             ));
         }
         attempt += 1;
-        note(&format!("connection lost; reconnecting (attempt {attempt})…"));
+        note(&format!(
+            "connection lost; reconnecting (attempt {attempt})…"
+        ));
         std::thread::sleep(wait);
     }
 }
@@ -475,7 +477,11 @@ mod tests {
         assert!(e.contains("refused"), "{e}");
         assert_eq!(steps(&shown), [0]);
         // Bounded: 30 ms of waits of at most 4 ms each.
-        assert!(urls.len() >= 2 && urls.len() <= 40, "{} attempts", urls.len());
+        assert!(
+            urls.len() >= 2 && urls.len() <= 40,
+            "{} attempts",
+            urls.len()
+        );
     }
 
     #[test]

@@ -12,9 +12,7 @@ use super::data::open_recording;
 use super::{heavy_read, job_id};
 use crate::error::ApiError;
 use crate::state::AppState;
-use crate::stream::{
-    reader, send_live, send_recorded, Decimator, Event, Item, Live, Start, Timed,
-};
+use crate::stream::{reader, send_live, send_recorded, Decimator, Event, Item, Live, Start, Timed};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
