@@ -325,6 +325,16 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
         ),
         ("every=0", get(&format!("/v1/jobs/{id}/stream?every=0"))),
         (
+            "a negative from_step",
+            get(&format!("/v1/jobs/{id}/stream?from_step=-1")),
+        ),
+        (
+            "a from_step beyond u64",
+            get(&format!(
+                "/v1/jobs/{id}/stream?from_step=184467440737095516160"
+            )),
+        ),
+        (
             "a negative replay speed",
             get(&format!("/v1/jobs/{id}/replay?speed=-1")),
         ),
