@@ -6,11 +6,15 @@ use std::path::{Path, PathBuf};
 use sph_engine::Frame;
 use sph_proto::{Case, DiagnosticsRecord, JobStatus, StatusRecord};
 
+use std::time::Duration;
+
+use crate::checkpoint::{CheckpointDir, Written};
 use crate::recorder::{is_storage_full, RecordError, Recorder, NO_SPACE};
-use crate::run::{run_steps, Observer, ObserverError, RunError, RunSummary};
+use crate::resume::{Checkpointing, RunOptions, Start};
+use crate::run::{run_with, Observer, ObserverError, RunError, RunSummary};
 
 /// What to run.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug)]
 pub struct JobSpec<'a> {
     pub case: &'a Case,
     /// The case as submitted, stored in the recording so it replays on its own.
@@ -19,6 +23,11 @@ pub struct JobSpec<'a> {
     pub recording: Option<&'a Path>,
     /// Stop after this many steps, before the end time if need be (benchmarks).
     pub stop_after_steps: Option<u64>,
+    /// From the blocks, or from a checkpoint. A restart with a recording continues it
+    /// ([`Recorder::resume`]): the finished file holds every step once.
+    pub start: Start,
+    /// Where to write checkpoints, and the wall-clock interval between them.
+    pub checkpoints: Option<(&'a CheckpointDir, Option<Duration>)>,
 }
 
 /// How a job ended.
@@ -70,6 +79,18 @@ impl Observer for Tee<'_> {
     fn stop_reason(&self) -> Option<String> {
         self.inner.stop_reason()
     }
+    fn before_checkpoint(&mut self) -> Result<(), ObserverError> {
+        if let Some(r) = self.recorder.as_deref_mut() {
+            r.sync()?;
+        }
+        self.inner.before_checkpoint()
+    }
+    fn on_checkpoint(&mut self, written: &Written, t: f64) {
+        self.inner.on_checkpoint(written, t);
+    }
+    fn suspend_requested(&self) -> bool {
+        self.inner.suspend_requested()
+    }
 }
 
 /// Runs a job to its terminal status. Never panics on bad input; every failure ends up in the
@@ -81,8 +102,16 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         t,
         error: Some(e),
     };
+    let restart_step = match &spec.start {
+        Start::Restart(c) => Some(c.step()),
+        _ => None,
+    };
+    let opened = |path: &Path| match restart_step {
+        Some(step) => Recorder::resume(path, step),
+        None => Recorder::create(path, spec.case_json),
+    };
     let mut recorder = match spec.recording {
-        Some(path) => match Recorder::create(path, spec.case_json) {
+        Some(path) => match opened(path) {
             Ok(r) => Some(r),
             Err(e) => {
                 let reason = if is_storage_full(&e) {
@@ -112,8 +141,23 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         t: 0.0,
         error: None,
     };
-    let result = match tee.on_status(&running) {
-        Ok(()) => run_steps(spec.case, &mut tee, spec.stop_after_steps),
+    // A restarted recording holds its `running` already: only the observer hears it again.
+    let announced = if restart_step.is_some() {
+        tee.inner.on_status(&running)
+    } else {
+        tee.on_status(&running)
+    };
+    let options = RunOptions {
+        stop_after_steps: spec.stop_after_steps,
+        start: spec.start,
+        checkpoints: spec.checkpoints.map(|(dir, wall_interval)| Checkpointing {
+            dir,
+            case_json: spec.case_json,
+            wall_interval,
+        }),
+    };
+    let result = match announced {
+        Ok(()) => run_with(spec.case, &mut tee, options),
         Err(e) => Err(RunError::Output(e)),
     };
     let (step, t) = tee.last.map_or((0, 0.0), |d| (d.step, d.t));
@@ -126,6 +170,24 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
                 error: None,
             },
             Some(s),
+        ),
+        Err(RunError::Paused { step, t }) => (
+            StatusRecord {
+                status: JobStatus::Paused,
+                step,
+                t,
+                error: Some("paused: the wall-clock budget (time.max_wall_seconds) is spent".into()),
+            },
+            None,
+        ),
+        Err(RunError::Suspended { step, t }) => (
+            StatusRecord {
+                status: JobStatus::Running,
+                step,
+                t,
+                error: None,
+            },
+            None,
         ),
         Err(RunError::Cancelled { step }) => match tee.stop_reason() {
             Some(reason) => (failed(step, t, reason), None),
@@ -147,6 +209,17 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
     };
     let mut status = status;
     let mut recording = None;
+    if status.status == JobStatus::Running {
+        // Suspended: the recording stays `.partial`, synced, for the resumed run to continue.
+        if let Some(mut r) = recorder {
+            let _ = r.sync();
+        }
+        return JobOutcome {
+            status,
+            summary: None,
+            recording: None,
+        };
+    }
     if let Some(mut r) = recorder {
         let finished = r.status(&status).and_then(|()| r.finish());
         match finished {

@@ -56,6 +56,11 @@ pub trait Observer: Sync {
     }
     /// A checkpoint was written, of the state at simulation time `t`.
     fn on_checkpoint(&mut self, _written: &Written, _t: f64) {}
+    /// Polled between steps: `true` stops the run after a checkpoint, to be resumed from it
+    /// ([`RunError::Suspended`]; a server shutting down).
+    fn suspend_requested(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that ignores everything.
@@ -121,6 +126,9 @@ pub enum RunError {
     /// checkpoint.
     #[error("paused at step {step} (t = {t}): the wall-clock budget is spent")]
     Paused { step: u64, t: f64 },
+    /// Stopped after a checkpoint, to be resumed ([`Observer::suspend_requested`]).
+    #[error("suspended at step {step} after a checkpoint")]
+    Suspended { step: u64, t: f64 },
     #[error("{0}")]
     Checkpoint(CheckpointError),
     /// The checkpoint does not fit the case or is incomplete.
@@ -314,6 +322,16 @@ pub fn run_with(
             first,
             boundary_given: walls.given.is_some() && sim.wall_count() > 0,
         };
+        if observer.suspend_requested() {
+            if let Some(c) = &mut checkpoints {
+                let state = state(&sim);
+                c.write(&mut sim, state, Kind::Rolling, observer)?;
+                return Err(RunError::Suspended {
+                    step: sim.step_count(),
+                    t: sim.time(),
+                });
+            }
+        }
         if observer.cancelled() {
             if let Some(c) = &mut checkpoints {
                 let state = state(&sim);

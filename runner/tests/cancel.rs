@@ -119,6 +119,8 @@ fn cancel_at(case_json: &str, moment: Moment) -> (JobStatus, Option<u64>, Durati
                 case_json,
                 recording: Some(&recording),
                 stop_after_steps: None,
+                start: sph_runner::Start::Fresh,
+                checkpoints: None,
             },
             &mut watch,
         );
@@ -236,6 +238,8 @@ fn job_within(
                 case_json: &json,
                 recording: None,
                 stop_after_steps: None,
+                start: sph_runner::Start::Fresh,
+                checkpoints: None,
             },
             &mut watch,
         );

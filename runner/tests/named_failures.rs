@@ -27,6 +27,8 @@ fn a_non_finite_energy_fails_the_run_naming_it() {
             case_json: &text,
             recording: Some(&path),
             stop_after_steps: None,
+            start: sph_runner::Start::Fresh,
+            checkpoints: None,
         },
         &mut Quiet,
     );
@@ -76,6 +78,8 @@ fn a_gas_in_a_solid_box_under_gravity_starts() {
             case_json: &text,
             recording: None,
             stop_after_steps: Some(3),
+            start: sph_runner::Start::Fresh,
+            checkpoints: None,
         },
         &mut Quiet,
     );

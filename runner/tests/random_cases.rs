@@ -333,7 +333,7 @@ proptest! {
         };
         let mut watch = Watch { diagnostics: Vec::new(), deadline: Instant::now() + DEADLINE };
         let outcome = run_job(
-            JobSpec { case: &case, case_json: &text, recording: None, stop_after_steps: Some(STEPS) },
+            JobSpec { case: &case, case_json: &text, recording: None, stop_after_steps: Some(STEPS), start: sph_runner::Start::Fresh, checkpoints: None },
             &mut watch,
         );
         let status = &outcome.status;

@@ -62,6 +62,8 @@ fn record(path: &Path) -> Collect {
     let outcome = run_job(
         JobSpec {
             stop_after_steps: None,
+            start: sph_runner::Start::Fresh,
+            checkpoints: None,
             case: &case,
             case_json: CASE,
             recording: Some(path),
@@ -335,6 +337,8 @@ fn record_steps(path: &Path, case_json: &str, steps: u64) -> usize {
     let outcome = run_job(
         JobSpec {
             stop_after_steps: Some(steps),
+            start: sph_runner::Start::Fresh,
+            checkpoints: None,
             case: &case,
             case_json,
             recording: Some(path),

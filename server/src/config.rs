@@ -123,6 +123,17 @@ pub struct Config {
     #[arg(long, env = "SPHD_STREAM_TAIL", default_value_t = 4096,
           value_parser = clap::value_parser!(u64).range(2..))]
     pub stream_tail: u64,
+
+    /// Wall-clock seconds between a running job's checkpoints (besides its case's
+    /// `output.checkpoint_interval`); a job killed with the server resumes from its newest.
+    #[arg(long, env = "SPHD_CHECKPOINT_EVERY", default_value_t = 60,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub checkpoint_every: u64,
+
+    /// Rolling (wall-clock) checkpoints kept per job, newest first.
+    #[arg(long, env = "SPHD_CHECKPOINT_KEEP", default_value_t = 2,
+          value_parser = clap::value_parser!(u64).range(1..=100))]
+    pub checkpoint_keep: u64,
 }
 
 impl Config {

@@ -85,6 +85,8 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         stream_buffer: usize::try_from(config.stream_buffer).unwrap_or(usize::MAX),
         stream_tail: usize::try_from(config.stream_tail).unwrap_or(usize::MAX),
         min_free_bytes: config.min_free_bytes,
+        checkpoint_every: std::time::Duration::from_secs(config.checkpoint_every),
+        checkpoint_keep: config.checkpoint_keep as usize,
     };
     let jobs = Arc::new(Manager::open(store, pool, settings)?);
     jobs.start();

@@ -4,12 +4,11 @@
 mod common;
 
 use std::fs;
-use std::io::{BufRead, BufReader};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::{config, final_status, steps, watch, Server, SMALL_CASE};
+use common::{config, final_status, spawn_sphd, spawn_sphd_with, steps, watch, Server, SMALL_CASE};
 use reqwest::StatusCode;
 use sph_proto::{JobInfo, JobStatus, StreamMessage};
 
@@ -220,34 +219,6 @@ async fn jobs_whose_status_is_broken_are_listed_failed_and_can_be_deleted() {
         assert!(!dir(&job.id).exists());
     }
     server.stop().await;
-}
-
-/// Runs the real `sphd` binary; returns it and its address (read from its log).
-fn spawn_sphd(data: &Path) -> (Child, String) {
-    spawn_sphd_with(data, &[])
-}
-
-/// `spawn_sphd` with more flags.
-fn spawn_sphd_with(data: &Path, flags: &[&str]) -> (Child, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sphd"))
-        .args(["--bind", "127.0.0.1:0", "--threads", "1"])
-        .args(flags)
-        .arg("--data")
-        .arg(data)
-        .env("RUST_LOG", "info")
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let address = loop {
-        let line = lines.next().expect("sphd logs its address").unwrap();
-        if let Some(rest) = line.split("address=").nth(1) {
-            break rest.split_whitespace().next().unwrap().to_string();
-        }
-    };
-    // Keep draining its log so that it never blocks on a full pipe.
-    std::thread::spawn(move || lines.for_each(drop));
-    (child, address)
 }
 
 #[tokio::test]

@@ -114,6 +114,8 @@ pub fn run(
         case_json: &case_json,
         recording,
         stop_after_steps: steps,
+        start: sph_runner::Start::Fresh,
+        checkpoints: None,
     };
     // The pool is this run's alone: keep its threads awake between the passes of a step.
     let outcome = pool.install(|| {

@@ -25,6 +25,7 @@ mod error;
 mod flusher;
 mod paths;
 mod point_cloud;
+mod resume;
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -47,6 +48,7 @@ use flusher::{flusher, Shared, State};
 pub use paths::{final_path, partial_path};
 pub(crate) use paths::sync_dir;
 pub use point_cloud::point_cloud;
+pub use resume::resume_source_path;
 
 /// Target uncompressed size of a chunk. 1 MiB holds a few thousand diagnostics messages or a
 /// frame of ~12 000 particles; a frame larger than this gets a chunk of its own.
@@ -110,6 +112,8 @@ pub struct Recorder {
     last_log_time: u64,
     /// Reused encoding buffer of the point clouds.
     buf: Vec<u8>,
+    /// The file, for [`Recorder::sync`].
+    file: File,
 }
 
 impl std::fmt::Debug for Recorder {
@@ -177,6 +181,19 @@ impl Recorder {
         })?;
         w.flush()?;
 
+        Self::start(path, partial, w, sync_handle, channels, 0, log_time(0.0))
+    }
+
+    /// A recorder writing on with `w` (its schemas and channels in place): the flusher started.
+    fn start(
+        path: &Path,
+        partial: PathBuf,
+        w: McapWriter,
+        sync_handle: File,
+        channels: Channels,
+        status_sequence: u32,
+        last_log_time: u64,
+    ) -> Result<Self, RecordError> {
         let shared = Arc::new(Shared {
             state: Mutex::new(State {
                 writer: Some(w),
@@ -187,6 +204,7 @@ impl Recorder {
             }),
             wake: Condvar::new(),
         });
+        let file = sync_handle.try_clone()?;
         let flusher = {
             let shared = Arc::clone(&shared);
             std::thread::Builder::new()
@@ -199,9 +217,10 @@ impl Recorder {
             shared,
             flusher: Some(flusher),
             channels,
-            status_sequence: 0,
-            last_log_time: log_time(0.0),
+            status_sequence,
+            last_log_time,
             buf: Vec::new(),
+            file,
         })
     }
 
@@ -298,6 +317,14 @@ impl Recorder {
         w.flush()?;
         st.dirty = false;
         st.last_flush = Instant::now();
+        Ok(())
+    }
+
+    /// [`Self::flush`], then the file's data on the disk (before a checkpoint: a run resumed
+    /// from it finds every earlier step in the recording, even after a power loss).
+    pub fn sync(&mut self) -> Result<(), RecordError> {
+        self.flush()?;
+        self.file.sync_data()?;
         Ok(())
     }
 

@@ -33,7 +33,7 @@ pub use decode::frame_from_cloud;
 pub(crate) use decode::{Decoder, Kind};
 pub use recover::{recover, recover_partial, Recovered};
 pub(crate) use scan::scan_file;
-use scan::scan_records;
+pub(crate) use scan::scan_records;
 
 /// A whole recording, decoded.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -17,7 +17,7 @@ const READ_SIZE_LIMIT: usize = 4 << 20;
 
 /// Reads `path`'s records linearly, handing each to `f`. A lenient read ends at the first record
 /// that cannot be read instead of failing; errors of `f` always propagate.
-pub(super) fn scan_records(
+pub(crate) fn scan_records(
     path: &Path,
     lenient: bool,
     f: impl FnMut(Record<'_>) -> Result<ControlFlow<()>, RecordError>,

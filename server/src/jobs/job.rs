@@ -62,6 +62,13 @@ impl Job {
         info.t = t;
     }
 
+    /// Records the job's newest checkpoint and returns the updated info.
+    pub fn checkpointed(&self, checkpoint: sph_proto::CheckpointInfo) -> JobInfo {
+        let mut info = lock(&self.info);
+        info.checkpoint = Some(checkpoint);
+        info.clone()
+    }
+
     /// Applies a status change and returns the updated info.
     pub fn apply(&self, s: &StatusRecord) -> JobInfo {
         let mut info = lock(&self.info);

@@ -28,6 +28,10 @@ pub struct Settings {
     pub stream_tail: usize,
     /// Submissions are refused (507) while the data directory has less free space than this.
     pub min_free_bytes: u64,
+    /// Wall time between a running job's rolling checkpoints.
+    pub checkpoint_every: Duration,
+    /// Rolling checkpoints kept per job.
+    pub checkpoint_keep: usize,
 }
 
 #[derive(Debug)]
@@ -49,8 +53,55 @@ impl Manager {
     pub fn open(store: Store, pool: rayon::ThreadPool, settings: Settings) -> anyhow::Result<Self> {
         let mut queue = Queue::new(settings.max_jobs, settings.max_queue);
         let mut jobs = BTreeMap::new();
-        // By id, that is in creation order.
-        for mut info in store.load_all(crate::recorded::recover)? {
+        // Jobs that were running resume first, then those that were waiting, each by id (in
+        // creation order).
+        let mut resumed = Vec::new();
+        for loaded in store.load_all(crate::recorded::recover)? {
+            let mut info = loaded.info;
+            if let Some(checkpoint) = loaded.resume {
+                match requeue(&store, &info, &settings) {
+                    Ok((case, case_json)) => {
+                        info.resumed.push(sph_proto::Resumed {
+                            from_step: checkpoint.step(),
+                            at: crate::ids::now_rfc3339(),
+                            why: "restart".into(),
+                        });
+                        info.step = checkpoint.step();
+                        info.t = checkpoint.time();
+                        if let Err(e) = store.write_status(&info) {
+                            tracing::warn!(error = format!("{e:#}"), "status not written");
+                        }
+                        let hub = Arc::new(Hub::with_tail(settings.stream_buffer, settings.stream_tail));
+                        hub.publish(&StreamMessage::Status(StatusRecord {
+                            status: JobStatus::Running,
+                            step: checkpoint.step(),
+                            t: checkpoint.time(),
+                            error: None,
+                        }));
+                        let job = Arc::new(Job::new(info.clone(), Some(Arc::clone(&hub))));
+                        tracing::info!(job = info.id, from_step = checkpoint.step(), "resumed");
+                        resumed.push(Pending {
+                            job: Arc::clone(&job),
+                            case,
+                            case_json,
+                            start: sph_runner::Start::Restart(Box::new(checkpoint)),
+                        });
+                        jobs.insert(info.id.clone(), job);
+                        continue;
+                    }
+                    Err(why) => {
+                        tracing::warn!(job = info.id, error = why, "running job not resumed");
+                        let failed = StatusRecord {
+                            status: JobStatus::Failed,
+                            step: info.step,
+                            t: info.t,
+                            error: Some(why),
+                        };
+                        super::job::apply_status(&mut info, &failed);
+                        let _ = store.write_status(&info);
+                    }
+                }
+            }
             if info.status == JobStatus::Queued {
                 match requeue(&store, &info, &settings) {
                     Ok((case, case_json)) => {
@@ -62,6 +113,7 @@ impl Manager {
                             job: Arc::clone(&job),
                             case,
                             case_json,
+                            start: sph_runner::Start::Fresh,
                         });
                         jobs.insert(info.id.clone(), job);
                         continue;
@@ -85,6 +137,7 @@ impl Manager {
             }
             jobs.insert(info.id.clone(), Arc::new(Job::new(info, None)));
         }
+        queue.resume_first(resumed);
         Ok(Manager {
             jobs: RwLock::new(jobs),
             queue: Mutex::new(queue),
@@ -181,6 +234,7 @@ impl Manager {
                     job,
                     case,
                     case_json,
+                    start: sph_runner::Start::Fresh,
                 })
                 .map_err(|QueueFull(n)| ApiError::QueueFull(n))?;
         }

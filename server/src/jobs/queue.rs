@@ -14,6 +14,8 @@ pub struct Pending {
     pub job: Arc<Job>,
     pub case: Case,
     pub case_json: String,
+    /// From the blocks, or from a checkpoint (a job resumed after a restart, or continued).
+    pub start: sph_runner::Start,
 }
 
 /// The queue refused a job: this many are already waiting.
@@ -58,6 +60,14 @@ impl Queue {
     /// once and is not refused now.
     pub fn requeue(&mut self, job: Pending) {
         self.waiting.push_back(job);
+    }
+
+    /// Puts a job ahead of every waiting one: a job that was running when the server stopped
+    /// takes a slot again before those that were waiting.
+    pub fn resume_first(&mut self, jobs: Vec<Pending>) {
+        for job in jobs.into_iter().rev() {
+            self.waiting.push_front(job);
+        }
     }
 
     /// The next job to start, if a slot is free; it then counts as running.
@@ -120,6 +130,7 @@ mod tests {
             job: Arc::new(Job::new(info, None)),
             case: parse_case(CASE, &Limits::default()).unwrap(),
             case_json: CASE.into(),
+            start: sph_runner::Start::Fresh,
         }
     }
 

@@ -44,14 +44,18 @@ fn drive(manager: &Manager, pending: Pending) {
         job,
         case,
         case_json,
+        start,
     } = pending;
     let span = tracing::info_span!("job", id = job.id);
     let _entered = span.enter();
     tracing::info!(particles = case.particle_count(), "job started");
     let recording = manager.store.recording(&job.id);
     let mut observer = JobObserver::new(manager, &job);
+    let checkpoints = manager.store.checkpoints(&job.id, manager.settings.checkpoint_keep);
     let spec = JobSpec {
         stop_after_steps: None,
+        start,
+        checkpoints: Some((&checkpoints, Some(manager.settings.checkpoint_every))),
         case: &case,
         case_json: &case_json,
         recording: Some(&recording),
@@ -64,6 +68,15 @@ fn drive(manager: &Manager, pending: Pending) {
         })
     }));
     match outcome {
+        Ok(outcome) if outcome.status.status == JobStatus::Running => {
+            // Suspended by the shutdown after a checkpoint: still running on disk, resumed at
+            // the next start.
+            job.progress(outcome.status.step, outcome.status.t);
+            if let Err(e) = manager.store.write_status(&job.info()) {
+                tracing::error!(error = format!("{e:#}"), "cannot write the job status");
+            }
+            tracing::info!(step = outcome.status.step, "job suspended at a checkpoint");
+        }
         Ok(outcome) => tracing::info!(
             status = outcome.status.status.as_str(),
             step = outcome.status.step,
@@ -168,9 +181,26 @@ impl Observer for JobObserver {
         Ok(())
     }
 
-    /// A user's cancel, or the server shutting down.
+    /// A user's cancel.
     fn cancelled(&self) -> bool {
-        self.job.cancel_requested() || self.stopping.load(Ordering::Relaxed)
+        self.job.cancel_requested()
+    }
+
+    /// The server shutting down: the job stops at its next step after a checkpoint, to resume
+    /// at the next start.
+    fn suspend_requested(&self) -> bool {
+        self.stopping.load(Ordering::Relaxed)
+    }
+
+    fn on_checkpoint(&mut self, written: &sph_runner::checkpoint::Written, t: f64) {
+        let info = self.job.checkpointed(sph_proto::CheckpointInfo {
+            step: written.step,
+            t,
+            bytes: written.bytes,
+        });
+        if let Err(e) = self.store.write_status(&info) {
+            tracing::error!(error = format!("{e:#}"), "cannot write the job status");
+        }
     }
 
     /// A stop that is not the user's cancel is the server's shutdown.

@@ -1,6 +1,8 @@
 //! Jobs on disk: `DATA/jobs/{id}/case.json` (the case as submitted), `status.json` (the
-//! `JobInfo`, replaced atomically on every status change) and `recording.mcap` (written as
-//! `recording.mcap.partial` until the job ends).
+//! `JobInfo`, replaced atomically on every status change), `recording.mcap` (written as
+//! `recording.mcap.partial` until the job ends) and `checkpoints/` (runner/src/checkpoint/).
+//! At start-up a job that was running resumes from its newest checkpoint that reads back whole
+//! and that its recording reaches; without one it is failed "interrupted".
 //!
 //! A full disk must not lose jobs: a failed write removes its temporary file, a failed create
 //! removes the job's directory, a status that cannot be replaced atomically is overwritten in
@@ -12,7 +14,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use sph_proto::{JobInfo, JobStatus, StatusRecord};
-use sph_runner::recorder::is_storage_full;
+use sph_runner::checkpoint::{Checkpoint, CheckpointDir};
+use sph_runner::recorder::{is_storage_full, resume_source_path};
 
 use super::job::apply_status;
 
@@ -22,6 +25,15 @@ const CASE: &str = "case.json";
 const STATUS: &str = "status.json";
 const RECORDING: &str = "recording.mcap";
 const PARTIAL: &str = "recording.mcap.partial";
+const CHECKPOINTS: &str = "checkpoints";
+
+/// A job found on disk at start-up.
+#[derive(Debug)]
+pub struct Loaded {
+    pub info: JobInfo,
+    /// The checkpoint a job that was running resumes from.
+    pub resume: Option<Checkpoint>,
+}
 
 /// Why a job was failed at start-up.
 pub const INTERRUPTED: &str = "interrupted";
@@ -50,6 +62,11 @@ impl Store {
 
     pub fn partial(&self, id: &str) -> PathBuf {
         self.dir(id).join(PARTIAL)
+    }
+
+    /// The job's checkpoints, of which `keep` rolling ones are kept.
+    pub fn checkpoints(&self, id: &str, keep: usize) -> CheckpointDir {
+        CheckpointDir::new(self.dir(id).join(CHECKPOINTS), keep)
     }
 
     pub fn case(&self, id: &str) -> PathBuf {
@@ -106,7 +123,7 @@ impl Store {
     pub fn load_all(
         &self,
         recover: impl Fn(&Path, &str) -> anyhow::Result<StatusRecord>,
-    ) -> anyhow::Result<Vec<JobInfo>> {
+    ) -> anyhow::Result<Vec<Loaded>> {
         let mut jobs = Vec::new();
         let entries =
             fs::read_dir(&self.root).with_context(|| format!("reading {}", self.root.display()))?;
@@ -117,17 +134,29 @@ impl Store {
                 tracing::warn!(path = %entry.path().display(), "not a job directory, skipped");
                 continue;
             };
-            let info = match self.read_status(id) {
+            let loaded = match self.read_status(id) {
                 Ok(info) => self.settle(info, &recover),
                 Err(e) => {
                     tracing::warn!(job = id, error = format!("{e:#}"), "job status unreadable");
-                    self.unreadable(id, &format!("{e:#}"))
+                    Loaded {
+                        info: self.unreadable(id, &format!("{e:#}")),
+                        resume: None,
+                    }
                 }
             };
-            jobs.push(info);
+            jobs.push(loaded);
         }
-        jobs.sort_by(|a, b| a.id.cmp(&b.id));
+        jobs.sort_by(|a, b| a.info.id.cmp(&b.info.id));
         Ok(jobs)
+    }
+
+    /// [`Store::load_all`]'s infos alone.
+    #[cfg(test)]
+    fn load_all_infos(
+        &self,
+        recover: impl Fn(&Path, &str) -> anyhow::Result<StatusRecord>,
+    ) -> anyhow::Result<Vec<JobInfo>> {
+        Ok(self.load_all(recover)?.into_iter().map(|l| l.info).collect())
     }
 
     fn read_status(&self, id: &str) -> anyhow::Result<JobInfo> {
@@ -145,12 +174,30 @@ impl Store {
         &self,
         mut info: JobInfo,
         recover: &impl Fn(&Path, &str) -> anyhow::Result<StatusRecord>,
-    ) -> JobInfo {
+    ) -> Loaded {
         let id = info.id.clone();
+        let mut reason = INTERRUPTED.to_string();
+        if info.status == JobStatus::Running {
+            match self.resume_point(&id) {
+                Ok(Some(checkpoint)) => {
+                    return Loaded {
+                        info,
+                        resume: Some(checkpoint),
+                    }
+                }
+                Ok(None) => {}
+                Err(why) => reason = format!("{INTERRUPTED}: {why}"),
+            }
+        }
         let partial = self.partial(&id);
+        let source = resume_source_path(&self.recording(&id));
+        if source.exists() && !partial.exists() {
+            // A resume that was cut short: the earlier recording is the one to keep.
+            let _ = fs::rename(&source, &partial);
+        }
         let mut recorded_end = None;
         if partial.exists() && !self.recording(&id).exists() {
-            match recover(&partial, INTERRUPTED) {
+            match recover(&partial, &reason) {
                 Ok(end) => recorded_end = Some(end).filter(|s| s.status.is_terminal()),
                 Err(e) => tracing::warn!(
                     job = id,
@@ -167,7 +214,7 @@ impl Store {
                 status: JobStatus::Failed,
                 step: info.step,
                 t: info.t,
-                error: Some(INTERRUPTED.into()),
+                error: Some(reason.clone()),
             });
             tracing::warn!(
                 job = id,
@@ -180,7 +227,51 @@ impl Store {
                 tracing::warn!(job = id, error = format!("{e:#}"), "status not written");
             }
         }
-        info
+        Loaded { info, resume: None }
+    }
+
+    /// The checkpoint a job that was running resumes from: the newest that reads back whole at
+    /// a step its recording reaches (the recording is continued from it). `None` without
+    /// checkpoints, or when the recording already ends the run; an error naming why when
+    /// there are checkpoints but none will do.
+    fn resume_point(&self, id: &str) -> Result<Option<Checkpoint>, String> {
+        let dir = self.checkpoints(id, 1);
+        if dir.list().is_empty() {
+            return Ok(None);
+        }
+        let recording = self.recording(id);
+        let source = [resume_source_path(&recording), self.partial(id)]
+            .into_iter()
+            .find(|p| p.exists())
+            .ok_or("its recording is missing")?;
+        let mut last_step = None;
+        let mut ended = false;
+        let _ = sph_runner::recording::for_each_message_lenient(&source, |_, m| {
+            match m {
+                sph_runner::recording::Message::Diagnostics(d) => last_step = Some(d.step),
+                sph_runner::recording::Message::Status(s) => ended |= s.status.is_terminal(),
+                _ => {}
+            }
+            std::ops::ControlFlow::Continue(())
+        });
+        if ended {
+            return Ok(None);
+        }
+        let last_step = last_step.ok_or("its recording holds no step")?;
+        let (checkpoint, skipped) = dir.newest_valid(Some(last_step));
+        for e in &skipped {
+            tracing::warn!(job = id, error = %e, "checkpoint passed over");
+        }
+        match checkpoint {
+            Some(c) => Ok(Some(c)),
+            None => Err(format!(
+                "no checkpoint to resume from at or before step {last_step}, the last recorded{}",
+                skipped
+                    .iter()
+                    .map(|e| format!("; {e}"))
+                    .collect::<String>()
+            )),
+        }
     }
 
     /// A failed job standing for a directory without a readable status: named after its case
@@ -294,7 +385,7 @@ mod tests {
         fs::create_dir(tmp.path().join("jobs/junk")).unwrap();
         let recovered = std::cell::RefCell::new(Vec::new());
         let jobs = store
-            .load_all(|p, reason| {
+            .load_all_infos(|p, reason| {
                 recovered
                     .borrow_mut()
                     .push((p.to_path_buf(), reason.to_string()));
@@ -317,13 +408,13 @@ mod tests {
         );
         // The interruption is persisted.
         let again = store
-            .load_all(|_, _| anyhow::bail!("no partial here"))
+            .load_all_infos(|_, _| anyhow::bail!("no partial here"))
             .unwrap();
         assert_eq!(again[1].error.as_deref(), Some(INTERRUPTED));
         store.remove(&a).unwrap();
         assert_eq!(
             store
-                .load_all(|_, _| anyhow::bail!("no partial here"))
+                .load_all_infos(|_, _| anyhow::bail!("no partial here"))
                 .unwrap()
                 .len(),
             1
@@ -349,7 +440,7 @@ mod tests {
         fs::write(store.dir(&corrupt).join(STATUS), b"{ torn").unwrap();
         fs::create_dir(store.dir(&missing)).unwrap();
         let jobs = store
-            .load_all(|_, _| anyhow::bail!("no partial here"))
+            .load_all_infos(|_, _| anyhow::bail!("no partial here"))
             .unwrap();
         let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
         assert_eq!(ids, [&queued, &corrupt, &missing]);

@@ -247,3 +247,33 @@ pub fn final_status(messages: &[StreamMessage]) -> JobStatus {
         other => panic!("the stream ends with {other:?}, not a status"),
     }
 }
+
+/// Runs the real `sphd` binary; returns it and its address (read from its log).
+pub fn spawn_sphd(data: &Path) -> (std::process::Child, String) {
+    spawn_sphd_with(data, &[])
+}
+
+/// `spawn_sphd` with more flags.
+pub fn spawn_sphd_with(data: &Path, flags: &[&str]) -> (std::process::Child, String) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sphd"))
+        .args(["--bind", "127.0.0.1:0", "--threads", "1"])
+        .args(flags)
+        .arg("--data")
+        .arg(data)
+        .env("RUST_LOG", "info")
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::BufRead;
+    let mut lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+    let address = loop {
+        let line = lines.next().expect("sphd logs its address").unwrap();
+        if let Some(rest) = line.split("address=").nth(1) {
+            break rest.split_whitespace().next().unwrap().to_string();
+        }
+    };
+    // Keep draining its log so that it never blocks on a full pipe.
+    std::thread::spawn(move || lines.for_each(drop));
+    (child, address)
+}
+
