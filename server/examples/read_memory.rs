@@ -277,6 +277,8 @@ fn write_job(data: &Path, steps: u64) -> anyhow::Result<String> {
         started: Some("2026-01-01T00:00:01Z".into()),
         finished: Some("2026-01-01T00:00:02Z".into()),
         error: None,
+        resumed: Vec::new(),
+        checkpoint: None,
     };
     std::fs::write(dir.join("status.json"), serde_json::to_vec(&info)?)?;
     Ok(id)

@@ -131,8 +131,8 @@ async fn shutdown_signal() {
 }
 
 /// Serves until `shutdown` resolves. Then it stops accepting connections and jobs, stops
-/// each running job at its next step (failed "interrupted: the server shut down", its
-/// recording finished and closed), lets the requests in flight finish, and returns once all
+/// each running job at its next step after a checkpoint (it stays `running` on disk, its
+/// recording `.partial`, and resumes at the next start), lets the requests in flight finish, and returns once all
 /// that is done or `--shutdown-grace-seconds` have passed, whichever comes first. Queued jobs
 /// stay queued on disk and run after the next start.
 pub async fn serve_until(

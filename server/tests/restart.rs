@@ -1,5 +1,7 @@
-//! Jobs survive a restart of the server; jobs interrupted by a crash are failed "interrupted"
-//! and their partial recordings recovered.
+//! Jobs survive a restart of the server: a stopped server suspends its running job at a
+//! checkpoint and resumes it first; a job interrupted without a checkpoint it can resume from is
+//! failed "interrupted" and its partial recording recovered (server/tests/resume.rs: resuming
+//! after a crash).
 
 mod common;
 
@@ -79,7 +81,11 @@ async fn jobs_left_running_are_failed_interrupted_and_queued_ones_run() {
     let server = Server::start(config(data.path())).await;
     let after = server.job(&a.id).await;
     assert_eq!(after.status, JobStatus::Failed);
-    assert_eq!(after.error.as_deref(), Some("interrupted"));
+    // It left checkpoints, but no recording to continue.
+    assert_eq!(
+        after.error.as_deref(),
+        Some("interrupted: its recording is missing")
+    );
     assert!(after.finished.is_some());
     let (messages, closed) = watch(&server.ws(&format!("/v1/jobs/{}/stream", a.id))).await;
     assert!(closed);
@@ -106,7 +112,7 @@ async fn jobs_left_running_are_failed_interrupted_and_queued_ones_run() {
     let server = Server::start(config(data.path())).await;
     assert_eq!(
         server.job(&a.id).await.error.as_deref(),
-        Some("interrupted")
+        Some("interrupted: its recording is missing")
     );
     server.stop().await;
 }
@@ -131,7 +137,7 @@ fn finished_at(info: &JobInfo) -> (String, f64) {
 }
 
 #[tokio::test]
-async fn a_stopped_server_closes_its_running_job_and_requeues_the_waiting_ones_in_order() {
+async fn a_stopped_server_suspends_its_running_job_and_requeues_the_waiting_ones_in_order() {
     let data = tempfile::tempdir().unwrap();
     let server = Server::start(config(data.path())).await;
     let running = server.submit(&common::case_until(1000.0)).await;
@@ -147,23 +153,26 @@ async fn a_stopped_server_closes_its_running_job_and_requeues_the_waiting_ones_i
         .await;
     server.stop().await;
 
+    // The running job is suspended at a checkpoint, its recording left to be continued.
     let dir = data.path().join("jobs").join(&running.id);
     let stored: JobInfo =
         serde_json::from_slice(&fs::read(dir.join("status.json")).unwrap()).unwrap();
-    assert_eq!(stored.status, JobStatus::Failed);
-    assert_eq!(
-        stored.error.as_deref(),
-        Some("interrupted: the server shut down")
-    );
-    assert!(dir.join("recording.mcap").exists());
-    assert!(!dir.join("recording.mcap.partial").exists());
+    assert_eq!(stored.status, JobStatus::Running);
+    assert_eq!(stored.checkpoint.map(|c| c.step), Some(stored.step));
+    assert!(dir.join("recording.mcap.partial").exists());
     for job in &waiting {
         let path = data.path().join("jobs").join(&job.id).join("status.json");
         let stored: JobInfo = serde_json::from_slice(&fs::read(path).unwrap()).unwrap();
         assert_eq!(stored.status, JobStatus::Queued, "{stored:?}");
     }
 
+    // It resumes first, from that checkpoint; cancelled, it frees the slot for the others.
     let server = Server::start(config(data.path())).await;
+    let resumed = server.job(&running.id).await;
+    assert_eq!(resumed.status, JobStatus::Running);
+    assert_eq!(resumed.resumed.len(), 1);
+    assert_eq!(resumed.resumed[0].from_step, stored.step);
+    assert_eq!(server.cancel(&running.id).await.status(), StatusCode::ACCEPTED);
     let mut done = Vec::new();
     for job in &waiting {
         let info = server.wait_finished(&job.id).await;
@@ -285,7 +294,7 @@ async fn a_killed_server_recovers_the_recording_of_its_running_job() {
 }
 
 #[tokio::test]
-async fn sigterm_closes_the_running_job_within_the_grace_period_and_keeps_the_queue() {
+async fn sigterm_suspends_the_running_job_within_the_grace_period_and_keeps_the_queue() {
     let grace = Duration::from_secs(30);
     let data = tempfile::tempdir().unwrap();
     let (mut sphd, address) = spawn_sphd_with(
@@ -339,29 +348,29 @@ async fn sigterm_closes_the_running_job_within_the_grace_period_and_keeps_the_qu
     let dir = data.path().join("jobs").join(&running.id);
     let stored: JobInfo =
         serde_json::from_slice(&fs::read(dir.join("status.json")).unwrap()).unwrap();
-    assert_eq!(stored.status, JobStatus::Failed);
-    assert_eq!(
-        stored.error.as_deref(),
-        Some("interrupted: the server shut down")
-    );
-    assert!(!dir.join("recording.mcap.partial").exists());
-    let recording = sph_runner::recording::read(&dir.join("recording.mcap")).unwrap();
-    let recorded: Vec<u64> = recording.diagnostics.iter().map(|d| d.step).collect();
+    // Suspended at a checkpoint of its last step, the recording synced up to it.
+    assert_eq!(stored.status, JobStatus::Running);
+    assert_eq!(stored.checkpoint.map(|c| c.step), Some(stored.step));
+    let partial = dir.join("recording.mcap.partial");
+    let mut recorded = Vec::new();
+    sph_runner::recording::for_each_message_lenient(&partial, |_, m| {
+        if let sph_runner::recording::Message::Diagnostics(d) = m {
+            recorded.push(d.step);
+        }
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
     assert!(recorded.len() > 2000, "{} steps recorded", recorded.len());
     assert_eq!(recorded, (0..=stored.step).collect::<Vec<_>>());
-    let end = recording.statuses.last().unwrap();
-    assert_eq!(
-        (end.status, end.error.as_deref(), end.step),
-        (JobStatus::Failed, stored.error.as_deref(), stored.step)
+    // The watcher's stream ends without a terminal status: it reconnects to the resumed job.
+    let (messages, _) = watcher.await.unwrap();
+    assert!(
+        !messages
+            .iter()
+            .any(|m| matches!(m, StreamMessage::Status(s) if s.status.is_terminal())),
+        "{:?}",
+        messages.last()
     );
-    let (messages, closed) = watcher.await.unwrap();
-    assert!(closed, "the stream was closed normally");
-    match messages.last() {
-        Some(StreamMessage::Status(s)) => {
-            assert_eq!((s.status, s.step), (JobStatus::Failed, stored.step))
-        }
-        other => panic!("the stream ends with {other:?}"),
-    }
     let waiting = data
         .path()
         .join("jobs")

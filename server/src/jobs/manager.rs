@@ -48,8 +48,9 @@ pub struct Manager {
 }
 
 impl Manager {
-    /// Loads every job of `store` (failing those that were interrupted while running, queuing
-    /// again, in their original order, those that were waiting); [`Manager::start`] starts them.
+    /// Loads every job of `store` (resuming those that were running from their newest usable
+    /// checkpoint, failing those that have none, queuing again, in their original order, those
+    /// that were waiting); [`Manager::start`] starts them.
     pub fn open(store: Store, pool: rayon::ThreadPool, settings: Settings) -> anyhow::Result<Self> {
         let mut queue = Queue::new(settings.max_jobs, settings.max_queue);
         let mut jobs = BTreeMap::new();
@@ -155,8 +156,8 @@ impl Manager {
     }
 
     /// The server is shutting down: submissions are refused, no queued job starts (they stay
-    /// queued on disk for the next start), and each running job stops at its next step,
-    /// failed "interrupted: the server shut down", its recording finished.
+    /// queued on disk for the next start), and each running job stops at its next step after a
+    /// checkpoint, to resume first at the next start.
     pub fn shut_down(&self) {
         self.stopping.store(true, Ordering::Relaxed);
         let (running, queued) = self.load();
