@@ -66,7 +66,7 @@ enum Command {
 fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
     let json = global.json;
     match command {
-        Command::Run(a) => commands::run(&a.case, a.output.as_deref(), a.threads, a.steps, json),
+        Command::Run(a) => commands::run(&a, json),
         Command::Validate(a) => commands::validate(&a.case, json),
         Command::Schema => {
             println!("{}", sph_proto::case_schema_text());

@@ -91,6 +91,9 @@ impl Observer for Tee<'_> {
     fn suspend_requested(&self) -> bool {
         self.inner.suspend_requested()
     }
+    fn cancel_pending(&self) -> bool {
+        self.inner.cancel_pending()
+    }
 }
 
 /// Runs a job to its terminal status. Never panics on bad input; every failure ends up in the
@@ -102,12 +105,14 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         t,
         error: Some(e),
     };
-    let restart_step = match &spec.start {
-        Start::Restart(c) => Some(c.step()),
+    // A restart continues the recording of the run that wrote the checkpoint, where there is
+    // one; otherwise (or for a branch) the recording starts at the run's first step.
+    let restart_step = match (&spec.start, spec.recording) {
+        (Start::Restart(c), Some(path)) if has_earlier_recording(path) => Some(c.step()),
         _ => None,
     };
     let opened = |path: &Path| match restart_step {
-        Some(step) => Recorder::resume(path, step),
+        Some(step) => Recorder::resume(path, step, spec.case_json),
         None => Recorder::create(path, spec.case_json),
     };
     let mut recorder = match spec.recording {
@@ -237,6 +242,14 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         summary,
         recording,
     }
+}
+
+/// Whether a recording at `path` exists to be continued (finished, `.partial`, or moved aside
+/// by a resume that was cut short).
+fn has_earlier_recording(path: &Path) -> bool {
+    path.exists()
+        || crate::recorder::partial_path(path).exists()
+        || crate::recorder::resume_source_path(path).exists()
 }
 
 /// The error of a job whose recording could not be finished.

@@ -14,6 +14,6 @@ pub mod scene;
 pub mod warm_pool;
 
 pub use job::{run_job, JobOutcome, JobSpec};
-pub use resume::{Checkpointing, RunOptions, Start};
+pub use resume::{branch_from, Checkpointing, RunOptions, Start};
 pub use run::{run, run_steps, run_with, Observer, ObserverError, Quiet, RunError, RunSummary};
 pub use warm_pool::WarmPool;

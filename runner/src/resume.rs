@@ -48,6 +48,33 @@ pub struct Checkpointing<'a> {
     pub wall_interval: Option<Duration>,
 }
 
+/// A run of `case_json` branched from `checkpoint` (of another run, or of a recording that is
+/// not continued): when the two cases differ only in what does not enter the state (name, time
+/// control, output, reference, the branch's source) it steps on bit for bit as the run that
+/// wrote it; when the physics or numerics differ the densities and forces are computed again;
+/// refused, naming the field, when the particle set differs (dimension, domain, blocks).
+pub fn branch_from(case_json: &str, checkpoint: Checkpoint) -> Result<Start, String> {
+    let ours = sph_proto::parse_case_spec(case_json).map_err(|e| e.to_string())?;
+    let theirs = sph_proto::parse_case_spec(&checkpoint.case_json)
+        .map_err(|e| format!("the checkpoint's case: {e}"))?;
+    let same_particles = [
+        ("/dimension", ours.dimension == theirs.dimension),
+        ("/domain", ours.domain == theirs.domain),
+        ("/particles", ours.particles == theirs.particles),
+    ];
+    if let Some((pointer, _)) = same_particles.iter().find(|(_, same)| !same) {
+        return Err(format!(
+            "{pointer}: differs from the checkpoint's case; a run from a checkpoint keeps its \
+             particle set (dimension, domain and blocks), and may change physics, sph, time, \
+             output and reference"
+        ));
+    }
+    Ok(Start::Branch {
+        checkpoint: Box::new(checkpoint),
+        reevaluate: ours.physics != theirs.physics || ours.sph != theirs.sph,
+    })
+}
+
 /// The run loop's state at a checkpoint.
 #[derive(Debug, Clone)]
 pub(crate) struct RunState {

@@ -56,6 +56,12 @@ pub trait Observer: Sync {
     }
     /// A checkpoint was written, of the state at simulation time `t`.
     fn on_checkpoint(&mut self, _written: &Written, _t: f64) {}
+    /// Polled between steps: a cancellation asked for but not yet due inside a step
+    /// ([`Observer::cancelled`]); the run stops at this step boundary, after a final checkpoint
+    /// it can be continued from.
+    fn cancel_pending(&self) -> bool {
+        false
+    }
     /// Polled between steps: `true` stops the run after a checkpoint, to be resumed from it
     /// ([`RunError::Suspended`]; a server shutting down).
     fn suspend_requested(&self) -> bool {
@@ -332,7 +338,7 @@ pub fn run_with(
                 });
             }
         }
-        if observer.cancelled() {
+        if observer.cancelled() || observer.cancel_pending() {
             if let Some(c) = &mut checkpoints {
                 let state = state(&sim);
                 c.write(&mut sim, state, Kind::Kept, observer)?;

@@ -177,3 +177,136 @@ async fn a_stopped_server_suspends_its_job_at_a_checkpoint_and_resumes_it() {
     let got = recording::read(&data.path().join("jobs").join(&job.id).join("recording.mcap")).unwrap();
     assert_same_recording(&got, &want);
 }
+
+/// The dam break to `end`, with a frame every 0.02 s (so that its frames do not depend on the
+/// end) and a checkpoint every 0.05 s.
+fn dam_break_until(end: f64, extra: serde_json::Value) -> String {
+    let mut case: serde_json::Value = serde_json::from_str(&dam_break()).unwrap();
+    case["time"]["end"] = serde_json::json!(end);
+    case["output"] = serde_json::json!({"frame_interval": 0.02, "checkpoint_interval": 0.05});
+    if let serde_json::Value::Object(m) = extra {
+        for (k, v) in m {
+            case[k] = v;
+        }
+    }
+    case.to_string()
+}
+
+fn recorded(data: &Path, id: &str) -> Recording {
+    recording::read(&data.join("jobs").join(id).join("recording.mcap")).unwrap()
+}
+
+async fn post(server: &Server, path: &str, body: &str) -> reqwest::Response {
+    reqwest::Client::new()
+        .post(server.url(path))
+        .body(body.to_string())
+        .send()
+        .await
+        .unwrap()
+}
+
+#[tokio::test]
+async fn a_run_continued_to_a_later_end_equals_the_longer_run() {
+    let data = tempfile::tempdir().unwrap();
+    let want = uninterrupted(&dam_break_until(0.4, serde_json::json!({})), data.path());
+    let server = Server::start(common::config(data.path())).await;
+    let job = server.submit(&dam_break_until(0.2, serde_json::json!({}))).await;
+    assert_eq!(server.wait_finished(&job.id).await.status, JobStatus::Succeeded);
+    // Bad continuations are refused, naming why.
+    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"end": 0.1}"#).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(r.text().await.unwrap().contains("/end"));
+    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"stop": 1}"#).await;
+    assert_eq!(r.status(), StatusCode::BAD_REQUEST);
+    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"end": 0.4}"#).await;
+    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    let done = server.wait_finished(&job.id).await;
+    assert_eq!(done.status, JobStatus::Succeeded, "{done:?}");
+    assert_eq!((done.t_end, done.resumed.len()), (0.4, 1));
+    assert_eq!(done.resumed[0].why, "continue");
+    server.stop().await;
+    assert_same_recording(&recorded(data.path(), &job.id), &want);
+}
+
+#[tokio::test]
+async fn a_branch_with_the_same_case_equals_its_source_and_one_with_other_physics_runs() {
+    let data = tempfile::tempdir().unwrap();
+    let case = dam_break_until(0.3, serde_json::json!({}));
+    let server = Server::start(common::config(data.path())).await;
+    let source = server.submit(&case).await;
+    assert_eq!(server.wait_finished(&source.id).await.status, JobStatus::Succeeded);
+    let from = serde_json::json!({"initial_state": {"job": source.id, "time": 0.1}});
+    let branch = server.submit(&dam_break_until(0.3, from.clone())).await;
+    assert_eq!(server.wait_finished(&branch.id).await.status, JobStatus::Succeeded);
+    let (a, b) = (recorded(data.path(), &source.id), recorded(data.path(), &branch.id));
+    // The branch starts at the source's checkpoint nearest t = 0.1 and steps on as it did.
+    let first = b.diagnostics[0];
+    assert!((first.t - 0.1).abs() < 0.01, "starts at t = {}", first.t);
+    let from_step = first.step as usize;
+    assert_eq!(b.diagnostics.len(), a.diagnostics.len() - from_step);
+    for (x, y) in a.diagnostics[from_step..].iter().zip(&b.diagnostics) {
+        assert_eq!(format!("{x:?}"), format!("{y:?}"));
+    }
+    assert_eq!(a.frames.last(), b.frames.last(), "the final frame");
+    // Other physics from the same state: computed again, and it runs.
+    let mut other: serde_json::Value = serde_json::from_str(&dam_break_until(0.15, from)).unwrap();
+    other["physics"]["viscosity"] = serde_json::json!({"monaghan1992": {"alpha": 0.2, "beta": 0.0}});
+    let other = server.submit(&other.to_string()).await;
+    assert_eq!(server.wait_finished(&other.id).await.status, JobStatus::Succeeded);
+    // Another particle set is refused, naming the field.
+    let mut moved: serde_json::Value =
+        serde_json::from_str(&dam_break_until(0.3, serde_json::json!({"initial_state": {"job": source.id, "time": 0.1}}))).unwrap();
+    moved["particles"][0]["spacing"] = serde_json::json!(0.04);
+    let r = post(&server, "/v1/jobs", &moved.to_string()).await;
+    assert!(r.status().is_client_error(), "{}", r.status());
+    assert!(r.text().await.unwrap().contains("/particles"));
+    let unknown = dam_break_until(0.3, serde_json::json!({"initial_state": {"job": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "time": 0.1}}));
+    let r = post(&server, "/v1/jobs", &unknown).await;
+    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(r.text().await.unwrap().contains("/initial_state/job"));
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn a_paused_job_and_a_cancelled_one_continue_to_the_uninterrupted_result() {
+    let data = tempfile::tempdir().unwrap();
+    let case = dam_break_until(0.3, serde_json::json!({}));
+    let want = uninterrupted(&case, data.path());
+    let server = Server::start(common::config(data.path())).await;
+    // A wall-clock budget of 0.3 s: paused with a checkpoint, then continued to its end.
+    let mut budget: serde_json::Value = serde_json::from_str(&case).unwrap();
+    budget["time"]["max_wall_seconds"] = serde_json::json!(0.3);
+    let paused = server.submit(&budget.to_string()).await;
+    let info = server.wait_finished(&paused.id).await;
+    assert_eq!(info.status, JobStatus::Paused, "{info:?}");
+    assert_eq!(info.checkpoint.map(|c| c.step), Some(info.step));
+    let r = post(&server, &format!("/v1/jobs/{}/continue", paused.id), "").await;
+    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    // It pauses again at each budget; continued until it succeeds (bounded).
+    let mut done = server.wait_finished(&paused.id).await;
+    for _ in 0..50 {
+        if done.status != JobStatus::Paused {
+            break;
+        }
+        post(&server, &format!("/v1/jobs/{}/continue", paused.id), "").await;
+        done = server.wait_finished(&paused.id).await;
+    }
+    assert_eq!(done.status, JobStatus::Succeeded, "{done:?}");
+    assert_same_recording(&recorded(data.path(), &paused.id), &want);
+
+    // Cancelled while running: its final checkpoint lets it continue to the same result.
+    let cancelled = server.submit(&case).await;
+    server
+        .wait_until(&cancelled.id, |j| j.status == JobStatus::Running && j.step > 200)
+        .await;
+    server.cancel(&cancelled.id).await;
+    let info = server.wait_finished(&cancelled.id).await;
+    assert_eq!(info.status, JobStatus::Cancelled);
+    assert_eq!(info.checkpoint.map(|c| c.step), Some(info.step), "a final checkpoint");
+    let r = post(&server, &format!("/v1/jobs/{}/continue", cancelled.id), "").await;
+    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    let done = server.wait_finished(&cancelled.id).await;
+    assert_eq!(done.status, JobStatus::Succeeded, "{done:?}");
+    server.stop().await;
+    assert_same_recording(&recorded(data.path(), &cancelled.id), &want);
+}

@@ -22,6 +22,19 @@ pub struct RunArgs {
     /// Stop after this many steps, before the end time if need be.
     #[arg(long)]
     pub steps: Option<u64>,
+    /// Start from this checkpoint (`.sphc`) rather than from the case's blocks. With `-o` naming
+    /// the recording of the run that wrote it, that recording is continued; otherwise the run
+    /// is a branch, recorded from the checkpoint's step. The case may change physics, sph, time
+    /// and output, not the particles.
+    #[arg(long, value_name = "CHECKPOINT")]
+    pub resume: Option<PathBuf>,
+    /// Write checkpoints into this folder (every `--checkpoint-every` seconds, at the case's
+    /// `output.checkpoint_interval`, and before the end).
+    #[arg(long, value_name = "DIR")]
+    pub checkpoints: Option<PathBuf>,
+    /// Wall-clock seconds between checkpoints, with `--checkpoints`.
+    #[arg(long, default_value_t = 60, value_name = "SECONDS")]
+    pub checkpoint_every: u64,
 }
 
 /// `sph validate`'s argument.
@@ -73,13 +86,9 @@ pub fn validate(path: &Path, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-pub fn run(
-    path: &Path,
-    output: Option<&Path>,
-    threads: Option<usize>,
-    steps: Option<u64>,
-    json: bool,
-) -> Result<(), Failure> {
+pub fn run(args: &RunArgs, json: bool) -> Result<(), Failure> {
+    let (path, output, threads, steps) =
+        (&args.case, args.output.as_deref(), args.threads, args.steps);
     let (case, case_json) = crate::read_case(path)?;
     let csv = output.is_some_and(|o| o.extension().is_some_and(|e| e == "csv"));
     let recording = output.filter(|_| !csv);
@@ -109,13 +118,45 @@ pub fn run(
         bar: bar.clone(),
         end: case.time.end,
     };
+    let start = match &args.resume {
+        None => sph_runner::Start::Fresh,
+        Some(file) => {
+            let checkpoint = sph_runner::checkpoint::Checkpoint::read(file)
+                .map_err(|e| Failure::failed(e.to_string()))?;
+            let continued = recording.is_some_and(|r| {
+                r.exists() || sph_runner::recorder::partial_path(r).exists()
+            });
+            if continued {
+                let branch = sph_runner::branch_from(&case_json, checkpoint.clone())
+                    .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
+                if let sph_runner::Start::Branch { reevaluate: true, .. } = branch {
+                    return Err(Failure::usage(format!(
+                        "{}: its physics or sph differ from the checkpoint's case, so the run \
+                         cannot continue {}; write the branch to another -o",
+                        path.display(),
+                        recording.map_or(String::new(), |r| r.display().to_string())
+                    )));
+                }
+                sph_runner::Start::Restart(Box::new(checkpoint))
+            } else {
+                sph_runner::branch_from(&case_json, checkpoint)
+                    .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?
+            }
+        }
+    };
+    let checkpoint_dir = args
+        .checkpoints
+        .as_ref()
+        .map(|d| sph_runner::checkpoint::CheckpointDir::new(d, 2));
     let spec = JobSpec {
         case: &case,
         case_json: &case_json,
         recording,
         stop_after_steps: steps,
-        start: sph_runner::Start::Fresh,
-        checkpoints: None,
+        start,
+        checkpoints: checkpoint_dir
+            .as_ref()
+            .map(|d| (d, Some(std::time::Duration::from_secs(args.checkpoint_every)))),
     };
     // The pool is this run's alone: keep its threads awake between the passes of a step.
     let outcome = pool.install(|| {

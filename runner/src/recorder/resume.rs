@@ -30,7 +30,8 @@ impl Recorder {
     /// messages after it — the first diagnostics beyond `step` and all that follows, and any
     /// terminal status — are dropped: the run computes them again), synced, and then removed.
     /// Fails, leaving the earlier recording in place, when it does not reach `step`.
-    pub fn resume(path: &Path, step: u64) -> Result<Self, RecordError> {
+    /// The case stored in it becomes `case_json` (a job continued to a later end).
+    pub fn resume(path: &Path, step: u64, case_json: &str) -> Result<Self, RecordError> {
         let partial = partial_path(path);
         let source = resume_source_path(path);
         if !source.exists() {
@@ -38,7 +39,7 @@ impl Recorder {
             std::fs::rename(from, &source)?;
             sync_dir(&source);
         }
-        let copied = copy_until(&source, &partial, step);
+        let copied = copy_until(&source, &partial, step, case_json);
         match copied {
             Ok((w, file, channels, status_sequence, last_log_time)) => {
                 let mut recorder =
@@ -59,7 +60,12 @@ impl Recorder {
 type Copied = (super::McapWriter, File, Channels, u32, u64);
 
 /// Copies `source`'s records into a new file at `partial` up to the checkpoint's `step`.
-fn copy_until(source: &Path, partial: &Path, step: u64) -> Result<Copied, RecordError> {
+fn copy_until(
+    source: &Path,
+    partial: &Path,
+    step: u64,
+    case_json: &str,
+) -> Result<Copied, RecordError> {
     let file = File::create(partial)?;
     let sync_handle = file.try_clone()?;
     let mut out = write_options().create(BufWriter::new(file))?;
@@ -96,13 +102,27 @@ fn copy_until(source: &Path, partial: &Path, step: u64) -> Result<Copied, Record
                 last_log_time = last_log_time.max(header.log_time);
             }
             Record::Attachment { header, data, .. } => {
+                let case = header.name == layout::CASE_ATTACHMENT;
                 out.attach(&mcap::Attachment {
                     log_time: header.log_time,
                     create_time: header.create_time,
                     name: header.name.clone(),
                     media_type: header.media_type.clone(),
-                    data: data.as_ref().into(),
+                    data: if case {
+                        case_json.as_bytes().into()
+                    } else {
+                        data.as_ref().into()
+                    },
                 })?;
+            }
+            Record::Metadata(m) if m.name == layout::CASE_METADATA => {
+                out.write_metadata(&mcap::records::Metadata {
+                    name: m.name.clone(),
+                    metadata: std::collections::BTreeMap::from([(
+                        "json".to_string(),
+                        case_json.to_string(),
+                    )]),
+                })?
             }
             Record::Metadata(m) => out.write_metadata(m)?,
             Record::DataEnd(_) | Record::Footer(_) => return Ok(ControlFlow::Break(())),

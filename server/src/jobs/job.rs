@@ -3,6 +3,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Instant;
 
 use sph_proto::{JobInfo, JobStatus, StatusRecord};
 
@@ -14,6 +15,8 @@ pub struct Job {
     pub id: String,
     info: Mutex<JobInfo>,
     cancel: AtomicBool,
+    /// When the cancel was asked for.
+    cancel_at: Mutex<Option<Instant>>,
     hub: Mutex<Option<Arc<Hub>>>,
 }
 
@@ -23,6 +26,7 @@ impl Job {
             id: info.id.clone(),
             info: Mutex::new(info),
             cancel: AtomicBool::new(false),
+            cancel_at: Mutex::new(None),
             hub: Mutex::new(hub),
         }
     }
@@ -48,7 +52,13 @@ impl Job {
 
     /// Asks the running job to stop at its next step.
     pub fn request_cancel(&self) {
+        lock(&self.cancel_at).get_or_insert_with(Instant::now);
         self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether a cancel was asked for at least `wait` ago (an atomic load while none was).
+    pub fn cancel_requested_for(&self, wait: std::time::Duration) -> bool {
+        self.cancel_requested() && lock(&self.cancel_at).is_some_and(|at| at.elapsed() >= wait)
     }
 
     pub fn cancel_requested(&self) -> bool {
@@ -60,6 +70,14 @@ impl Job {
         let mut info = lock(&self.info);
         info.step = step;
         info.t = t;
+    }
+
+    /// A finished job queued again (continued): its new info and hub, the cancel flag lowered.
+    pub fn restart(&self, info: JobInfo, hub: Arc<Hub>) {
+        *lock(&self.info) = info;
+        self.cancel.store(false, Ordering::Relaxed);
+        *lock(&self.cancel_at) = None;
+        *lock(&self.hub) = Some(hub);
     }
 
     /// Records the job's newest checkpoint and returns the updated info.

@@ -17,6 +17,10 @@ use crate::stream::Hub;
 /// The recording's size is checked at every frame and at least every this many steps.
 const SIZE_CHECK_STEPS: u64 = 1000;
 
+/// How long a cancel waits for the step to end (and a final checkpoint) before it stops the
+/// step itself.
+const CANCEL_AT_STEP_END: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// The error of a job stopped because the server shut down.
 pub const SHUT_DOWN: &str = "interrupted: the server shut down";
 
@@ -181,8 +185,14 @@ impl Observer for JobObserver {
         Ok(())
     }
 
-    /// A user's cancel.
+    /// A user's cancel, inside a step once it has waited [`CANCEL_AT_STEP_END`] for the step
+    /// to end (a long step is cut short; the job then continues from its last checkpoint).
     fn cancelled(&self) -> bool {
+        self.job.cancel_requested_for(CANCEL_AT_STEP_END)
+    }
+
+    /// A user's cancel, at the next step boundary, after a final checkpoint.
+    fn cancel_pending(&self) -> bool {
         self.job.cancel_requested()
     }
 

@@ -64,6 +64,11 @@ impl Store {
         self.dir(id).join(PARTIAL)
     }
 
+    /// Replaces the job's case (a job continued to a later end), atomically.
+    pub fn write_case(&self, id: &str, case_json: &str) -> anyhow::Result<()> {
+        write_atomically(&self.case(id), case_json.as_bytes())
+    }
+
     /// The job's checkpoints, of which `keep` rolling ones are kept.
     pub fn checkpoints(&self, id: &str, keep: usize) -> CheckpointDir {
         CheckpointDir::new(self.dir(id).join(CHECKPOINTS), keep)

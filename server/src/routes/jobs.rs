@@ -129,6 +129,32 @@ pub async fn cancel(
     Ok((StatusCode::ACCEPTED, Json(info)))
 }
 
+/// `POST /v1/jobs/{id}/continue` with `{"end": T}`: 202 and the job, queued again to run on
+/// from its newest checkpoint (docs/checkpoints.md).
+pub async fn continue_job(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<(StatusCode, Json<JobInfo>), ApiError> {
+    let id = job_id(id)?;
+    let body = read_body(&headers, body, state.max_body, state.body_timeout).await?;
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ContinueBody {
+        end: Option<f64>,
+    }
+    let parsed: ContinueBody = if body.iter().all(u8::is_ascii_whitespace) {
+        ContinueBody { end: None }
+    } else {
+        serde_json::from_slice(&body)
+            .map_err(|e| ApiError::BadRequest(format!("the body must be {{\"end\": T}}: {e}")))?
+    };
+    let jobs = state.jobs.clone();
+    let info = blocking(move || jobs.continue_job(&id, parsed.end)).await?;
+    Ok((StatusCode::ACCEPTED, Json(info)))
+}
+
 /// `DELETE /v1/jobs/{id}`: 204; 409 while the job is queued or running (cancel it first).
 pub async fn delete(
     State(state): State<AppState>,

@@ -35,6 +35,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs", post(jobs::submit).get(jobs::list))
         .route("/v1/jobs/{id}", get(jobs::get).delete(jobs::delete))
         .route("/v1/jobs/{id}/cancel", post(jobs::cancel))
+        .route("/v1/jobs/{id}/continue", post(jobs::continue_job))
         .route("/v1/jobs/{id}/diagnostics", get(data::diagnostics))
         .route("/v1/jobs/{id}/recording", get(data::recording))
         .route("/v1/jobs/{id}/stream", get(watch::stream))
