@@ -111,6 +111,21 @@ impl Api {
         self.json(resp)
     }
 
+    /// `POST /v1/jobs/{id}/continue`.
+    pub fn continue_job(&self, id: &str, end: Option<f64>) -> Result<JobInfo, ApiError> {
+        let body = match end {
+            Some(end) => serde_json::json!({ "end": end }).to_string(),
+            None => String::new(),
+        };
+        let req = self
+            .http
+            .post(self.url(&format!("/v1/jobs/{id}/continue")))
+            .header("content-type", "application/json")
+            .body(body);
+        let resp = self.send(req)?;
+        self.json(resp)
+    }
+
     pub fn cancel(&self, id: &str) -> Result<(), ApiError> {
         self.send(self.http.post(self.url(&format!("/v1/jobs/{id}/cancel"))))?;
         Ok(())

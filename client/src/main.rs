@@ -41,8 +41,10 @@ enum Command {
     List(commands::ListArgs),
     /// Show one job.
     Status(commands::JobArgs),
-    /// Cancel a queued or running job.
+    /// Cancel a queued or running job (it keeps a final checkpoint: `sph continue` runs it on).
     Cancel(commands::JobArgs),
+    /// Run a succeeded, cancelled or paused job on from its checkpoint, as the same job.
+    Continue(commands::ContinueArgs),
     /// Delete a finished job and its data.
     Delete(commands::JobArgs),
     /// Download a job's MCAP recording.
@@ -72,7 +74,8 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
             println!("{}", sph_proto::case_schema_text());
             Ok(())
         }
-        Command::Submit(a) => commands::submit(&global.api()?, &a.case, a.follow, json),
+        Command::Submit(a) => commands::submit(&global.api()?, &a, json),
+        Command::Continue(a) => commands::continue_job(&global.api()?, &a, json),
         Command::Watch(a) => commands::watch(&global.api()?, &a.id, a.every, json),
         Command::List(a) => commands::list(&global.api()?, a.limit, json),
         Command::Status(a) => commands::status(&global.api()?, &a.id, json),
@@ -81,7 +84,7 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
         Command::Download(a) => commands::download(&global.api()?, &a.id, &a.output_path(), json),
         Command::Replay(a) => commands::replay(&a, global),
         Command::Bench(a) => commands::bench(&a, json),
-        Command::Study(a) => commands::study(&a.case, &a.vary, a.place(global)?, &a.output, json),
+        Command::Study(a) => commands::study(&a.case, &a.vary, a.place(global)?, a.from.as_deref(), &a.output, json),
         Command::Plot(a) => commands::plot(&a.recording, &a.output),
     }
 }

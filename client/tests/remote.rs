@@ -188,12 +188,14 @@ fn child_sphd() {
     common::serve_if_child();
 }
 
-/// The dam break run long enough to be killed in the middle (about 6000 steps).
+/// The dam break preset (about 3300 steps), killed in the middle, with a checkpoint every
+/// 0.01 s (about 55 steps) to resume from. (Run on to t = 1.0 it fails at step 5648, resumed
+/// or not: a particle crosses the wall particles.)
 fn long_dam_break() -> String {
     let mut case: serde_json::Value =
         serde_json::from_str(&common::preset("dam_break_2d")).unwrap();
-    case["time"]["end"] = 1.0.into();
     case["output"]["frame_interval"] = 0.5.into();
+    case["output"]["checkpoint_interval"] = 0.01.into();
     case.to_string()
 }
 
@@ -244,7 +246,7 @@ fn watch_sees_every_step_once_across_a_server_restart() {
     // Kill the server once the watcher has seen a few steps, and start another on its port.
     let deadline = Instant::now() + Duration::from_secs(180);
     let mut seen = Vec::new();
-    while seen.iter().filter_map(|l: &String| step_of(l)).count() < 50 {
+    while seen.iter().filter_map(|l: &String| step_of(l)).count() < 150 {
         let left = deadline.saturating_duration_since(Instant::now());
         match lines.recv_timeout(left) {
             Ok(line) => seen.push(line),
@@ -302,15 +304,103 @@ fn watch_sees_every_step_once_across_a_server_restart() {
         assert!(!statuses[..i].contains(s), "{s} twice");
     }
     assert_eq!(statuses[0]["status"], "queued");
-    if after.status == sph_proto::JobStatus::Succeeded {
-        // A job resumed after the crash: it ran to its end and the watcher saw all of it.
-        assert!(exit.success(), "{stderr}");
-        assert_eq!(steps.last(), Some(&after.step));
-    } else {
-        // Failed "interrupted" at the last step it recorded: exit 1, the reason on stderr.
-        assert_eq!(after.status, sph_proto::JobStatus::Failed);
-        assert_eq!(exit.code(), Some(1), "{stderr}");
-        assert!(stderr.contains("failed"), "{stderr}");
-        assert!(steps.len() >= 50);
-    }
+    // The job resumed from a checkpoint after the crash and ran to its end; the watcher saw
+    // all of it, the steps computed again once.
+    assert_eq!(after.status, sph_proto::JobStatus::Succeeded, "{after:?}");
+    assert_eq!(after.resumed.len(), 1, "{after:?}");
+    assert!(exit.success(), "{stderr}");
+    assert_eq!(steps.last(), Some(&after.step));
+}
+
+/// A short dam break with a checkpoint every 0.05 s, written to a file.
+fn short_dam_break(dir: &std::path::Path, end: f64) -> std::path::PathBuf {
+    let mut case: serde_json::Value =
+        serde_json::from_str(&common::preset("dam_break_2d")).unwrap();
+    case["time"]["end"] = end.into();
+    case["output"] = serde_json::json!({"frame_interval": 0.05, "checkpoint_interval": 0.05});
+    let path = dir.join(format!("dam_break_{end}.json"));
+    std::fs::write(&path, case.to_string()).unwrap();
+    path
+}
+
+#[test]
+fn continue_and_submit_from_a_state() {
+    let server = common::Server::start();
+    let case = short_dam_break(server.data.path(), 0.1);
+    let o = sph(&server, &["--json", "submit", case.to_str().unwrap(), "--follow"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let list = sph(&server, &["--json", "list"]);
+    let job: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&list.stdout).lines().next().unwrap()).unwrap();
+    let id = job["id"].as_str().unwrap().to_string();
+
+    let o = sph(&server, &["--json", "continue", &id, "--end", "0.15", "--follow"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let last: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&o.stdout).lines().last().unwrap()).unwrap();
+    assert_eq!((last["status"].as_str(), last["t"].as_f64()), (Some("succeeded"), Some(0.15)));
+    // An end it has passed: one line naming the field, exit 2 (the server's 422).
+    let o = sph(&server, &["continue", &id, "--end", "0.05"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("/end"), "{}", text(&o));
+
+    let from = format!("{id}@0.05");
+    let o = sph(&server, &["--json", "submit", case.to_str().unwrap(), "--from", &from, "--follow"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let first: serde_json::Value = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .find(|m| m["type"] == "diagnostics")
+        .unwrap();
+    assert!(first["step"].as_u64().unwrap() > 0, "starts at the source's state: {first}");
+    let o = sph(&server, &["submit", case.to_str().unwrap(), "--from", "nonsense"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--from"), "{}", text(&o));
+}
+
+#[test]
+fn run_resumes_locally_from_a_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = short_dam_break(dir.path(), 0.1);
+    let checkpoints = dir.path().join("ck");
+    let out = dir.path().join("run.csv");
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["run", case.to_str().unwrap(), "--checkpoints", checkpoints.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let whole = std::fs::read_to_string(&out).unwrap();
+    let mut kept: Vec<_> = std::fs::read_dir(&checkpoints)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with("state-"))
+        .collect();
+    kept.sort();
+    assert!(!kept.is_empty());
+    // From the checkpoint at t = 0.05: the same final state as the whole run.
+    let resumed = dir.path().join("resumed.csv");
+    let o = run(&["run", case.to_str().unwrap(), "--resume", kept[0].to_str().unwrap(), "-o", resumed.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read_to_string(&resumed).unwrap(), whole);
+    // Another particle set: exit 2, one line naming the field.
+    let mut other: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+    other["particles"][0]["spacing"] = 0.04.into();
+    let other_path = dir.path().join("other.json");
+    std::fs::write(&other_path, other.to_string()).unwrap();
+    let o = run(&["run", other_path.to_str().unwrap(), "--resume", kept[0].to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("/particles"), "{}", text(&o));
+    // A damaged checkpoint: exit 1, naming why.
+    let mut bytes = std::fs::read(&kept[0]).unwrap();
+    let at = bytes.len() / 2;
+    bytes[at] ^= 1;
+    let damaged = dir.path().join("damaged.sphc");
+    std::fs::write(&damaged, bytes).unwrap();
+    let o = run(&["run", case.to_str().unwrap(), "--resume", damaged.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("checksum"), "{}", text(&o));
 }

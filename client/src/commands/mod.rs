@@ -15,8 +15,8 @@ pub use global::GlobalArgs;
 pub use local::{run, validate, RunArgs, ValidateArgs};
 pub use plot::{plot, PlotArgs};
 pub use remote::{
-    cancel, delete, download, list, status, submit, watch, DownloadArgs, JobArgs, ListArgs,
-    SubmitArgs, WatchArgs,
+    cancel, continue_job, delete, download, list, status, submit, watch, ContinueArgs,
+    DownloadArgs, JobArgs, ListArgs, SubmitArgs, WatchArgs,
 };
 pub use replay::{replay, ReplayArgs};
 pub use study::{study, StudyArgs, Where};

@@ -16,6 +16,24 @@ pub struct SubmitArgs {
     /// Follow the job's live stream until it ends.
     #[arg(long)]
     pub follow: bool,
+    /// Start from an earlier job's state: `ID@T`, its checkpoint nearest simulation time T (the
+    /// case's `initial_state`). The case may change physics, sph, time and output, not the
+    /// particles.
+    #[arg(long, value_name = "ID@T")]
+    pub from: Option<String>,
+}
+
+/// `sph continue`'s arguments.
+#[derive(Debug, Args)]
+pub struct ContinueArgs {
+    pub id: String,
+    /// The later end time (a succeeded job needs one; a paused or cancelled one runs on to its
+    /// own end without).
+    #[arg(long)]
+    pub end: Option<f64>,
+    /// Follow the job's live stream until it ends.
+    #[arg(long)]
+    pub follow: bool,
 }
 
 /// `sph watch`'s arguments.
@@ -78,9 +96,13 @@ fn print_job(j: &JobInfo, json: bool) {
     }
 }
 
-pub fn submit(api: &Api, path: &Path, follow: bool, json: bool) -> Result<(), Failure> {
+pub fn submit(api: &Api, args: &SubmitArgs, json: bool) -> Result<(), Failure> {
+    let (path, follow) = (&args.case, args.follow);
     // Refuse locally what the server would refuse, with the same pointers; send the text as read.
-    let (_, text) = crate::read_case(path)?;
+    let (_, mut text) = crate::read_case(path)?;
+    if let Some(from) = &args.from {
+        text = with_initial_state(&text, from)?;
+    }
     let job = api.submit(&text)?;
     if !follow {
         print_job(&job, json);
@@ -147,6 +169,35 @@ pub fn list(api: &Api, limit: usize, json: bool) -> Result<(), Failure> {
 pub fn status(api: &Api, id: &str, json: bool) -> Result<(), Failure> {
     print_job(&api.status(id)?, json);
     Ok(())
+}
+
+/// The case `text` with `"initial_state": {"job": ID, "time": T}` from `--from ID@T`.
+pub(crate) fn with_initial_state(text: &str, from: &str) -> Result<String, Failure> {
+    let (job, time) = from
+        .split_once('@')
+        .and_then(|(job, t)| Some((job, t.parse::<f64>().ok().filter(|t| t.is_finite() && *t >= 0.0)?)))
+        .ok_or_else(|| {
+            Failure::usage(format!(
+                "--from {from:?}: expected ID@T, a job id and a simulation time ≥ 0"
+            ))
+        })?;
+    let mut case: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| Failure::usage(format!("the case is not JSON: {e}")))?;
+    case["initial_state"] = serde_json::json!({"job": job, "time": time});
+    Ok(case.to_string())
+}
+
+/// Runs a finished job on (`POST /v1/jobs/{id}/continue`).
+pub fn continue_job(api: &Api, args: &ContinueArgs, json: bool) -> Result<(), Failure> {
+    let job = api.continue_job(&args.id, args.end)?;
+    if !args.follow {
+        print_job(&job, json);
+        return Ok(());
+    }
+    if !json {
+        println!("continued {} to t = {}", job.id, job.t_end);
+    }
+    watch_job(api, &job, None, json)
 }
 
 pub fn cancel(api: &Api, id: &str, json: bool) -> Result<(), Failure> {

@@ -30,6 +30,11 @@ pub struct StudyArgs {
     /// Local variants run at once (default: one per core, each on one thread).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// With `--remote`: branch every variant from one developed state, `ID@T` (an earlier
+    /// job's checkpoint nearest time T); the variants may change physics and numerics, not the
+    /// particles.
+    #[arg(long, value_name = "ID@T")]
+    pub from: Option<String>,
 }
 
 impl StudyArgs {
@@ -64,10 +69,19 @@ pub fn study(
     case_path: &Path,
     vary: &[String],
     place: Where,
+    from: Option<&str>,
     out: &Path,
     json: bool,
 ) -> Result<(), Failure> {
-    let (_, text) = crate::read_case(case_path)?;
+    let (_, mut text) = crate::read_case(case_path)?;
+    if let Some(from) = from {
+        if !matches!(place, Where::Server(_)) {
+            return Err(Failure::usage(
+                "--from branches from a job of the server: give --remote too",
+            ));
+        }
+        text = super::remote::with_initial_state(&text, from)?;
+    }
     let base: Value = serde_json::from_str(&text)
         .map_err(|e| Failure::usage(format!("{}: {e}", case_path.display())))?;
     let varies = vary
