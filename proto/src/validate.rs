@@ -19,6 +19,10 @@ use crate::case_spec::{CaseSpec, DomainSpec, EosSpec, InitialStateSpec, OutputSp
 use crate::error::ValidationErrors;
 use crate::numbers::short;
 
+/// The most checkpoints a case's `output.checkpoint_interval` may ask for (each is kept: a
+/// state of ~180 B per particle in 3D).
+pub const MAX_KEPT_CHECKPOINTS: usize = 1000;
+
 /// Longest accepted case name, in characters.
 const MAX_NAME_LEN: usize = 128;
 
@@ -268,7 +272,24 @@ fn output(
         }
     }
     let checkpoint_interval = match spec.checkpoint_interval {
-        Some(i) => Some(c.positive("/output/checkpoint_interval", i)?),
+        Some(i) => {
+            let pointer = "/output/checkpoint_interval";
+            let i = c.positive(pointer, i)?;
+            let count = time.map_or(0.0, |t| (t.end / i).ceil());
+            if !(count <= MAX_KEPT_CHECKPOINTS as f64) {
+                c.push(
+                    pointer,
+                    format!(
+                        "asks for {} checkpoints, each kept (time.end / checkpoint_interval), more \
+                         than {MAX_KEPT_CHECKPOINTS}: give a checkpoint_interval of at least {}",
+                        if count.is_finite() { short(count) } else { "more than 1e308".into() },
+                        short(time.map_or(0.0, |t| t.end) / MAX_KEPT_CHECKPOINTS as f64)
+                    ),
+                );
+                return None;
+            }
+            Some(i)
+        }
         None => None,
     };
     Some(Output {

@@ -440,3 +440,26 @@ fn conductivity_switch_needs_a_conductivity_and_sane_coefficients() {
         "must be > 0, got -1",
     );
 }
+
+#[test]
+fn durable_job_fields_out_of_range() {
+    let mut c = sod_1d();
+    c["output"]["checkpoint_interval"] = json!(0.0);
+    refused(c, "/output/checkpoint_interval", "must be > 0, got 0");
+    let mut c = sod_1d();
+    c["output"]["checkpoint_interval"] = json!(1e-6);
+    refused(
+        c,
+        "/output/checkpoint_interval",
+        "checkpoints, each kept (time.end / checkpoint_interval), more than 1000",
+    );
+    let mut c = sod_1d();
+    c["time"]["max_wall_seconds"] = json!(-1.0);
+    refused(c, "/time/max_wall_seconds", "must be > 0, got -1");
+    let mut c = sod_1d();
+    c["initial_state"] = json!({"job": "not-a-job", "time": 0.1});
+    refused(c, "/initial_state/job", "must be a job id (26 characters, a ULID)");
+    let mut c = sod_1d();
+    c["initial_state"] = json!({"job": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "time": -1.0});
+    refused(c, "/initial_state/time", "must be a finite time ≥ 0, got -1");
+}
