@@ -84,7 +84,14 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
         Command::Download(a) => commands::download(&global.api()?, &a.id, &a.output_path(), json),
         Command::Replay(a) => commands::replay(&a, global),
         Command::Bench(a) => commands::bench(&a, json),
-        Command::Study(a) => commands::study(&a.case, &a.vary, a.place(global)?, a.from.as_deref(), &a.output, json),
+        Command::Study(a) => commands::study(
+            &a.case,
+            &a.vary,
+            a.place(global)?,
+            a.from.as_deref(),
+            &a.output,
+            json,
+        ),
         Command::Plot(a) => commands::plot(&a.recording, &a.output),
     }
 }

@@ -327,33 +327,63 @@ fn short_dam_break(dir: &std::path::Path, end: f64) -> std::path::PathBuf {
 fn continue_and_submit_from_a_state() {
     let server = common::Server::start();
     let case = short_dam_break(server.data.path(), 0.1);
-    let o = sph(&server, &["--json", "submit", case.to_str().unwrap(), "--follow"]);
+    let o = sph(
+        &server,
+        &["--json", "submit", case.to_str().unwrap(), "--follow"],
+    );
     assert!(o.status.success(), "{}", text(&o));
     let list = sph(&server, &["--json", "list"]);
-    let job: serde_json::Value =
-        serde_json::from_str(String::from_utf8_lossy(&list.stdout).lines().next().unwrap()).unwrap();
+    let job: serde_json::Value = serde_json::from_str(
+        String::from_utf8_lossy(&list.stdout)
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
     let id = job["id"].as_str().unwrap().to_string();
 
-    let o = sph(&server, &["--json", "continue", &id, "--end", "0.15", "--follow"]);
+    let o = sph(
+        &server,
+        &["--json", "continue", &id, "--end", "0.15", "--follow"],
+    );
     assert!(o.status.success(), "{}", text(&o));
     let last: serde_json::Value =
         serde_json::from_str(String::from_utf8_lossy(&o.stdout).lines().last().unwrap()).unwrap();
-    assert_eq!((last["status"].as_str(), last["t"].as_f64()), (Some("succeeded"), Some(0.15)));
+    assert_eq!(
+        (last["status"].as_str(), last["t"].as_f64()),
+        (Some("succeeded"), Some(0.15))
+    );
     // An end it has passed: one line naming the field, exit 2 (the server's 422).
     let o = sph(&server, &["continue", &id, "--end", "0.05"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("/end"), "{}", text(&o));
 
     let from = format!("{id}@0.05");
-    let o = sph(&server, &["--json", "submit", case.to_str().unwrap(), "--from", &from, "--follow"]);
+    let o = sph(
+        &server,
+        &[
+            "--json",
+            "submit",
+            case.to_str().unwrap(),
+            "--from",
+            &from,
+            "--follow",
+        ],
+    );
     assert!(o.status.success(), "{}", text(&o));
     let first: serde_json::Value = String::from_utf8_lossy(&o.stdout)
         .lines()
         .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
         .find(|m| m["type"] == "diagnostics")
         .unwrap();
-    assert!(first["step"].as_u64().unwrap() > 0, "starts at the source's state: {first}");
-    let o = sph(&server, &["submit", case.to_str().unwrap(), "--from", "nonsense"]);
+    assert!(
+        first["step"].as_u64().unwrap() > 0,
+        "starts at the source's state: {first}"
+    );
+    let o = sph(
+        &server,
+        &["submit", case.to_str().unwrap(), "--from", "nonsense"],
+    );
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("--from"), "{}", text(&o));
 }
@@ -370,19 +400,39 @@ fn run_resumes_locally_from_a_checkpoint() {
             .output()
             .unwrap()
     };
-    let o = run(&["run", case.to_str().unwrap(), "--checkpoints", checkpoints.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let o = run(&[
+        "run",
+        case.to_str().unwrap(),
+        "--checkpoints",
+        checkpoints.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let whole = std::fs::read_to_string(&out).unwrap();
     let mut kept: Vec<_> = std::fs::read_dir(&checkpoints)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with("state-"))
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .starts_with("state-")
+        })
         .collect();
     kept.sort();
     assert!(!kept.is_empty());
     // From the checkpoint at t = 0.05: the same final state as the whole run.
     let resumed = dir.path().join("resumed.csv");
-    let o = run(&["run", case.to_str().unwrap(), "--resume", kept[0].to_str().unwrap(), "-o", resumed.to_str().unwrap()]);
+    let o = run(&[
+        "run",
+        case.to_str().unwrap(),
+        "--resume",
+        kept[0].to_str().unwrap(),
+        "-o",
+        resumed.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(std::fs::read_to_string(&resumed).unwrap(), whole);
     // Another particle set: exit 2, one line naming the field.
@@ -391,7 +441,12 @@ fn run_resumes_locally_from_a_checkpoint() {
     other["particles"][0]["spacing"] = 0.04.into();
     let other_path = dir.path().join("other.json");
     std::fs::write(&other_path, other.to_string()).unwrap();
-    let o = run(&["run", other_path.to_str().unwrap(), "--resume", kept[0].to_str().unwrap()]);
+    let o = run(&[
+        "run",
+        other_path.to_str().unwrap(),
+        "--resume",
+        kept[0].to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("/particles"), "{}", text(&o));
     // A damaged checkpoint: exit 1, naming why.
@@ -400,7 +455,12 @@ fn run_resumes_locally_from_a_checkpoint() {
     bytes[at] ^= 1;
     let damaged = dir.path().join("damaged.sphc");
     std::fs::write(&damaged, bytes).unwrap();
-    let o = run(&["run", case.to_str().unwrap(), "--resume", damaged.to_str().unwrap()]);
+    let o = run(&[
+        "run",
+        case.to_str().unwrap(),
+        "--resume",
+        damaged.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("checksum"), "{}", text(&o));
 }

@@ -120,3 +120,63 @@ fn a_bad_vary_is_a_usage_error_naming_it() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+#[test]
+fn a_remote_study_branches_every_variant_from_one_state() {
+    let server = sph_e2e::Server::start();
+    let dir = tempfile::tempdir().unwrap();
+    let mut case: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sod()).unwrap()).unwrap();
+    case["output"]["checkpoint_interval"] = serde_json::json!(0.05);
+    let path = dir.path().join("sod.json");
+    std::fs::write(&path, case.to_string()).unwrap();
+    let path = path.to_str().unwrap();
+    let o = sph(&[
+        "--server",
+        &server.url,
+        "--json",
+        "submit",
+        path,
+        "--follow",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let source_steps = lines.last().unwrap()["step"].as_u64().unwrap();
+    let o = sph(&["--server", &server.url, "--json", "list"]);
+    let job: serde_json::Value =
+        serde_json::from_str(String::from_utf8_lossy(&o.stdout).lines().next().unwrap()).unwrap();
+    let from = format!("{}@0.1", job["id"].as_str().unwrap());
+    let out = dir.path().join("branched");
+    let vary = "/physics/viscosity/monaghan1997/alpha=0.5,1.0";
+    let o = sph(&[
+        "study",
+        path,
+        "--vary",
+        vary,
+        "-o",
+        out.to_str().unwrap(),
+        "--remote",
+        "--server",
+        &server.url,
+        "--from",
+        &from,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = rows(&out);
+    assert_eq!(rows.len(), 2);
+    for row in &rows {
+        // Each variant took only the steps after the source's state at t = 0.1.
+        let steps = row["steps"].as_u64().unwrap();
+        assert!(
+            steps > 0 && steps < source_steps * 3 / 4,
+            "{steps} of {source_steps}: {row}"
+        );
+    }
+    // Without --remote there is no job to branch from.
+    let o = sph(&["study", path, "--vary", vary, "--from", &from]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--remote"));
+}

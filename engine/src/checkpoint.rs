@@ -39,10 +39,16 @@ pub fn visit_vectors<const D: usize>(
 ) -> Result<(), EngineError> {
     let mut flat: Vec<f64> = values.iter().flat_map(|v| v.iter().copied()).collect();
     visitor.reals(name, D, &mut flat)?;
-    if flat.len() % D != 0 {
-        return Err(bad(format!("{name} holds {} reals, not a multiple of {D}", flat.len())));
+    if !flat.len().is_multiple_of(D) {
+        return Err(bad(format!(
+            "{name} holds {} reals, not a multiple of {D}",
+            flat.len()
+        )));
     }
-    *values = flat.chunks_exact(D).map(Vector::from_column_slice).collect();
+    *values = flat
+        .chunks_exact(D)
+        .map(Vector::from_column_slice)
+        .collect();
     Ok(())
 }
 
@@ -135,7 +141,10 @@ fn visit_limit(visitor: &mut dyn StateVisitor, next: &mut StepLimit) -> Result<(
     let mut particle = next.particle as u64;
     visitor.count("next_particle", &mut particle)?;
     next.particle = usize::try_from(particle).map_err(|_| bad("next_particle".into()))?;
-    let mut limiter = LIMITERS.iter().position(|l| *l == next.limiter).unwrap_or(0) as u64;
+    let mut limiter = LIMITERS
+        .iter()
+        .position(|l| *l == next.limiter)
+        .unwrap_or(0) as u64;
     visitor.count("next_limiter", &mut limiter)?;
     next.limiter = LIMITERS
         .get(limiter as usize)
@@ -171,11 +180,36 @@ impl<const D: usize> TermStates<D> {
     pub fn check_lengths(&self, n_fluid: usize, n_persistent: usize) -> Result<(), String> {
         use crate::physics::state::TermState;
         let fits = [
-            ("viscosity_switch", self.viscosity_switch.as_ref().map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent))),
-            ("conductivity_switch", self.conductivity_switch.as_ref().map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent))),
-            ("xsph", self.xsph.as_ref().map(|s| s.lengths_fit(n_fluid, n_persistent))),
-            ("transport", self.transport.as_ref().map(|s| s.lengths_fit(n_fluid, n_persistent))),
-            ("edac", self.edac.as_ref().map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent))),
+            (
+                "viscosity_switch",
+                self.viscosity_switch
+                    .as_ref()
+                    .map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent)),
+            ),
+            (
+                "conductivity_switch",
+                self.conductivity_switch
+                    .as_ref()
+                    .map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent)),
+            ),
+            (
+                "xsph",
+                self.xsph
+                    .as_ref()
+                    .map(|s| s.lengths_fit(n_fluid, n_persistent)),
+            ),
+            (
+                "transport",
+                self.transport
+                    .as_ref()
+                    .map(|s| s.lengths_fit(n_fluid, n_persistent)),
+            ),
+            (
+                "edac",
+                self.edac
+                    .as_ref()
+                    .map(|s| TermState::<D>::lengths_fit(s, n_fluid, n_persistent)),
+            ),
         ];
         match fits.iter().find(|(_, fit)| *fit == Some(false)) {
             Some((name, _)) => Err(format!("the arrays of {name} do not fit the particles")),

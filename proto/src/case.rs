@@ -22,9 +22,10 @@
 
 use crate::case_spec::{
     BlockKindSpec, BoundarySpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, DomainSpec,
-    EnergyInjectionSpec, EosSpec, InitialStateSpec, IntegratorSpec, KernelSpec, PhysicalViscositySpec, PressureSpec,
-    RadialVelocitySpec, ReferenceOf, RiemannStateSpec, ShiftingSpec, SmoothingSpec, TimeSpec,
-    VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSpec,
+    EnergyInjectionSpec, EosSpec, InitialStateSpec, IntegratorSpec, KernelSpec,
+    PhysicalViscositySpec, PressureSpec, RadialVelocitySpec, ReferenceOf, RiemannStateSpec,
+    ShiftingSpec, SmoothingSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
+    WallSpec,
 };
 use crate::error::FieldError;
 use crate::numbers::{short, significant};

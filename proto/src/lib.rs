@@ -61,11 +61,11 @@ mod validate;
 pub use case::{Block, Case, Limits, Output, Physics, Reference, ShockTube, Sph, Thermo};
 pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
-    ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec, InitialStateSpec,
-    IntegratorSpec,
-    KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec, PressureSpec, RadialVelocitySpec,
-    ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, TimeSpec,
-    VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    ConductivitySwitchSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec,
+    InitialStateSpec, IntegratorSpec, KernelSpec, OutputSpec, PhysicalViscositySpec, PhysicsSpec,
+    PressureSpec, RadialVelocitySpec, ReferenceSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec,
+    SphSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec,
+    WallSpec,
 };
 pub use case_spec::{
     CouetteSpec, DamBreakSpec, HydrostaticSpec, KelvinHelmholtzSpec, LidDrivenCavitySpec, NohSpec,

@@ -59,7 +59,16 @@ pub fn validate_case(spec: &CaseSpec, limits: &Limits) -> Result<Case, Validatio
         None => Some(None),
     };
     match (
-        name, dimension, domain, blocks, physics, sph, time, output, reference, initial_state,
+        name,
+        dimension,
+        domain,
+        blocks,
+        physics,
+        sph,
+        time,
+        output,
+        reference,
+        initial_state,
     ) {
         (
             Some(name),
@@ -217,13 +226,17 @@ fn time(c: &mut Checker, spec: &TimeSpec, limits: &Limits) -> Option<TimeSpec> {
 /// A branch's source: a job id of the server's form and a time ≥ 0 (whether the job exists
 /// and has a state there is the server's to say).
 fn initial_state(c: &mut Checker, spec: &InitialStateSpec) -> Option<InitialStateSpec> {
-    let crockford = |ch: char| ch.is_ascii_digit() || (ch.is_ascii_uppercase() && !"ILOU".contains(ch));
+    let crockford =
+        |ch: char| ch.is_ascii_digit() || (ch.is_ascii_uppercase() && !"ILOU".contains(ch));
     let job = if spec.job.len() == 26 && spec.job.chars().all(crockford) {
         true
     } else {
         c.push(
             "/initial_state/job",
-            format!("must be a job id (26 characters, a ULID), got {:?}", spec.job),
+            format!(
+                "must be a job id (26 characters, a ULID), got {:?}",
+                spec.job
+            ),
         );
         false
     };
@@ -276,7 +289,7 @@ fn output(
             let pointer = "/output/checkpoint_interval";
             let i = c.positive(pointer, i)?;
             let count = time.map_or(0.0, |t| (t.end / i).ceil());
-            if !(count <= MAX_KEPT_CHECKPOINTS as f64) {
+            if count.is_nan() || count > MAX_KEPT_CHECKPOINTS as f64 {
                 c.push(
                     pointer,
                     format!(

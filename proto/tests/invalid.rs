@@ -458,8 +458,16 @@ fn durable_job_fields_out_of_range() {
     refused(c, "/time/max_wall_seconds", "must be > 0, got -1");
     let mut c = sod_1d();
     c["initial_state"] = json!({"job": "not-a-job", "time": 0.1});
-    refused(c, "/initial_state/job", "must be a job id (26 characters, a ULID)");
+    refused(
+        c,
+        "/initial_state/job",
+        "must be a job id (26 characters, a ULID)",
+    );
     let mut c = sod_1d();
     c["initial_state"] = json!({"job": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "time": -1.0});
-    refused(c, "/initial_state/time", "must be a finite time ≥ 0, got -1");
+    refused(
+        c,
+        "/initial_state/time",
+        "must be a finite time ≥ 0, got -1",
+    );
 }

@@ -8,9 +8,9 @@ use common::{errors, malformed, refused, sod_1d, sod_2d};
 use serde_json::{json, Value};
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, BlockKindSpec, BoundarySpec, Case, CaseSpec,
-    ConductivitySpec, CouetteSpec, DamBreakSpec, DensitySpec, EosSpec, FieldError,
-    HydrostaticSpec, LidDrivenCavitySpec, Limits, PhysicalViscositySpec, PoiseuilleSpec,
-    PressureSpec, Reference, ShiftingSpec, TaylorGreenSpec, Thermo, WallSlipSpec,
+    ConductivitySpec, CouetteSpec, DamBreakSpec, DensitySpec, EosSpec, FieldError, HydrostaticSpec,
+    LidDrivenCavitySpec, Limits, PhysicalViscositySpec, PoiseuilleSpec, PressureSpec, Reference,
+    ShiftingSpec, TaylorGreenSpec, Thermo, WallSlipSpec,
 };
 
 const G: f64 = 9.81;

@@ -77,7 +77,11 @@ fn main() {
         capture.as_secs_f64(),
         save.as_secs_f64()
     );
-    println!("read + check    {:.3} s, restore {:.3} s", read.as_secs_f64(), restore.as_secs_f64());
+    println!(
+        "read + check    {:.3} s, restore {:.3} s",
+        read.as_secs_f64(),
+        restore.as_secs_f64()
+    );
     let every = Duration::from_secs(60);
     println!(
         "at one checkpoint per {} s of wall time: {:.2} % of a run",

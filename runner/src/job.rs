@@ -181,7 +181,9 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
                 status: JobStatus::Paused,
                 step,
                 t,
-                error: Some("paused: the wall-clock budget (time.max_wall_seconds) is spent".into()),
+                error: Some(
+                    "paused: the wall-clock budget (time.max_wall_seconds) is spent".into(),
+                ),
             },
             None,
         ),

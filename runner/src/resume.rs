@@ -100,7 +100,10 @@ impl RunState {
             },
         );
         image.push("run.first_step", Value::Count(self.first.step));
-        image.push("run.first_max_neighbours", Value::Count(u64::from(self.first.max_neighbours)));
+        image.push(
+            "run.first_max_neighbours",
+            Value::Count(u64::from(self.first.max_neighbours)),
+        );
         image.push(
             "run.first",
             Value::Reals {
@@ -108,7 +111,10 @@ impl RunState {
                 data: diagnostics_reals(&self.first).to_vec(),
             },
         );
-        image.push("run.boundary_given", Value::Count(u64::from(self.boundary_given)));
+        image.push(
+            "run.boundary_given",
+            Value::Count(u64::from(self.boundary_given)),
+        );
         image
     }
 

@@ -10,8 +10,8 @@ use sph_proto::{Case, DiagnosticsRecord, StatusRecord};
 
 use crate::checkpoint::{Checkpoint, CheckpointError, CheckpointSchedule, Due, Kind, Written};
 use crate::records::diagnostics_record;
-use crate::resume::{Checkpointing, RunOptions, RunState, Start};
 use crate::reference::{CaseReference, ReferenceReport, RunReference};
+use crate::resume::{Checkpointing, RunOptions, RunState, Start};
 use crate::scene::scene_from_case;
 
 /// Why an observer could not take what it was given (a full disk, say); it stops the run.
@@ -278,7 +278,9 @@ pub fn run_with(
             checkpoint,
             reevaluate,
         } => {
-            checkpoint.restore_into(&mut sim, false).map_err(resume_error)?;
+            checkpoint
+                .restore_into(&mut sim, false)
+                .map_err(resume_error)?;
             if *reevaluate {
                 sim.reevaluate().map_err(resume_error)?;
             }
@@ -314,7 +316,11 @@ pub fn run_with(
         }
     };
     let mut checkpoints = options.checkpoints.map(|c| Checkpointer {
-        schedule: CheckpointSchedule::new(case.output.checkpoint_interval, c.wall_interval, sim.time()),
+        schedule: CheckpointSchedule::new(
+            case.output.checkpoint_interval,
+            c.wall_interval,
+            sim.time(),
+        ),
         before_end_written: false,
         settings: c,
     });
@@ -449,7 +455,11 @@ impl Checkpointer<'_> {
         observer.before_checkpoint().map_err(RunError::Output)?;
         let checkpoint = Checkpoint::capture(sim, state.to_image(), self.settings.case_json)
             .map_err(RunError::from_engine)?;
-        let written = self.settings.dir.save(&checkpoint, kind).map_err(RunError::Checkpoint)?;
+        let written = self
+            .settings
+            .dir
+            .save(&checkpoint, kind)
+            .map_err(RunError::Checkpoint)?;
         self.schedule.written(sim.time());
         observer.on_checkpoint(&written, sim.time());
         Ok(())

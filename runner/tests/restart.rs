@@ -109,7 +109,12 @@ fn restart_is_bit_exact(name: &str, coarsen: f64, steps: u64, cut: u64, back: u6
     // Writing checkpoints changes nothing.
     assert_eq!(plain.diagnostics.len() as u64, steps + 1);
     for (a, b) in plain.diagnostics.iter().zip(&written.diagnostics) {
-        assert_eq!(bits(a), bits(b), "{name}: checkpoints changed step {}", a.step);
+        assert_eq!(
+            bits(a),
+            bits(b),
+            "{name}: checkpoints changed step {}",
+            a.step
+        );
     }
     assert_frames_equal(plain.frames.last().unwrap(), written.frames.last().unwrap());
 
@@ -117,19 +122,37 @@ fn restart_is_bit_exact(name: &str, coarsen: f64, steps: u64, cut: u64, back: u6
     let dir_b = CheckpointDir::new(tmp.path().join("b"), 1000);
     let first_part = run(&case, cut, Some(&dir_b), Start::Fresh, 3);
     assert!(first_part.checkpoints.contains(&(cut - back)));
-    let checkpoint = Checkpoint::read(&dir_b.file(cut - back, sph_runner::checkpoint::Kind::Rolling)).unwrap();
+    let checkpoint =
+        Checkpoint::read(&dir_b.file(cut - back, sph_runner::checkpoint::Kind::Rolling)).unwrap();
     assert_eq!(checkpoint.step(), cut - back);
-    let resumed = run(&case, steps, Some(&dir_b), Start::Restart(Box::new(checkpoint)), 1);
+    let resumed = run(
+        &case,
+        steps,
+        Some(&dir_b),
+        Start::Restart(Box::new(checkpoint)),
+        1,
+    );
     let from = (cut - back) as usize;
-    assert_eq!(resumed.diagnostics.len(), plain.diagnostics.len() - from - 1, "{name}: steps after the checkpoint");
-    for (a, b) in plain.diagnostics[from + 1..].iter().zip(&resumed.diagnostics) {
+    assert_eq!(
+        resumed.diagnostics.len(),
+        plain.diagnostics.len() - from - 1,
+        "{name}: steps after the checkpoint"
+    );
+    for (a, b) in plain.diagnostics[from + 1..]
+        .iter()
+        .zip(&resumed.diagnostics)
+    {
         assert_eq!(bits(a), bits(b), "{name}: step {} after a restart", a.step);
     }
     assert_frames_equal(plain.frames.last().unwrap(), resumed.frames.last().unwrap());
     // The frames after the checkpoint are those of the uninterrupted run, at the same times.
     let t_from = plain.diagnostics[from].t;
     let later: Vec<_> = plain.frames.iter().filter(|f| f.t > t_from).collect();
-    assert_eq!(later.len(), resumed.frames.len(), "{name}: frames after the restart");
+    assert_eq!(
+        later.len(),
+        resumed.frames.len(),
+        "{name}: frames after the restart"
+    );
     for (a, b) in later.iter().zip(&resumed.frames) {
         assert_frames_equal(a, b);
     }
@@ -138,7 +161,10 @@ fn restart_is_bit_exact(name: &str, coarsen: f64, steps: u64, cut: u64, back: u6
     let rolling = sph_runner::checkpoint::Kind::Rolling;
     let a = std::fs::read(dir_a.file(last, rolling)).unwrap();
     let b = std::fs::read(dir_b.file(last, rolling)).unwrap();
-    assert!(a == b, "{name}: the state at step {last} differs after a restart");
+    assert!(
+        a == b,
+        "{name}: the state at step {last} differs after a restart"
+    );
 }
 
 #[test]

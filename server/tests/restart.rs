@@ -172,7 +172,10 @@ async fn a_stopped_server_suspends_its_running_job_and_requeues_the_waiting_ones
     assert_eq!(resumed.status, JobStatus::Running);
     assert_eq!(resumed.resumed.len(), 1);
     assert_eq!(resumed.resumed[0].from_step, stored.step);
-    assert_eq!(server.cancel(&running.id).await.status(), StatusCode::ACCEPTED);
+    assert_eq!(
+        server.cancel(&running.id).await.status(),
+        StatusCode::ACCEPTED
+    );
     let mut done = Vec::new();
     for job in &waiting {
         let info = server.wait_finished(&job.id).await;

@@ -45,19 +45,30 @@ fn uninterrupted(case_json: &str, dir: &Path) -> Recording {
 struct Lcg(u64);
 impl Lcg {
     fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
 async fn info(http: &reqwest::Client, address: &str, id: &str) -> Option<JobInfo> {
-    let r = http.get(format!("http://{address}/v1/jobs/{id}")).send().await.ok()?;
+    let r = http
+        .get(format!("http://{address}/v1/jobs/{id}"))
+        .send()
+        .await
+        .ok()?;
     r.json().await.ok()
 }
 
 fn assert_same_recording(got: &Recording, want: &Recording) {
     let steps: Vec<u64> = got.diagnostics.iter().map(|d| d.step).collect();
-    assert_eq!(steps, (0..want.diagnostics.len() as u64).collect::<Vec<_>>(), "every step once, in order");
+    assert_eq!(
+        steps,
+        (0..want.diagnostics.len() as u64).collect::<Vec<_>>(),
+        "every step once, in order"
+    );
     for (a, b) in got.diagnostics.iter().zip(&want.diagnostics) {
         assert_eq!(format!("{a:?}"), format!("{b:?}"), "step {}", b.step);
     }
@@ -102,10 +113,15 @@ async fn five_kills_and_a_damaged_checkpoint_lose_nothing() {
         let deadline = Instant::now() + Duration::from_secs(120);
         loop {
             let i = info(&http, &address, &id).await;
-            if i.as_ref().is_some_and(|i| i.step >= target && i.checkpoint.is_some()) {
+            if i.as_ref()
+                .is_some_and(|i| i.step >= target && i.checkpoint.is_some())
+            {
                 break;
             }
-            assert!(i.is_none_or(|i| !i.status.is_terminal()), "the job ended before kill {kill}");
+            assert!(
+                i.is_none_or(|i| !i.status.is_terminal()),
+                "the job ended before kill {kill}"
+            );
             assert!(Instant::now() < deadline, "no progress to step {target}");
             tokio::time::sleep(Duration::from_millis(5)).await;
         }
@@ -172,9 +188,19 @@ async fn a_stopped_server_suspends_its_job_at_a_checkpoint_and_resumes_it() {
     let done = server.wait_finished(&job.id).await;
     assert_eq!(done.status, JobStatus::Succeeded);
     assert_eq!(done.resumed.len(), 1);
-    assert_eq!(done.resumed[0].from_step, checkpoint.step, "nothing recomputed");
+    assert_eq!(
+        done.resumed[0].from_step, checkpoint.step,
+        "nothing recomputed"
+    );
     server.stop().await;
-    let got = recording::read(&data.path().join("jobs").join(&job.id).join("recording.mcap")).unwrap();
+    let got = recording::read(
+        &data
+            .path()
+            .join("jobs")
+            .join(&job.id)
+            .join("recording.mcap"),
+    )
+    .unwrap();
     assert_same_recording(&got, &want);
 }
 
@@ -210,15 +236,35 @@ async fn a_run_continued_to_a_later_end_equals_the_longer_run() {
     let data = tempfile::tempdir().unwrap();
     let want = uninterrupted(&dam_break_until(0.4, serde_json::json!({})), data.path());
     let server = Server::start(common::config(data.path())).await;
-    let job = server.submit(&dam_break_until(0.2, serde_json::json!({}))).await;
-    assert_eq!(server.wait_finished(&job.id).await.status, JobStatus::Succeeded);
+    let job = server
+        .submit(&dam_break_until(0.2, serde_json::json!({})))
+        .await;
+    assert_eq!(
+        server.wait_finished(&job.id).await.status,
+        JobStatus::Succeeded
+    );
     // Bad continuations are refused, naming why.
-    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"end": 0.1}"#).await;
+    let r = post(
+        &server,
+        &format!("/v1/jobs/{}/continue", job.id),
+        r#"{"end": 0.1}"#,
+    )
+    .await;
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
     assert!(r.text().await.unwrap().contains("/end"));
-    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"stop": 1}"#).await;
+    let r = post(
+        &server,
+        &format!("/v1/jobs/{}/continue", job.id),
+        r#"{"stop": 1}"#,
+    )
+    .await;
     assert_eq!(r.status(), StatusCode::BAD_REQUEST);
-    let r = post(&server, &format!("/v1/jobs/{}/continue", job.id), r#"{"end": 0.4}"#).await;
+    let r = post(
+        &server,
+        &format!("/v1/jobs/{}/continue", job.id),
+        r#"{"end": 0.4}"#,
+    )
+    .await;
     assert_eq!(r.status(), StatusCode::ACCEPTED);
     let done = server.wait_finished(&job.id).await;
     assert_eq!(done.status, JobStatus::Succeeded, "{done:?}");
@@ -234,11 +280,20 @@ async fn a_branch_with_the_same_case_equals_its_source_and_one_with_other_physic
     let case = dam_break_until(0.3, serde_json::json!({}));
     let server = Server::start(common::config(data.path())).await;
     let source = server.submit(&case).await;
-    assert_eq!(server.wait_finished(&source.id).await.status, JobStatus::Succeeded);
+    assert_eq!(
+        server.wait_finished(&source.id).await.status,
+        JobStatus::Succeeded
+    );
     let from = serde_json::json!({"initial_state": {"job": source.id, "time": 0.1}});
     let branch = server.submit(&dam_break_until(0.3, from.clone())).await;
-    assert_eq!(server.wait_finished(&branch.id).await.status, JobStatus::Succeeded);
-    let (a, b) = (recorded(data.path(), &source.id), recorded(data.path(), &branch.id));
+    assert_eq!(
+        server.wait_finished(&branch.id).await.status,
+        JobStatus::Succeeded
+    );
+    let (a, b) = (
+        recorded(data.path(), &source.id),
+        recorded(data.path(), &branch.id),
+    );
     // The branch starts at the source's checkpoint nearest t = 0.1 and steps on as it did.
     let first = b.diagnostics[0];
     assert!((first.t - 0.1).abs() < 0.01, "starts at t = {}", first.t);
@@ -250,17 +305,27 @@ async fn a_branch_with_the_same_case_equals_its_source_and_one_with_other_physic
     assert_eq!(a.frames.last(), b.frames.last(), "the final frame");
     // Other physics from the same state: computed again, and it runs.
     let mut other: serde_json::Value = serde_json::from_str(&dam_break_until(0.15, from)).unwrap();
-    other["physics"]["viscosity"] = serde_json::json!({"monaghan1992": {"alpha": 0.2, "beta": 0.0}});
+    other["physics"]["viscosity"] =
+        serde_json::json!({"monaghan1992": {"alpha": 0.2, "beta": 0.0}});
     let other = server.submit(&other.to_string()).await;
-    assert_eq!(server.wait_finished(&other.id).await.status, JobStatus::Succeeded);
+    assert_eq!(
+        server.wait_finished(&other.id).await.status,
+        JobStatus::Succeeded
+    );
     // Another particle set is refused, naming the field.
-    let mut moved: serde_json::Value =
-        serde_json::from_str(&dam_break_until(0.3, serde_json::json!({"initial_state": {"job": source.id, "time": 0.1}}))).unwrap();
+    let mut moved: serde_json::Value = serde_json::from_str(&dam_break_until(
+        0.3,
+        serde_json::json!({"initial_state": {"job": source.id, "time": 0.1}}),
+    ))
+    .unwrap();
     moved["particles"][0]["spacing"] = serde_json::json!(0.04);
     let r = post(&server, "/v1/jobs", &moved.to_string()).await;
     assert!(r.status().is_client_error(), "{}", r.status());
     assert!(r.text().await.unwrap().contains("/particles"));
-    let unknown = dam_break_until(0.3, serde_json::json!({"initial_state": {"job": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "time": 0.1}}));
+    let unknown = dam_break_until(
+        0.3,
+        serde_json::json!({"initial_state": {"job": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "time": 0.1}}),
+    );
     let r = post(&server, "/v1/jobs", &unknown).await;
     assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
     assert!(r.text().await.unwrap().contains("/initial_state/job"));
@@ -297,16 +362,76 @@ async fn a_paused_job_and_a_cancelled_one_continue_to_the_uninterrupted_result()
     // Cancelled while running: its final checkpoint lets it continue to the same result.
     let cancelled = server.submit(&case).await;
     server
-        .wait_until(&cancelled.id, |j| j.status == JobStatus::Running && j.step > 200)
+        .wait_until(&cancelled.id, |j| {
+            j.status == JobStatus::Running && j.step > 200
+        })
         .await;
     server.cancel(&cancelled.id).await;
     let info = server.wait_finished(&cancelled.id).await;
     assert_eq!(info.status, JobStatus::Cancelled);
-    assert_eq!(info.checkpoint.map(|c| c.step), Some(info.step), "a final checkpoint");
+    assert_eq!(
+        info.checkpoint.map(|c| c.step),
+        Some(info.step),
+        "a final checkpoint"
+    );
     let r = post(&server, &format!("/v1/jobs/{}/continue", cancelled.id), "").await;
     assert_eq!(r.status(), StatusCode::ACCEPTED);
     let done = server.wait_finished(&cancelled.id).await;
     assert_eq!(done.status, JobStatus::Succeeded, "{done:?}");
     server.stop().await;
     assert_same_recording(&recorded(data.path(), &cancelled.id), &want);
+}
+
+#[tokio::test]
+async fn a_job_whose_checkpoints_are_all_damaged_fails_naming_why_and_keeps_its_recording() {
+    let case = dam_break();
+    let data = tempfile::tempdir().unwrap();
+    let http = reqwest::Client::new();
+    let (mut sphd, address) = spawn_sphd_with(data.path(), &["--checkpoint-every", "1"]);
+    let r = http
+        .post(format!("http://{address}/v1/jobs"))
+        .body(case)
+        .send()
+        .await
+        .unwrap();
+    let id = r.json::<JobInfo>().await.unwrap().id;
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let checkpoint = loop {
+        let i = info(&http, &address, &id).await;
+        if let Some(c) = i.and_then(|i| i.checkpoint.filter(|_| i.step > 400)) {
+            break c;
+        }
+        assert!(Instant::now() < deadline, "no checkpoint");
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    };
+    sphd.kill().unwrap();
+    sphd.wait().unwrap();
+    let checkpoints = data.path().join("jobs").join(&id).join("checkpoints");
+    for entry in std::fs::read_dir(&checkpoints).unwrap() {
+        let path = entry.unwrap().path();
+        let mut bytes = std::fs::read(&path).unwrap();
+        let at = bytes.len() - 5;
+        bytes[at] ^= 0x40;
+        std::fs::write(&path, bytes).unwrap();
+    }
+    let server = Server::start(common::config(data.path())).await;
+    let after = server.job(&id).await;
+    assert_eq!(after.status, JobStatus::Failed);
+    let error = after.error.unwrap();
+    assert!(
+        error.starts_with("interrupted: no checkpoint to resume from"),
+        "{error}"
+    );
+    assert!(error.contains("checksum mismatch"), "{error}");
+    let r = server.get(&format!("/v1/jobs/{id}/recording")).await;
+    assert_eq!(r.status(), StatusCode::OK, "the recording is kept");
+    let kept = recorded(data.path(), &id);
+    // At least up to the newest checkpoint (the recording is synced before each).
+    assert!(
+        kept.diagnostics.len() as u64 > checkpoint.step,
+        "{} steps kept, checkpoint at {}",
+        kept.diagnostics.len(),
+        checkpoint.step
+    );
+    server.stop().await;
 }

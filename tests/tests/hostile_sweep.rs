@@ -361,15 +361,30 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
         ),
         (
             "continue of an unknown job",
-            request("POST", &format!("/v1/jobs/{unknown}/continue"), "", b"{\"end\": 1}"),
+            request(
+                "POST",
+                &format!("/v1/jobs/{unknown}/continue"),
+                "",
+                b"{\"end\": 1}",
+            ),
         ),
         (
             "continue with a body that is not an end",
-            request("POST", &format!("/v1/jobs/{id}/continue"), "", b"[1e999, {\"x\":"),
+            request(
+                "POST",
+                &format!("/v1/jobs/{id}/continue"),
+                "",
+                b"[1e999, {\"x\":",
+            ),
         ),
         (
             "continue to a NaN-like end",
-            request("POST", &format!("/v1/jobs/{id}/continue"), "", b"{\"end\": -1e308}"),
+            request(
+                "POST",
+                &format!("/v1/jobs/{id}/continue"),
+                "",
+                b"{\"end\": -1e308}",
+            ),
         ),
         (
             "a cross-site page's text/plain submission",

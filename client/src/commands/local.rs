@@ -123,13 +123,15 @@ pub fn run(args: &RunArgs, json: bool) -> Result<(), Failure> {
         Some(file) => {
             let checkpoint = sph_runner::checkpoint::Checkpoint::read(file)
                 .map_err(|e| Failure::failed(e.to_string()))?;
-            let continued = recording.is_some_and(|r| {
-                r.exists() || sph_runner::recorder::partial_path(r).exists()
-            });
+            let continued = recording
+                .is_some_and(|r| r.exists() || sph_runner::recorder::partial_path(r).exists());
             if continued {
                 let branch = sph_runner::branch_from(&case_json, checkpoint.clone())
                     .map_err(|e| Failure::usage(format!("{}: {e}", path.display())))?;
-                if let sph_runner::Start::Branch { reevaluate: true, .. } = branch {
+                if let sph_runner::Start::Branch {
+                    reevaluate: true, ..
+                } = branch
+                {
                     return Err(Failure::usage(format!(
                         "{}: its physics or sph differ from the checkpoint's case, so the run \
                          cannot continue {}; write the branch to another -o",
@@ -154,9 +156,12 @@ pub fn run(args: &RunArgs, json: bool) -> Result<(), Failure> {
         recording,
         stop_after_steps: steps,
         start,
-        checkpoints: checkpoint_dir
-            .as_ref()
-            .map(|d| (d, Some(std::time::Duration::from_secs(args.checkpoint_every)))),
+        checkpoints: checkpoint_dir.as_ref().map(|d| {
+            (
+                d,
+                Some(std::time::Duration::from_secs(args.checkpoint_every)),
+            )
+        }),
     };
     // The pool is this run's alone: keep its threads awake between the passes of a step.
     let outcome = pool.install(|| {

@@ -175,7 +175,14 @@ pub fn status(api: &Api, id: &str, json: bool) -> Result<(), Failure> {
 pub(crate) fn with_initial_state(text: &str, from: &str) -> Result<String, Failure> {
     let (job, time) = from
         .split_once('@')
-        .and_then(|(job, t)| Some((job, t.parse::<f64>().ok().filter(|t| t.is_finite() && *t >= 0.0)?)))
+        .and_then(|(job, t)| {
+            Some((
+                job,
+                t.parse::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite() && *t >= 0.0)?,
+            ))
+        })
         .ok_or_else(|| {
             Failure::usage(format!(
                 "--from {from:?}: expected ID@T, a job id and a simulation time ≥ 0"

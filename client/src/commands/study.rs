@@ -264,7 +264,9 @@ fn run_remote(v: &Variant, dir: &Path, api: &Api) -> StudyRow {
     };
     let mut row = empty_row(v, "succeeded".into());
     row.particles = Some(info.particles as u64);
-    row.steps = rec.diagnostics.last().map(|d| d.step);
+    // The steps this run took (a branch's start at its source's step).
+    let first_step = rec.diagnostics.first().map_or(0, |d| d.step);
+    row.steps = rec.diagnostics.last().map(|d| d.step - first_step);
     row.wall_seconds = info
         .started
         .as_deref()

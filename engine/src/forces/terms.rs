@@ -64,12 +64,7 @@ pub(super) struct LoopTerms<'a, const D: usize> {
 
 impl<'a, const D: usize> LoopTerms<'a, D> {
     /// The terms `terms` enables, bound to the states in `p`; `unit` is EDAC's `1/(Ω ρ²)`.
-    pub(super) fn of(
-        terms: &Terms,
-        p: &'a Particles<D>,
-        kernel: Kernel,
-        unit: &'a [f64],
-    ) -> Self {
+    pub(super) fn of(terms: &Terms, p: &'a Particles<D>, kernel: Kernel, unit: &'a [f64]) -> Self {
         let s = &p.states;
         let no_slip = terms.wall_slip == WallSlip::NoSlip;
         LoopTerms {

@@ -17,8 +17,9 @@
 //! - Poiseuille: `v = F t − Σ_{n≥0} (−1)ⁿ [G(nL + y) + G((n+1)L − y)]`,
 //!   `G(x) = F t · 4 i²erfc η(x) = F t [(1 + 2η²) erfc η − (2/√π) η e^{−η²}]`
 //!   (the response of a half-space to a wall value rising as F t);
-//! - Couette: `v = V0 Σ_{n≥0} [erfc η((2n+1)L − y) − erfc η((2n+1)L + y)]`. The error of a run is measured on the velocity profile:
-//! the fluid particles binned in slabs across the channel, each slab's mean of
+//! - Couette: `v = V0 Σ_{n≥0} [erfc η((2n+1)L − y) − erfc η((2n+1)L + y)]`.
+//!
+//! The error of a run is measured on the velocity profile: the fluid particles binned in slabs across the channel, each slab's mean of
 //! `v_flow − v_exact(y, t)` over its particles (so the slab averages along the flow), and the
 //! largest |mean| over the slabs, divided by the steady peak speed (F L²/(8ν), or V0).
 

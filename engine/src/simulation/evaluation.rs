@@ -30,7 +30,8 @@ impl<const D: usize> Simulation<D> {
         if let DensityMethod::Continuity = self.cfg.numerics.density {
             if let SmoothingLength::Adaptive { .. } = self.cfg.numerics.smoothing {
                 for i in 0..self.p.n_real {
-                    self.p.h[i] = self.cfg.numerics.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
+                    self.p.h[i] =
+                        self.cfg.numerics.eta * (self.p.m[i] / self.p.rho[i]).powf(1.0 / d);
                 }
             }
             let h_max = self.h_max();
@@ -192,7 +193,13 @@ impl<const D: usize> Simulation<D> {
         if self.p.n_wall > 0 {
             let t = Instant::now();
             let grid = self.grid.as_ref().expect("grid built by update_density");
-            walls::update(&mut self.p, vel, grid, self.cfg.numerics.kernel, &self.cfg.terms);
+            walls::update(
+                &mut self.p,
+                vel,
+                grid,
+                self.cfg.numerics.kernel,
+                &self.cfg.terms,
+            );
             add_since(&mut self.timing.walls, t);
         }
         let t = Instant::now();

@@ -71,7 +71,9 @@ impl<const D: usize> Simulation<D> {
             self.t + dt
         };
         self.last_dt = dt;
-        if let (DensityMethod::Continuity, Some(k)) = (self.cfg.numerics.density, self.cfg.numerics.shepard_every) {
+        if let (DensityMethod::Continuity, Some(k)) =
+            (self.cfg.numerics.density, self.cfg.numerics.shepard_every)
+        {
             if self.step.is_multiple_of(u64::from(k.max(1))) {
                 self.update_density(cancel)?;
                 self.apply_eos();
@@ -80,7 +82,13 @@ impl<const D: usize> Simulation<D> {
                     let vel = self.velocities_with_ghosts(None);
                     let grid = self.grid.as_ref().expect("grid built by update_density");
                     let t = Instant::now();
-                    walls::update(&mut self.p, &vel, grid, self.cfg.numerics.kernel, &self.cfg.terms);
+                    walls::update(
+                        &mut self.p,
+                        &vel,
+                        grid,
+                        self.cfg.numerics.kernel,
+                        &self.cfg.terms,
+                    );
                     add_since(&mut self.timing.walls, t);
                 }
                 let t = Instant::now();

@@ -217,7 +217,10 @@ pub(crate) fn kelvin_helmholtz_needs(c: &mut Checker, case: &Case) {
     }
     let seeded = case.blocks.iter().any(|b| {
         b.kind == BlockKindSpec::Fluid
-            && matches!(b.velocity_field, Some(VelocityFieldSpec::ShearLayers { .. }))
+            && matches!(
+                b.velocity_field,
+                Some(VelocityFieldSpec::ShearLayers { .. })
+            )
     });
     if !seeded {
         c.push(p, "needs a fluid block with a shear_layers velocity_field");

@@ -250,19 +250,34 @@ mod tests {
     #[test]
     fn every_damage_is_named() {
         let bytes = sample();
-        assert_eq!(decode(&bytes[..bytes.len() - 9]).unwrap_err(), FormatError::Truncated {
-            expected: bytes.len() as u64,
-            found: bytes.len() as u64 - 9,
-        });
+        assert_eq!(
+            decode(&bytes[..bytes.len() - 9]).unwrap_err(),
+            FormatError::Truncated {
+                expected: bytes.len() as u64,
+                found: bytes.len() as u64 - 9,
+            }
+        );
         let mut flipped = bytes.clone();
         let at = flipped.len() - 12;
         flipped[at] ^= 0x10;
-        assert!(matches!(decode(&flipped), Err(FormatError::Checksum { .. })));
+        assert!(matches!(
+            decode(&flipped),
+            Err(FormatError::Checksum { .. })
+        ));
         let mut version = bytes.clone();
         version[8] = 9;
-        assert_eq!(decode(&version).unwrap_err(), FormatError::Version { found: 9 });
-        assert_eq!(decode(b"PK\x03\x04 not ours").unwrap_err(), FormatError::NotACheckpoint);
-        assert!(matches!(decode(&bytes[..20]), Err(FormatError::Truncated { .. })));
+        assert_eq!(
+            decode(&version).unwrap_err(),
+            FormatError::Version { found: 9 }
+        );
+        assert_eq!(
+            decode(b"PK\x03\x04 not ours").unwrap_err(),
+            FormatError::NotACheckpoint
+        );
+        assert!(matches!(
+            decode(&bytes[..20]),
+            Err(FormatError::Truncated { .. })
+        ));
         for cut in 0..bytes.len() {
             assert!(decode(&bytes[..cut]).is_err(), "cut at {cut}");
         }

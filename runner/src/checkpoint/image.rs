@@ -10,7 +10,10 @@ pub enum Value {
     Real(f64),
     Count(u64),
     /// `width` reals per particle.
-    Reals { width: usize, data: Vec<f64> },
+    Reals {
+        width: usize,
+        data: Vec<f64>,
+    },
     Indices(Vec<u32>),
 }
 
@@ -97,7 +100,12 @@ impl StateVisitor for Capture {
         self.image.push(name, Value::Count(*value));
         Ok(())
     }
-    fn reals(&mut self, name: &str, width: usize, values: &mut Vec<f64>) -> Result<(), EngineError> {
+    fn reals(
+        &mut self,
+        name: &str,
+        width: usize,
+        values: &mut Vec<f64>,
+    ) -> Result<(), EngineError> {
         self.image.push(
             name,
             Value::Reals {
@@ -161,7 +169,12 @@ impl StateVisitor for Restore<'_> {
         }
         Ok(())
     }
-    fn reals(&mut self, name: &str, width: usize, values: &mut Vec<f64>) -> Result<(), EngineError> {
+    fn reals(
+        &mut self,
+        name: &str,
+        width: usize,
+        values: &mut Vec<f64>,
+    ) -> Result<(), EngineError> {
         if let Some(Value::Reals { width: w, data }) = self.take(name, "reals")? {
             if *w != width {
                 return Err(EngineError::InvalidScene(format!(

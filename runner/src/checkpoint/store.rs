@@ -60,7 +60,8 @@ impl CheckpointDir {
 
     /// The file of the checkpoint at `step`.
     pub fn file(&self, step: u64, kind: Kind) -> PathBuf {
-        self.dir.join(format!("{}{step:012}{SUFFIX}", kind.prefix()))
+        self.dir
+            .join(format!("{}{step:012}{SUFFIX}", kind.prefix()))
     }
 
     /// Writes `checkpoint` atomically, then removes all but the newest `keep` rolling ones.
@@ -69,7 +70,9 @@ impl CheckpointDir {
         let io = |e: std::io::Error| CheckpointError::io(&path, e);
         fs::create_dir_all(&self.dir).map_err(io)?;
         let bytes = checkpoint.to_bytes();
-        let tmp = self.dir.join(format!(".{}{}.tmp", kind.prefix(), checkpoint.step()));
+        let tmp = self
+            .dir
+            .join(format!(".{}{}.tmp", kind.prefix(), checkpoint.step()));
         let written = (|| {
             let mut f = fs::File::create(&tmp)?;
             f.write_all(&bytes)?;
@@ -82,7 +85,10 @@ impl CheckpointDir {
             let _ = fs::remove_file(&tmp);
             return Err(io(e));
         }
-        let rolling = self.list().into_iter().filter(|(_, k, _)| *k == Kind::Rolling);
+        let rolling = self
+            .list()
+            .into_iter()
+            .filter(|(_, k, _)| *k == Kind::Rolling);
         for (_, _, old) in rolling.rev().skip(self.keep) {
             let _ = fs::remove_file(old);
         }

@@ -45,8 +45,8 @@ use sph_proto::{DiagnosticsRecord, StatusRecord};
 
 pub use error::{is_storage_full, RecordError, NO_SPACE};
 use flusher::{flusher, Shared, State};
-pub use paths::{final_path, partial_path};
 pub(crate) use paths::sync_dir;
+pub use paths::{final_path, partial_path};
 pub use point_cloud::point_cloud;
 pub use resume::resume_source_path;
 

@@ -42,8 +42,15 @@ impl Recorder {
         let copied = copy_until(&source, &partial, step, case_json);
         match copied {
             Ok((w, file, channels, status_sequence, last_log_time)) => {
-                let mut recorder =
-                    Self::start(path, partial, w, file, channels, status_sequence, last_log_time)?;
+                let mut recorder = Self::start(
+                    path,
+                    partial,
+                    w,
+                    file,
+                    channels,
+                    status_sequence,
+                    last_log_time,
+                )?;
                 recorder.sync()?;
                 std::fs::remove_file(&source)?;
                 sync_dir(path);
@@ -80,7 +87,13 @@ fn copy_until(
                 out.add_schema_with_id(header.id, &header.name, &header.encoding, data)?;
             }
             Record::Channel(c) => {
-                out.add_channel_with_id(c.id, c.schema_id, &c.topic, &c.message_encoding, &c.metadata)?;
+                out.add_channel_with_id(
+                    c.id,
+                    c.schema_id,
+                    &c.topic,
+                    &c.message_encoding,
+                    &c.metadata,
+                )?;
                 topics.insert(c.id, c.topic.clone());
             }
             Record::Message { header, data } => {

@@ -57,7 +57,8 @@ impl Reference for ChannelSlabs {
 
     /// Needs Morris's viscosity (its ν) and a fluid block (the lower plate, the rows).
     fn from_case(case: &proto::Case, spec: &ChannelSpec) -> Result<Option<Self>, String> {
-        let proto::PhysicalViscositySpec::Morris1997 { nu } = case.physics.physical_viscosity else {
+        let proto::PhysicalViscositySpec::Morris1997 { nu } = case.physics.physical_viscosity
+        else {
             return Ok(None);
         };
         let (Some((lower_plate, _)), Some(spacing)) =

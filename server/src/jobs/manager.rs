@@ -72,7 +72,8 @@ impl Manager {
                         if let Err(e) = store.write_status(&info) {
                             tracing::warn!(error = format!("{e:#}"), "status not written");
                         }
-                        let hub = Arc::new(Hub::with_tail(settings.stream_buffer, settings.stream_tail));
+                        let hub =
+                            Arc::new(Hub::with_tail(settings.stream_buffer, settings.stream_tail));
                         hub.publish(&StreamMessage::Status(StatusRecord {
                             status: JobStatus::Running,
                             step: checkpoint.step(),
@@ -321,9 +322,14 @@ impl Manager {
             }])
         };
         if self.get(&from.job).is_err() {
-            return Err(invalid("/initial_state/job", format!("no job {}", from.job)));
+            return Err(invalid(
+                "/initial_state/job",
+                format!("no job {}", from.job),
+            ));
         }
-        let dir = self.store.checkpoints(&from.job, self.settings.checkpoint_keep);
+        let dir = self
+            .store
+            .checkpoints(&from.job, self.settings.checkpoint_keep);
         let nearest = dir
             .list()
             .into_iter()
@@ -376,14 +382,19 @@ impl Manager {
             }])
         };
         let end = match end {
-            Some(e) if !(e.is_finite() && e > info.t_end) && info.status == JobStatus::Succeeded => {
+            Some(e)
+                if !(e.is_finite() && e > info.t_end) && info.status == JobStatus::Succeeded =>
+            {
                 return Err(end_error(format!(
                     "must be later than the job's end {}, got {e}",
                     info.t_end
                 )))
             }
             Some(e) if !(e.is_finite() && e > info.t) => {
-                return Err(end_error(format!("must be later than the job's time {}, got {e}", info.t)))
+                return Err(end_error(format!(
+                    "must be later than the job's time {}, got {e}",
+                    info.t
+                )))
             }
             Some(e) => e,
             None if info.status == JobStatus::Succeeded => {

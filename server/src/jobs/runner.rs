@@ -55,7 +55,9 @@ fn drive(manager: &Manager, pending: Pending) {
     tracing::info!(particles = case.particle_count(), "job started");
     let recording = manager.store.recording(&job.id);
     let mut observer = JobObserver::new(manager, &job);
-    let checkpoints = manager.store.checkpoints(&job.id, manager.settings.checkpoint_keep);
+    let checkpoints = manager
+        .store
+        .checkpoints(&job.id, manager.settings.checkpoint_keep);
     let spec = JobSpec {
         stop_after_steps: None,
         start,

@@ -161,7 +161,11 @@ impl Store {
         &self,
         recover: impl Fn(&Path, &str) -> anyhow::Result<StatusRecord>,
     ) -> anyhow::Result<Vec<JobInfo>> {
-        Ok(self.load_all(recover)?.into_iter().map(|l| l.info).collect())
+        Ok(self
+            .load_all(recover)?
+            .into_iter()
+            .map(|l| l.info)
+            .collect())
     }
 
     fn read_status(&self, id: &str) -> anyhow::Result<JobInfo> {
@@ -271,10 +275,7 @@ impl Store {
             Some(c) => Ok(Some(c)),
             None => Err(format!(
                 "no checkpoint to resume from at or before step {last_step}, the last recorded{}",
-                skipped
-                    .iter()
-                    .map(|e| format!("; {e}"))
-                    .collect::<String>()
+                skipped.iter().map(|e| format!("; {e}")).collect::<String>()
             )),
         }
     }

@@ -276,4 +276,3 @@ pub fn spawn_sphd_with(data: &Path, flags: &[&str]) -> (std::process::Child, Str
     std::thread::spawn(move || lines.for_each(drop));
     (child, address)
 }
-
