@@ -67,6 +67,21 @@ pub struct Entry {
 
 /// A checkpoint's bytes, from its header fields and its state.
 pub fn encode(case: &str, dimension: usize, step: u64, t: f64, image: &StateImage) -> Vec<u8> {
+    let mut out = Vec::with_capacity(16 + case.len() + image.bytes() + 4);
+    write(&mut out, case, dimension, step, t, image).expect("writing to memory succeeds");
+    out
+}
+
+/// Writes a checkpoint to `w` as it goes, the CRC-32 computed on the way (no copy of the whole
+/// file in memory); returns the bytes written.
+pub fn write(
+    w: &mut impl std::io::Write,
+    case: &str,
+    dimension: usize,
+    step: u64,
+    t: f64,
+    image: &StateImage,
+) -> std::io::Result<u64> {
     let entries = image
         .values
         .iter()
@@ -92,30 +107,62 @@ pub fn encode(case: &str, dimension: usize, step: u64, t: f64, image: &StateImag
         entries,
     };
     let header = serde_json::to_vec(&header).expect("a header of strings and numbers serialises");
-    let mut out = Vec::with_capacity(16 + header.len() + image.bytes() + 4);
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&VERSION.to_le_bytes());
-    out.extend_from_slice(&(header.len() as u32).to_le_bytes());
-    out.extend_from_slice(&header);
+    let mut out = Checksummed {
+        w,
+        crc: crc32fast::Hasher::new(),
+        written: 0,
+        buf: Vec::with_capacity(1 << 16),
+    };
+    out.put(MAGIC)?;
+    out.put(&VERSION.to_le_bytes())?;
+    out.put(&(header.len() as u32).to_le_bytes())?;
+    out.put(&header)?;
     for (_, v) in &image.values {
         match v {
-            Value::Real(x) => out.extend_from_slice(&x.to_le_bytes()),
-            Value::Count(x) => out.extend_from_slice(&x.to_le_bytes()),
+            Value::Real(x) => out.put(&x.to_le_bytes())?,
+            Value::Count(x) => out.put(&x.to_le_bytes())?,
             Value::Reals { data, .. } => {
                 for x in data {
-                    out.extend_from_slice(&x.to_le_bytes());
+                    out.put(&x.to_le_bytes())?;
                 }
             }
             Value::Indices(d) => {
                 for x in d {
-                    out.extend_from_slice(&x.to_le_bytes());
+                    out.put(&x.to_le_bytes())?;
                 }
             }
         }
     }
-    let crc = crc32fast::hash(&out);
-    out.extend_from_slice(&crc.to_le_bytes());
-    out
+    out.drain()?;
+    let crc = out.crc.clone().finalize();
+    out.w.write_all(&crc.to_le_bytes())?;
+    Ok(out.written + 4)
+}
+
+/// A writer that checksums what passes through it, in blocks of 64 KiB.
+struct Checksummed<'a, W: std::io::Write> {
+    w: &'a mut W,
+    crc: crc32fast::Hasher,
+    written: u64,
+    buf: Vec<u8>,
+}
+
+impl<W: std::io::Write> Checksummed<'_, W> {
+    fn put(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        self.buf.extend_from_slice(bytes);
+        if self.buf.len() >= 1 << 16 {
+            self.drain()?;
+        }
+        Ok(())
+    }
+
+    fn drain(&mut self) -> std::io::Result<()> {
+        self.crc.update(&self.buf);
+        self.w.write_all(&self.buf)?;
+        self.written += self.buf.len() as u64;
+        self.buf.clear();
+        Ok(())
+    }
 }
 
 /// The header alone, checking the magic and the version (a listing reads no more).

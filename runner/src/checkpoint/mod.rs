@@ -101,6 +101,18 @@ impl Checkpoint {
         self.image.real("t").unwrap_or(0.0)
     }
 
+    /// Writes the checkpoint's bytes to `w` as it goes; returns how many.
+    pub fn write_to(&self, w: &mut impl std::io::Write) -> std::io::Result<u64> {
+        format::write(
+            w,
+            &self.case_json,
+            self.dimension,
+            self.step(),
+            self.time(),
+            &self.image,
+        )
+    }
+
     pub fn to_bytes(&self) -> Vec<u8> {
         format::encode(
             &self.case_json,

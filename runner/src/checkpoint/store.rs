@@ -5,7 +5,6 @@
 //! continuation starts from.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::{Checkpoint, CheckpointError};
@@ -69,13 +68,15 @@ impl CheckpointDir {
         let path = self.file(checkpoint.step(), kind);
         let io = |e: std::io::Error| CheckpointError::io(&path, e);
         fs::create_dir_all(&self.dir).map_err(io)?;
-        let bytes = checkpoint.to_bytes();
         let tmp = self
             .dir
             .join(format!(".{}{}.tmp", kind.prefix(), checkpoint.step()));
+        let mut bytes = 0;
         let written = (|| {
-            let mut f = fs::File::create(&tmp)?;
-            f.write_all(&bytes)?;
+            // Streamed, the checksum computed on the way: no copy of the file in memory.
+            let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
+            bytes = checkpoint.write_to(&mut f)?;
+            let f = f.into_inner().map_err(|e| e.into_error())?;
             f.sync_all()?;
             fs::rename(&tmp, &path)?;
             // The rename is durable once the folder is.
@@ -95,7 +96,7 @@ impl CheckpointDir {
         Ok(Written {
             path,
             step: checkpoint.step(),
-            bytes: bytes.len() as u64,
+            bytes,
         })
     }
 
