@@ -2,6 +2,7 @@
 //! [`run`], so a case gives the same diagnostics, frames and recording either way.
 
 pub mod checkpoint;
+mod frame_clock;
 mod job;
 pub mod logged;
 pub mod recorder;

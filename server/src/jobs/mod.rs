@@ -1,5 +1,7 @@
-//! Jobs: the registry, the FIFO queue of run slots, the driver threads and the store on disk.
+//! Jobs: the registry, the FIFO queue of run slots, the driver threads, the store on disk, and
+//! the runs that start from a checkpoint (`continuation.rs`).
 
+mod continuation;
 mod job;
 mod manager;
 mod queue;
