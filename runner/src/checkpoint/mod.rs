@@ -137,9 +137,69 @@ impl Checkpoint {
         })
     }
 
+    /// The header of the checkpoint file at `path` alone (its step and time, for choosing one),
+    /// reading no more of the file than the header.
+    pub fn read_header(path: &Path) -> Result<Header, CheckpointError> {
+        use std::io::Read;
+        let io = |e: std::io::Error| CheckpointError::io(path, e);
+        let mut f = std::fs::File::open(path).map_err(io)?;
+        let mut head = vec![0u8; 16];
+        f.read_exact(&mut head).map_err(io)?;
+        let len = u32::from_le_bytes(head[12..16].try_into().expect("4 bytes")) as usize;
+        // `decode_header` refuses a wrong magic, version or an oversized length first.
+        if let Err(e) = decode_header(&head) {
+            if !matches!(e, FormatError::Truncated { .. }) {
+                return Err(CheckpointError::format(path, e));
+            }
+        }
+        let mut rest = Vec::new();
+        f.take(len as u64).read_to_end(&mut rest).map_err(io)?;
+        head.extend_from_slice(&rest);
+        decode_header(&head)
+            .map(|(h, _)| h)
+            .map_err(|e| CheckpointError::format(path, e))
+    }
+
     /// Reads and checks the checkpoint file at `path`.
     pub fn read(path: &Path) -> Result<Self, CheckpointError> {
         let bytes = std::fs::read(path).map_err(|e| CheckpointError::io(path, e))?;
         Self::from_bytes(&bytes).map_err(|e| CheckpointError::format(path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_header_alone_is_read_and_checked() {
+        let mut image = StateImage::default();
+        image.push("step", Value::Count(12));
+        image.push("t", Value::Real(0.25));
+        image.push(
+            "x",
+            Value::Reals {
+                width: 1,
+                data: vec![1.0; 1000],
+            },
+        );
+        let c = Checkpoint {
+            case_json: "{}".into(),
+            dimension: 1,
+            image,
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("c.sphc");
+        std::fs::write(&path, c.to_bytes()).unwrap();
+        let header = Checkpoint::read_header(&path).unwrap();
+        assert_eq!((header.step, header.t, header.entries.len()), (12, 0.25, 3));
+        std::fs::write(&path, b"PK\x03\x04 and more than sixteen bytes").unwrap();
+        let e = Checkpoint::read_header(&path).unwrap_err();
+        assert!(e.reason.contains("not a checkpoint"), "{e}");
+        std::fs::write(&path, &c.to_bytes()[..20]).unwrap();
+        assert!(Checkpoint::read_header(&path)
+            .unwrap_err()
+            .reason
+            .contains("truncated"));
     }
 }

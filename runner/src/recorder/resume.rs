@@ -13,7 +13,7 @@ use sph_proto::mcap_layout::{self as layout, log_time};
 use sph_proto::StatusRecord;
 
 use super::{partial_path, sync_dir, write_options, Channels, RecordError, Recorder};
-use crate::recording::scan_records;
+use crate::recording::{copy_setup_record, scan_records};
 
 /// `{path}.resume-source`: the earlier recording, moved aside while its copy is written, so that
 /// a crash during the copy finds it again.
@@ -82,20 +82,13 @@ fn copy_until(
     let mut reached = None::<u64>;
     let step_sequence = u32::try_from(step).unwrap_or(u32::MAX);
     scan_records(source, true, |record| {
+        if let Record::Channel(c) = &record {
+            topics.insert(c.id, c.topic.clone());
+        }
+        if copy_setup_record(&mut out, &record, Some(case_json))? {
+            return Ok(ControlFlow::Continue(()));
+        }
         match &record {
-            Record::Schema { header, data } if header.id != 0 => {
-                out.add_schema_with_id(header.id, &header.name, &header.encoding, data)?;
-            }
-            Record::Channel(c) => {
-                out.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                )?;
-                topics.insert(c.id, c.topic.clone());
-            }
             Record::Message { header, data } => {
                 let topic = topics.get(&header.channel_id).map(String::as_str);
                 if topic == Some(layout::DIAGNOSTICS_TOPIC) {
@@ -114,30 +107,6 @@ fn copy_until(
                 out.write_to_known_channel(header, data)?;
                 last_log_time = last_log_time.max(header.log_time);
             }
-            Record::Attachment { header, data, .. } => {
-                let case = header.name == layout::CASE_ATTACHMENT;
-                out.attach(&mcap::Attachment {
-                    log_time: header.log_time,
-                    create_time: header.create_time,
-                    name: header.name.clone(),
-                    media_type: header.media_type.clone(),
-                    data: if case {
-                        case_json.as_bytes().into()
-                    } else {
-                        data.as_ref().into()
-                    },
-                })?;
-            }
-            Record::Metadata(m) if m.name == layout::CASE_METADATA => {
-                out.write_metadata(&mcap::records::Metadata {
-                    name: m.name.clone(),
-                    metadata: std::collections::BTreeMap::from([(
-                        "json".to_string(),
-                        case_json.to_string(),
-                    )]),
-                })?
-            }
-            Record::Metadata(m) => out.write_metadata(m)?,
             Record::DataEnd(_) | Record::Footer(_) => return Ok(ControlFlow::Break(())),
             _ => {}
         }

@@ -17,6 +17,7 @@
 //! there); its time is the point cloud's timestamp, which has nanosecond resolution, replaced
 //! by the exact `t` of the step's diagnostics when those precede it (as the runner writes them).
 
+mod copy;
 mod decode;
 mod recover;
 mod scan;
@@ -29,6 +30,7 @@ use sph_proto::{DiagnosticsRecord, StatusRecord};
 
 use crate::recorder::RecordError;
 
+pub(crate) use copy::copy_setup_record;
 pub use decode::frame_from_cloud;
 pub(crate) use decode::{Decoder, Kind};
 pub use recover::{recover, recover_partial, Recovered};

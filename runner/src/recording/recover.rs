@@ -9,6 +9,7 @@ use mcap::records::{MessageHeader, Record};
 use sph_proto::mcap_layout::{self as layout, log_time};
 use sph_proto::{JobStatus, StatusRecord};
 
+use super::copy::copy_setup_record;
 use super::decode::{format_error, Decoder};
 use super::scan::scan_records;
 use super::{Message, Tail};
@@ -72,22 +73,14 @@ fn recover_into(
     let mut last_status: Option<StatusRecord> = None;
     let mut messages = 0u64;
     let tail = scan_records(partial, true, |record| {
+        if let Record::Channel(c) = &record {
+            if c.topic == layout::STATUS_TOPIC {
+                status_channel = Some(c.id);
+            }
+        }
+        let copied = copy_setup_record(&mut out, &record, None)?;
         match &record {
-            Record::Schema { header, data } if header.id != 0 => {
-                out.add_schema_with_id(header.id, &header.name, &header.encoding, data)?;
-            }
-            Record::Channel(c) => {
-                out.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                )?;
-                if c.topic == layout::STATUS_TOPIC {
-                    status_channel = Some(c.id);
-                }
-            }
+            _ if copied => {}
             Record::Message { header, data } => {
                 out.write_to_known_channel(header, data)?;
                 messages += 1;
@@ -96,16 +89,6 @@ fn recover_into(
                     status_sequence = header.sequence.saturating_add(1);
                 }
             }
-            Record::Attachment { header, data, .. } => {
-                out.attach(&mcap::Attachment {
-                    log_time: header.log_time,
-                    create_time: header.create_time,
-                    name: header.name.clone(),
-                    media_type: header.media_type.clone(),
-                    data: data.as_ref().into(),
-                })?;
-            }
-            Record::Metadata(m) => out.write_metadata(m)?,
             // The data section is over: the summary is rebuilt by the writer.
             Record::DataEnd(_) | Record::Footer(_) => return Ok(ControlFlow::Break(())),
             _ => {}

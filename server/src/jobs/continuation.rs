@@ -37,15 +37,28 @@ impl Manager {
         let dir = self
             .store
             .checkpoints(&from.job, self.settings.checkpoint_keep);
+        // Chosen by their headers; only the chosen one is read whole (and checked).
         let nearest = dir
             .list()
             .into_iter()
-            .filter_map(|(_, _, path)| sph_runner::checkpoint::Checkpoint::read(&path).ok())
-            .min_by(|a, b| {
-                (a.time() - from.time)
-                    .abs()
-                    .total_cmp(&(b.time() - from.time).abs())
+            .filter_map(|(_, _, path)| {
+                let t = sph_runner::checkpoint::Checkpoint::read_header(&path)
+                    .ok()?
+                    .t;
+                Some((t, path))
             })
+            .min_by(|a, b| (a.0 - from.time).abs().total_cmp(&(b.0 - from.time).abs()))
+            .map(|(_, path)| sph_runner::checkpoint::Checkpoint::read(&path))
+            .transpose()
+            .map_err(|e| {
+                invalid(
+                    "/initial_state/job",
+                    format!(
+                        "the checkpoint nearest t = {} cannot be read: {e}",
+                        from.time
+                    ),
+                )
+            })?
             .ok_or_else(|| {
                 invalid(
                     "/initial_state/job",
