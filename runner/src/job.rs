@@ -99,12 +99,6 @@ impl Observer for Tee<'_> {
 /// Runs a job to its terminal status. Never panics on bad input; every failure ends up in the
 /// returned status with a readable reason.
 pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
-    let failed = |step: u64, t: f64, e: String| StatusRecord {
-        status: JobStatus::Failed,
-        step,
-        t,
-        error: Some(e),
-    };
     // A restart continues the recording of the run that wrote the checkpoint, where there is
     // one; otherwise (or for a branch) the recording starts at the run's first step.
     let restart_step = match (&spec.start, spec.recording) {
@@ -165,55 +159,8 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         Ok(()) => run_with(spec.case, &mut tee, options),
         Err(e) => Err(RunError::Output(e)),
     };
-    let (step, t) = tee.last.map_or((0, 0.0), |d| (d.step, d.t));
-    let (status, summary) = match result {
-        Ok(s) => (
-            StatusRecord {
-                status: JobStatus::Succeeded,
-                step: s.steps,
-                t: s.last.t,
-                error: None,
-            },
-            Some(s),
-        ),
-        Err(RunError::Paused { step, t }) => (
-            StatusRecord {
-                status: JobStatus::Paused,
-                step,
-                t,
-                error: Some(
-                    "paused: the wall-clock budget (time.max_wall_seconds) is spent".into(),
-                ),
-            },
-            None,
-        ),
-        Err(RunError::Suspended { step, t }) => (
-            StatusRecord {
-                status: JobStatus::Running,
-                step,
-                t,
-                error: None,
-            },
-            None,
-        ),
-        Err(RunError::Cancelled { step }) => match tee.stop_reason() {
-            Some(reason) => (failed(step, t, reason), None),
-            None => (
-                StatusRecord {
-                    status: JobStatus::Cancelled,
-                    step,
-                    t,
-                    error: Some("cancelled".into()),
-                },
-                None,
-            ),
-        },
-        // The recorder's io error lies under the mcap/zstd layers: name a full disk plainly.
-        Err(RunError::Output(e)) if is_storage_full(&*e) => {
-            (failed(step, t, NO_SPACE.to_string()), None)
-        }
-        Err(e) => (failed(step, t, e.to_string()), None),
-    };
+    let last = tee.last.map_or((0, 0.0), |d| (d.step, d.t));
+    let (status, summary) = end_of_run(result, last, tee.stop_reason());
     let mut status = status;
     let mut recording = None;
     if status.status == JobStatus::Running {
@@ -243,6 +190,74 @@ pub fn run_job(spec: JobSpec<'_>, observer: &mut dyn Observer) -> JobOutcome {
         status,
         summary,
         recording,
+    }
+}
+
+/// A `failed` status at `step`, `t`, for `error`.
+fn failed(step: u64, t: f64, error: String) -> StatusRecord {
+    StatusRecord {
+        status: JobStatus::Failed,
+        step,
+        t,
+        error: Some(error),
+    }
+}
+
+/// The status a run ended with, from its result, the last step it reported (`last`: step and
+/// time) and the observer's reason for a stop that is not a cancellation.
+fn end_of_run(
+    result: Result<RunSummary, RunError>,
+    last: (u64, f64),
+    stop_reason: Option<String>,
+) -> (StatusRecord, Option<RunSummary>) {
+    let (step, t) = last;
+    match result {
+        Ok(s) => (
+            StatusRecord {
+                status: JobStatus::Succeeded,
+                step: s.steps,
+                t: s.last.t,
+                error: None,
+            },
+            Some(s),
+        ),
+        Err(RunError::Paused { step, t }) => (
+            StatusRecord {
+                status: JobStatus::Paused,
+                step,
+                t,
+                error: Some(
+                    "paused: the wall-clock budget (time.max_wall_seconds) is spent".into(),
+                ),
+            },
+            None,
+        ),
+        Err(RunError::Suspended { step, t }) => (
+            StatusRecord {
+                status: JobStatus::Running,
+                step,
+                t,
+                error: None,
+            },
+            None,
+        ),
+        Err(RunError::Cancelled { step }) => match stop_reason {
+            Some(reason) => (failed(step, t, reason), None),
+            None => (
+                StatusRecord {
+                    status: JobStatus::Cancelled,
+                    step,
+                    t,
+                    error: Some("cancelled".into()),
+                },
+                None,
+            ),
+        },
+        // The recorder's io error lies under the mcap/zstd layers: name a full disk plainly.
+        Err(RunError::Output(e)) if is_storage_full(&*e) => {
+            (failed(step, t, NO_SPACE.to_string()), None)
+        }
+        Err(e) => (failed(step, t, e.to_string()), None),
     }
 }
 

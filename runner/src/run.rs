@@ -205,8 +205,7 @@ pub fn run_with(
     options: RunOptions<'_>,
 ) -> Result<RunSummary, RunError> {
     // Built once: the run samples it, measures its final frame against it, and hands it on.
-    let mut reference =
-        RunReference::new(CaseReference::from_case(case).map_err(RunError::Reference)?);
+    let reference = RunReference::new(CaseReference::from_case(case).map_err(RunError::Reference)?);
     let started = Instant::now();
     let scene = scene_from_case(case);
     let mut sim = {
@@ -215,24 +214,13 @@ pub fn run_with(
         AnySimulation::new_cancellable(&scene, Cancel::new(&poll)).map_err(RunError::from_engine)?
     };
     drop(scene);
-    let mut clock = FrameClock::new(0.0, case.output.frame_interval);
-    let mut walls = BoundaryWatch::default();
-    let mut recording = Duration::ZERO;
-    match &options.start {
-        Start::Fresh => {}
-        Start::Restart(c) => c.restore_into(&mut sim, true).map_err(resume_error)?,
-        Start::Branch {
-            checkpoint,
-            reevaluate,
-        } => {
-            checkpoint
-                .restore_into(&mut sim, false)
-                .map_err(resume_error)?;
-            if *reevaluate {
-                sim.reevaluate().map_err(resume_error)?;
-            }
-        }
-    }
+    let mut out = Outputs {
+        clock: FrameClock::new(0.0, case.output.frame_interval),
+        walls: BoundaryWatch::default(),
+        reference,
+        recording: Duration::ZERO,
+    };
+    restore(&mut sim, &options.start)?;
     let setup = started.elapsed();
     let phases_before = sim.phase_times();
     let first = match &options.start {
@@ -240,10 +228,10 @@ pub fn run_with(
             let state = RunState::from_image(&c.image).map_err(RunError::Resume)?;
             // The frames after the checkpoint's come at the times the run would have given
             // them; the first frame of a branch is its start.
-            clock.next = state.frame_next;
-            reference.set_history(state.history);
+            out.clock.next = state.frame_next;
+            out.reference.set_history(state.history);
             if state.boundary_given {
-                walls.given = Some(sim.boundary_frame().x);
+                out.walls.given = Some(sim.boundary_frame().x);
             }
             state.first
         }
@@ -252,13 +240,7 @@ pub fn run_with(
             observer
                 .on_diagnostics(&diagnostics_record(&first))
                 .map_err(RunError::Output)?;
-            let t = Instant::now();
-            let frame = output_frame(&sim, observer)?;
-            reference.observe(&frame);
-            observer.on_frame(&frame).map_err(RunError::Output)?;
-            walls.offer(&sim, observer)?;
-            recording += t.elapsed();
-            clock.passed(sim.time());
+            out.frame(&sim, observer)?;
             first
         }
     };
@@ -275,59 +257,16 @@ pub fn run_with(
     let mut last = sim.diagnostics();
     let limit = options.stop_after_steps.unwrap_or(u64::MAX);
     while !sim.finished() && sim.step_count() < limit {
-        let state = |sim: &AnySimulation| RunState {
-            frame_next: clock.next,
-            history: reference.history().to_vec(),
+        // Built only when a checkpoint is written.
+        let boundary_given = out.walls.given.is_some() && sim.wall_count() > 0;
+        let state = || RunState {
+            frame_next: out.clock.next,
+            history: out.reference.history().to_vec(),
             first,
-            boundary_given: walls.given.is_some() && sim.wall_count() > 0,
+            boundary_given,
         };
-        if observer.suspend_requested() {
-            if let Some(c) = &mut checkpoints {
-                let state = state(&sim);
-                c.write(&mut sim, state, Kind::Rolling, observer)?;
-                return Err(RunError::Suspended {
-                    step: sim.step_count(),
-                    t: sim.time(),
-                });
-            }
-        }
-        if observer.cancelled() || observer.cancel_pending() {
-            if let Some(c) = &mut checkpoints {
-                let state = state(&sim);
-                c.write(&mut sim, state, Kind::Kept, observer)?;
-            }
-            return Err(RunError::Cancelled {
-                step: sim.step_count(),
-            });
-        }
-        // The state before the end time shortens the last steps: a run continued past the end
-        // goes on from it as a longer run would have. None is written after it: the states of
-        // the shortened steps are this run's alone.
-        if let Some(c) = checkpoints.as_mut().filter(|c| !c.before_end_written) {
-            let due = if sim.next_step_lands_on_end() {
-                c.before_end_written = true;
-                Some(Kind::Kept)
-            } else {
-                c.schedule.due(sim.time()).map(|due| match due {
-                    Due::Interval => Kind::Kept,
-                    Due::Wall => Kind::Rolling,
-                })
-            };
-            if let Some(kind) = due {
-                let state = state(&sim);
-                c.write(&mut sim, state, kind, observer)?;
-            }
-        }
-        if max_wall.is_some_and(|w| started.elapsed() >= w) {
-            if let Some(c) = &mut checkpoints {
-                let state = state(&sim);
-                c.write(&mut sim, state, Kind::Kept, observer)?;
-            }
-            return Err(RunError::Paused {
-                step: sim.step_count(),
-                t: sim.time(),
-            });
-        }
+        let out_of_time = max_wall.is_some_and(|w| started.elapsed() >= w);
+        between_steps(&mut checkpoints, &mut sim, state, out_of_time, observer)?;
         last = {
             let watching: &dyn Observer = observer;
             let poll = || watching.cancelled();
@@ -340,28 +279,21 @@ pub fn run_with(
         if sim.finished() || sim.step_count() >= limit {
             break;
         }
-        if clock.due(sim.time()) {
-            let t = Instant::now();
-            let frame = output_frame(&sim, observer)?;
-            reference.observe(&frame);
-            observer.on_frame(&frame).map_err(RunError::Output)?;
-            walls.offer(&sim, observer)?;
-            recording += t.elapsed();
-            clock.passed(sim.time());
+        if out.clock.due(sim.time()) {
+            out.frame(&sim, observer)?;
         }
     }
-    let t = Instant::now();
-    let final_frame = output_frame(&sim, observer)?;
-    reference.observe(&final_frame);
-    observer.on_frame(&final_frame).map_err(RunError::Output)?;
-    walls.offer(&sim, observer)?;
-    recording += t.elapsed();
-    let wall = started.elapsed();
+    let final_frame = out.frame(&sim, observer)?;
+    let Outputs {
+        reference,
+        recording,
+        ..
+    } = out;
     Ok(RunSummary {
         particles: sim.particle_count(),
         wall_particles: sim.wall_count(),
         steps: sim.step_count(),
-        wall,
+        wall: started.elapsed(),
         setup,
         phases: sim.phase_times().since(&phases_before),
         recording,
@@ -375,6 +307,100 @@ pub fn run_with(
         case_reference: reference.into_reference(),
         final_frame,
     })
+}
+
+/// What a run gives beside its diagnostics: its frames on their clock, the walls, the
+/// reference's samples, and the time they took.
+struct Outputs {
+    clock: FrameClock,
+    walls: BoundaryWatch,
+    reference: RunReference,
+    recording: Duration,
+}
+
+impl Outputs {
+    /// An output frame now: to the reference and the observer, with the walls if they moved.
+    fn frame(
+        &mut self,
+        sim: &AnySimulation,
+        observer: &mut dyn Observer,
+    ) -> Result<Frame, RunError> {
+        let t = Instant::now();
+        let frame = output_frame(sim, observer)?;
+        self.reference.observe(&frame);
+        observer.on_frame(&frame).map_err(RunError::Output)?;
+        self.walls.offer(sim, observer)?;
+        self.recording += t.elapsed();
+        self.clock.passed(sim.time());
+        Ok(frame)
+    }
+}
+
+/// A run starting from a checkpoint: its state restored (a branch's with other terms
+/// evaluated again).
+fn restore(sim: &mut AnySimulation, start: &Start) -> Result<(), RunError> {
+    match start {
+        Start::Fresh => {}
+        Start::Restart(c) => c.restore_into(sim, true).map_err(resume_error)?,
+        Start::Branch {
+            checkpoint,
+            reevaluate,
+        } => {
+            checkpoint.restore_into(sim, false).map_err(resume_error)?;
+            if *reevaluate {
+                sim.reevaluate().map_err(resume_error)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Between two steps: a suspension, a cancel or a spent wall-clock budget stops the run (after
+/// a checkpoint, when the run writes them); otherwise a checkpoint is written when due.
+fn between_steps(
+    checkpoints: &mut Option<Checkpointer<'_>>,
+    sim: &mut AnySimulation,
+    state: impl FnOnce() -> RunState,
+    out_of_time: bool,
+    observer: &mut dyn Observer,
+) -> Result<(), RunError> {
+    let (step, t) = (sim.step_count(), sim.time());
+    if observer.suspend_requested() {
+        if let Some(c) = checkpoints {
+            c.write(sim, state(), Kind::Rolling, observer)?;
+            return Err(RunError::Suspended { step, t });
+        }
+    }
+    if observer.cancelled() || observer.cancel_pending() {
+        if let Some(c) = checkpoints {
+            c.write(sim, state(), Kind::Kept, observer)?;
+        }
+        return Err(RunError::Cancelled { step });
+    }
+    if out_of_time {
+        if let Some(c) = checkpoints {
+            c.write(sim, state(), Kind::Kept, observer)?;
+        }
+        return Err(RunError::Paused { step, t });
+    }
+    // The state before the end time shortens the last steps: a run continued past the end
+    // goes on from it as a longer run would have. None is written after it: the states of
+    // the shortened steps are this run's alone.
+    if let Some(c) = checkpoints.as_mut().filter(|c| !c.before_end_written) {
+        let due = if sim.next_step_lands_on_end() {
+            c.before_end_written = true;
+            Some(Kind::Kept)
+        } else {
+            c.schedule.due(t).map(|due| match due {
+                Due::Interval => Kind::Kept,
+                Due::Wall => Kind::Rolling,
+            })
+        };
+        if let Some(kind) = due {
+            c.write(sim, state(), kind, observer)?;
+        }
+    }
+    Ok(())
 }
 
 fn resume_error(e: EngineError) -> RunError {

@@ -382,7 +382,12 @@ async fn sigterm_suspends_the_running_job_within_the_grace_period_and_keeps_the_
     let waiting: JobInfo = serde_json::from_slice(&fs::read(waiting).unwrap()).unwrap();
     assert_eq!(waiting.status, JobStatus::Queued);
 
+    // The suspended job resumes first, from its checkpoint; cancelled, it frees the slot.
     let server = Server::start(config(data.path())).await;
+    let resumed = server.job(&running.id).await;
+    assert_eq!(resumed.status, JobStatus::Running);
+    assert_eq!(resumed.resumed.first().map(|r| r.from_step), Some(stored.step));
+    assert_eq!(server.cancel(&running.id).await.status(), StatusCode::ACCEPTED);
     assert_eq!(
         server.wait_finished(&queued.id).await.status,
         JobStatus::Succeeded
