@@ -386,8 +386,14 @@ async fn sigterm_suspends_the_running_job_within_the_grace_period_and_keeps_the_
     let server = Server::start(config(data.path())).await;
     let resumed = server.job(&running.id).await;
     assert_eq!(resumed.status, JobStatus::Running);
-    assert_eq!(resumed.resumed.first().map(|r| r.from_step), Some(stored.step));
-    assert_eq!(server.cancel(&running.id).await.status(), StatusCode::ACCEPTED);
+    assert_eq!(
+        resumed.resumed.first().map(|r| r.from_step),
+        Some(stored.step)
+    );
+    assert_eq!(
+        server.cancel(&running.id).await.status(),
+        StatusCode::ACCEPTED
+    );
     assert_eq!(
         server.wait_finished(&queued.id).await.status,
         JobStatus::Succeeded
