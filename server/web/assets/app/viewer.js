@@ -1,0 +1,95 @@
+// The particle view of a job: fetches frames (the newest asked for, at most ~10 a second),
+// draws them with the view of the case's dimension, colours by the chosen field and keeps
+// the colour bar and the test-visible state (`data-frame-index`, `data-drawn`) current.
+
+import { frames as listFrames } from './api.js';
+import { drawBar } from './colour.js';
+import { fetchFrame } from './frames.js';
+import { View1D, View2D } from './view2d.js';
+
+/// The fields a user may colour by, with their labels.
+export const COLOUR_FIELDS = [['rho', 'ρ'], ['p', 'p'], ['speed', '|v|'], ['u', 'u'], ['h', 'h']];
+
+/// The least time between the starts of two frame fetches (≤ 10 view updates a second).
+const MIN_INTERVAL_MS = 100;
+
+export class Viewer {
+  constructor(id, dimension, elements, onDrawn) {
+    this.id = id;
+    this.dimension = dimension;
+    this.el = elements;
+    this.onDrawn = onDrawn;
+    this.pending = null;
+    this.busy = false;
+    this.lastStart = 0;
+    this.frame = null;
+    this.walls = undefined;
+    this.view = null;
+    this.el.field.onchange = () => this.frame && this.show(this.frame.header.index, true);
+  }
+
+  async makeView() {
+    if (this.dimension === 3) {
+      const { View3D } = await import('./view3d.js');
+      return new View3D(this.el.canvas);
+    }
+    return this.dimension === 2 ? new View2D(this.el.canvas) : new View1D(this.el.canvas);
+  }
+
+  /// Asks for frame `index` (a number or 'latest'); only the newest request is kept.
+  show(index, force = false) {
+    if (!force && this.frame && this.frame.header.index === index) return;
+    this.pending = index;
+    this.pump();
+  }
+
+  async pump() {
+    if (this.busy || this.pending === null) return;
+    const wait = this.lastStart + MIN_INTERVAL_MS - performance.now();
+    if (wait > 0) {
+      setTimeout(() => this.pump(), wait);
+      return;
+    }
+    const index = this.pending;
+    this.pending = null;
+    this.busy = true;
+    this.lastStart = performance.now();
+    try {
+      await this.load(index);
+    } finally {
+      this.busy = false;
+    }
+    this.pump();
+  }
+
+  fields() {
+    const axes = ['x', 'y', 'z'].slice(0, this.dimension);
+    return axes.concat([this.el.field.value]);
+  }
+
+  async load(index) {
+    if (!this.view) this.view = await this.makeView();
+    if (this.walls === undefined && this.dimension > 1) this.walls = await this.loadWalls();
+    const frame = await fetchFrame(this.id, index, this.fields());
+    const field = this.el.field.value;
+    const range = frame.header.fields.find((f) => f.name === field);
+    const label = this.el.field.selectedOptions[0].textContent;
+    const started = performance.now();
+    const drawn = this.view.draw(frame, this.walls, field, range.min, range.max, label);
+    const drawMs = performance.now() - started;
+    this.frame = frame;
+    this.el.canvas.dataset.frameIndex = String(frame.header.index);
+    this.el.canvas.dataset.drawn = String(drawn);
+    drawBar(this.el.bar, this.el.barMin, this.el.barMax, range.min, range.max);
+    this.el.barLabel.textContent = label;
+    this.onDrawn(frame, { drawMs, fetchMs: frame.fetchMs, bytes: frame.bytes });
+  }
+
+  /// The walls, once: the last boundary frame (walls move rarely; none for mirror walls).
+  async loadWalls() {
+    const list = await listFrames(this.id, 'boundary');
+    if (!list.frames.length) return null;
+    const axes = ['x', 'y', 'z'].slice(0, this.dimension);
+    return fetchFrame(this.id, list.frames[list.frames.length - 1].index, axes, 'boundary');
+  }
+}
