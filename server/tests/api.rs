@@ -61,6 +61,15 @@ async fn a_small_case_runs_to_success_and_serves_its_data() {
         .await
         .unwrap();
     assert_eq!(r.status(), StatusCode::PARTIAL_CONTENT);
+    // Foxglove's web app (the dashboard's "open in Foxglove") may read it by ranges.
+    assert_eq!(
+        r.headers()["access-control-allow-origin"],
+        "https://app.foxglove.dev"
+    );
+    assert!(r.headers()["access-control-expose-headers"]
+        .to_str()
+        .unwrap()
+        .contains("Content-Range"));
     assert_eq!(&r.bytes().await.unwrap()[..], &whole[1..5]);
 
     let list = server.list().await;

@@ -18,6 +18,11 @@ use crate::stream::{reader, Event, Item, Kind, Start};
 pub const NDJSON: &str = "application/x-ndjson";
 pub const MCAP: &str = "application/x-mcap";
 
+/// The one foreign origin that may read a recording from a page: Foxglove's web app, which the
+/// dashboard's "open in Foxglove" link sends there (it fetches the file by ranges). Reads still
+/// need the token when the server has one (`--public-read` opens them).
+pub const FOXGLOVE_ORIGIN: &str = "https://app.foxglove.dev";
+
 /// `GET /v1/jobs/{id}/diagnostics`: every step's diagnostics message so far, one per line
 /// (the stream's `diagnostics` messages, `type` included), streamed: a running job's from the
 /// hub's tail, or from its `.partial` recording and then the tail; a finished job's from its
@@ -227,6 +232,14 @@ pub async fn recording(
     if response.status().is_success() {
         let headers = response.headers_mut();
         headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(MCAP));
+        headers.insert(
+            header::ACCESS_CONTROL_ALLOW_ORIGIN,
+            HeaderValue::from_static(FOXGLOVE_ORIGIN),
+        );
+        headers.insert(
+            header::ACCESS_CONTROL_EXPOSE_HEADERS,
+            HeaderValue::from_static("Accept-Ranges, Content-Length, Content-Range"),
+        );
         let disposition = format!("attachment; filename=\"{}.mcap\"", job.id);
         if let Ok(value) = HeaderValue::from_str(&disposition) {
             headers.insert(header::CONTENT_DISPOSITION, value);
