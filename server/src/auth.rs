@@ -1,5 +1,6 @@
-//! Bearer tokens. With a token configured, every request but `GET /v1/health` (and `OPTIONS`,
-//! which answers 405 and shows nothing) must carry it: changes need the token, reads the token
+//! Bearer tokens. With a token configured, every request but `GET /v1/health`, the dashboard's
+//! files (`GET /` and `/assets/…`, which hold no data: [`crate::web`]) and `OPTIONS` (which
+//! answers 405 and shows nothing) must carry it: changes need the token, reads the token
 //! or the read-only token, unless `--public-read` leaves reads open. Tokens are compared in
 //! constant time.
 //!
@@ -30,7 +31,7 @@ pub const SUBPROTOCOL: &str = "sph.v1";
 /// The prefix of the subprotocol that carries a token: `bearer.TOKEN`.
 pub const BEARER_PROTOCOL: &str = "bearer.";
 
-/// The one path open to anyone.
+/// The one API path open to anyone.
 const HEALTH: &str = "/v1/health";
 
 /// A token, never printed.
@@ -176,9 +177,10 @@ fn is_token_char(c: char) -> bool {
 
 /// What `method` on `path` needs.
 fn access(method: &Method, path: &str) -> Access {
-    if path == HEALTH || *method == Method::OPTIONS {
+    let read = matches!(*method, Method::GET | Method::HEAD);
+    if path == HEALTH || *method == Method::OPTIONS || (read && crate::web::is_public(path)) {
         Access::Open
-    } else if matches!(*method, Method::GET | Method::HEAD) {
+    } else if read {
         Access::Read
     } else {
         Access::Write
@@ -326,5 +328,9 @@ mod tests {
         assert_eq!(access(&Method::GET, "/v1/jobs"), Access::Read);
         assert_eq!(access(&Method::HEAD, "/v1/jobs"), Access::Read);
         assert_eq!(access(&Method::DELETE, "/v1/jobs/x"), Access::Write);
+        assert_eq!(access(&Method::GET, "/"), Access::Open);
+        assert_eq!(access(&Method::HEAD, "/assets/app.js"), Access::Open);
+        assert_eq!(access(&Method::POST, "/"), Access::Write);
+        assert_eq!(access(&Method::GET, "/v1/assets/x"), Access::Read);
     }
 }

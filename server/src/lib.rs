@@ -18,9 +18,10 @@
 //! | `GET /v1/jobs/{id}/recording` | `application/x-mcap`, Range supported; 409 until finished, 404 without one |
 //! | `GET /v1/jobs/{id}/replay?speed=X&every=N` | WebSocket: the recording paced by sim time / X (0: no pauses); 409 until finished |
 //! | `GET /v1/health`, `GET /v1/schema/case` | `{status, running, queued}`; the case's JSON Schema |
+//! | `GET /`, `GET /assets/{path}` | the dashboard ([`web`]): embedded files, `ETag`, 304, open without a token |
 //!
 //! Every error is `application/problem+json` ([`ApiError`]). With `--token` (or
-//! `--token-file`), every request but `GET /v1/health` needs `Authorization: Bearer TOKEN`
+//! `--token-file`), every request but `GET /v1/health` and the dashboard's files needs `Authorization: Bearer TOKEN`
 //! (401 otherwise); `--read-token` allows reads only, `--public-read` leaves reads open
 //! ([`auth`]). WebSocket clients may offer the token as the subprotocol `bearer.TOKEN`
 //! beside `sph.v1`.
@@ -45,6 +46,7 @@ pub mod recorded;
 mod routes;
 pub mod state;
 pub mod stream;
+pub mod web;
 
 use std::future::Future;
 use std::sync::Arc;

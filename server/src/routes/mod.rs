@@ -40,6 +40,8 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs/{id}/recording", get(data::recording))
         .route("/v1/jobs/{id}/stream", get(watch::stream))
         .route("/v1/jobs/{id}/replay", get(watch::replay))
+        .route("/", get(crate::web::index))
+        .route("/assets/{*path}", get(crate::web::asset))
         .fallback(|| async { ApiError::NotFound("no such resource".into()) })
         .layer(middleware::from_fn_with_state(
             state.clone(),
