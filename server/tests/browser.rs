@@ -18,7 +18,9 @@ mod screenshots;
 #[path = "browser/webdriver.rs"]
 mod webdriver;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+use anyhow::{ensure, Context};
 
 use common::Server;
 use dashboard::Dashboard;
@@ -33,6 +35,14 @@ const RUN_TIMEOUT: Duration = Duration::from_secs(90);
 
 /// How long the page has to catch up with what the server already holds.
 const CATCH_UP: Duration = Duration::from_secs(15);
+
+/// How Chromium logs the page's requests before it has the token (it learns that it needs
+/// one from their 401).
+const BEFORE_THE_TOKEN: &str = "the server responded with a status of 401 (Unauthorized)";
+
+/// How Chromium logs the 422 of the invalid case.
+const SUBMIT_422: &str =
+    "/v1/jobs - Failed to load resource: the server responded with a status of 422";
 
 /// An invalid case and the pointer of its error.
 const INVALID_CASE: &str = r#"{"name": "bad", "dimension": 1,
@@ -55,183 +65,188 @@ async fn the_dashboard_in_a_real_browser() {
         session: driver.session(1280, 800).await.unwrap(),
         origin: server.url(""),
     };
-    first.open("#/").await.unwrap();
-    first.use_token(TOKEN).await.unwrap();
-
-    shows_the_pointer_of_an_invalid_case(&server, &first).await;
-    let id = submit_sod_1d(&first).await;
-    first.open(&format!("#/job/{id}")).await.unwrap();
-    // The second browser joins once the first has seen steps: while it runs or after.
-    first
-        .wait_number("#chart-energy", "data-points", RUN_TIMEOUT, |n| n > 0.0)
-        .await
-        .unwrap();
-    let late = Dashboard {
-        session: driver.session(1280, 800).await.unwrap(),
-        origin: server.url(""),
-    };
-    late.open("#/").await.unwrap();
-    late.use_token(TOKEN).await.unwrap();
-    late.open(&format!("#/job/{id}")).await.unwrap();
-
-    first
-        .wait_text("#job-status", RUN_TIMEOUT, |s| s.trim() == "succeeded")
-        .await
-        .unwrap();
-    let steps = diagnostics_lines(&server, &id).await;
-    assert!(steps > 10, "sod_1d ran {steps} steps");
-    for (who, page) in [("first", &first), ("late", &late)] {
-        page.wait_text("#job-status", CATCH_UP, |s| s.trim() == "succeeded")
-            .await
-            .unwrap();
-        let points = page
-            .wait_number("#chart-energy", "data-points", CATCH_UP, |n| {
-                n == steps as f64
-            })
-            .await
-            .unwrap_or_else(|e| panic!("{who} browser: {e:#}; /diagnostics has {steps} lines"));
-        assert_eq!(points, steps as f64);
-        let state = page.state().await.unwrap();
-        assert_eq!(
-            state["ready"], true,
-            "{who} browser: window.sphDashboard = {state}"
-        );
+    if let Err(e) = check_the_dashboard(&server, &driver, &first).await {
+        let picture = first.dump("the_dashboard_in_a_real_browser").await;
+        panic!("{e:#}\n(the first browser's page, console and picture: {picture})");
     }
-
-    the_particles_are_drawn(&first).await;
-    the_replay_slider_changes_the_frame(&first).await;
-
-    for (who, page) in [("first", first), ("late", late)] {
-        let errors = page.console_errors().await.unwrap();
-        assert!(errors.is_empty(), "{who} browser's console: {errors:#?}");
-        page.session.quit().await.unwrap();
-    }
+    first.session.quit().await.unwrap();
     drop(driver);
     server.stop().await;
 }
 
+/// The checks, in the order a user meets them.
+async fn check_the_dashboard(
+    server: &Server,
+    driver: &webdriver::Driver,
+    first: &Dashboard,
+) -> anyhow::Result<()> {
+    first.open("#/").await?;
+    first.use_token(TOKEN).await?;
+    first.expect_console_errors(&[BEFORE_THE_TOKEN]).await?;
+    shows_the_pointer_of_an_invalid_case(server, first).await?;
+    let id = submit_sod_1d(first).await?;
+    first.open(&format!("#/job/{id}")).await?;
+    // The second browser joins once the first has seen steps: while it runs or after.
+    first
+        .wait_number("#chart-energy", "data-points", RUN_TIMEOUT, |n| n > 0.0)
+        .await?;
+    let late = Dashboard {
+        session: driver.session(1280, 800).await?,
+        origin: server.url(""),
+    };
+    late.open("#/").await?;
+    late.use_token(TOKEN).await?;
+    late.expect_console_errors(&[BEFORE_THE_TOKEN]).await?;
+    late.open(&format!("#/job/{id}")).await?;
+
+    first
+        .wait_text("#job-status", RUN_TIMEOUT, |s| s.trim() == "succeeded")
+        .await?;
+    let steps = diagnostics_lines(server, &id).await?;
+    ensure!(steps > 10, "sod_1d ran {steps} steps");
+    for (who, page) in [("first", first), ("late", &late)] {
+        page.wait_text("#job-status", CATCH_UP, |s| s.trim() == "succeeded")
+            .await
+            .with_context(|| format!("the {who} browser"))?;
+        page.wait_number("#chart-energy", "data-points", CATCH_UP, |n| {
+            n == steps as f64
+        })
+        .await
+        .with_context(|| format!("the {who} browser; /diagnostics has {steps} lines"))?;
+        let state = page.state().await?;
+        ensure!(
+            state["ready"] == true,
+            "the {who} browser: window.sphDashboard = {state}"
+        );
+    }
+
+    the_particles_are_drawn(first).await?;
+    the_replay_slider_changes_the_frame(first).await?;
+
+    for (who, page) in [("first", first), ("late", &late)] {
+        page.expect_console_errors(&[])
+            .await
+            .with_context(|| format!("the {who} browser"))?;
+    }
+    late.session.quit().await
+}
+
 /// Pastes an invalid case: its 422's pointer appears as `#submit-errors li[data-pointer]`.
-async fn shows_the_pointer_of_an_invalid_case(server: &Server, page: &Dashboard) {
+async fn shows_the_pointer_of_an_invalid_case(
+    server: &Server,
+    page: &Dashboard,
+) -> anyhow::Result<()> {
     let r = server
         .http
         .post(server.url("/v1/jobs"))
         .bearer_auth(TOKEN)
         .body(INVALID_CASE)
         .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::UNPROCESSABLE_ENTITY);
-    let problem: serde_json::Value = r.json().await.unwrap();
+        .await?;
+    ensure!(r.status() == StatusCode::UNPROCESSABLE_ENTITY, "{r:?}");
+    let problem: serde_json::Value = r.json().await?;
     let error = &problem["errors"][0];
-    let pointer = error["pointer"].as_str().unwrap();
-    let detail = error["detail"].as_str().unwrap();
+    let pointer = error["pointer"].as_str().context("a pointer")?;
+    let detail = error["detail"].as_str().context("a detail")?;
 
-    page.type_case(INVALID_CASE).await.unwrap();
-    page.element("#submit")
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    page.type_case(INVALID_CASE).await?;
+    page.element("#submit").await?.click().await?;
     let item = format!("#submit-errors li[data-pointer=\"{pointer}\"]");
-    let text = page
-        .wait_text(&item, CATCH_UP, |t| t.contains(detail))
+    page.wait_text(&item, CATCH_UP, |t| t.contains(detail))
         .await
-        .unwrap();
-    assert!(text.contains(detail), "{text:?} lacks {detail:?}");
-    let listed = server.get_as("/v1/jobs", TOKEN).await;
-    let listed: serde_json::Value = listed.json().await.unwrap();
-    assert_eq!(listed["jobs"].as_array().map(Vec::len), Some(0));
+        .with_context(|| format!("the 422 names {pointer}: {detail}"))?;
+    // Chromium logs every answer of 400 and beyond; this one was asked for.
+    page.expect_console_errors(&[SUBMIT_422]).await?;
+    let listed: serde_json::Value = server.get_as("/v1/jobs", TOKEN).await.json().await?;
+    ensure!(
+        listed["jobs"].as_array().map(Vec::len) == Some(0),
+        "an invalid case made a job: {listed}"
+    );
+    Ok(())
 }
 
 /// Chooses the sod_1d preset in the form and submits it; returns the job's id.
-async fn submit_sod_1d(page: &Dashboard) -> String {
-    page.open("#/").await.unwrap();
-    page.choose_preset("sod_1d").await.unwrap();
-    let area = page.element("#case-text").await.unwrap();
-    let started = std::time::Instant::now();
+async fn submit_sod_1d(page: &Dashboard) -> anyhow::Result<String> {
+    page.open("#/").await?;
+    page.choose_preset("sod_1d").await?;
+    let area = page.element("#case-text").await?;
+    let started = Instant::now();
     // The preset's text arrives from /v1/presets/sod_1d.
     while !area
         .property("value")
-        .await
-        .unwrap()
+        .await?
         .as_str()
         .is_some_and(|v| v.contains("\"sod_1d\""))
     {
-        assert!(
+        ensure!(
             started.elapsed() < CATCH_UP,
             "#case-text never held the sod_1d preset"
         );
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
-    page.submit(&[]).await.unwrap()
+    page.submit(&[]).await
 }
 
 /// Lines of `/v1/jobs/{id}/diagnostics`: one per step.
-async fn diagnostics_lines(server: &Server, id: &str) -> usize {
+async fn diagnostics_lines(server: &Server, id: &str) -> anyhow::Result<usize> {
     let r = server
         .get_as(&format!("/v1/jobs/{id}/diagnostics"), TOKEN)
         .await;
-    assert_eq!(r.status(), StatusCode::OK);
-    r.text().await.unwrap().lines().count()
+    ensure!(r.status() == StatusCode::OK, "{r:?}");
+    Ok(r.text().await?.lines().count())
 }
 
 /// The particle canvas shows points: its pixels are not all its background's colour.
-async fn the_particles_are_drawn(page: &Dashboard) {
+async fn the_particles_are_drawn(page: &Dashboard) -> anyhow::Result<()> {
     let drawn = page
         .wait_number("#particles", "data-drawn", CATCH_UP, |n| n > 0.0)
-        .await
-        .unwrap();
-    let canvas = page.element("#particles").await.unwrap();
-    let picture = Picture::decode(&canvas.screenshot().await.unwrap()).unwrap();
+        .await?;
+    let canvas = page.element("#particles").await?;
+    let picture = Picture::decode(&canvas.screenshot().await?)?;
     let marked = picture.drawn_pixels();
-    assert!(
+    ensure!(
         marked >= 50,
         "{drawn} particles drawn, yet {marked} pixels of {}×{} differ from the background",
         picture.width,
         picture.height
     );
+    Ok(())
 }
 
 /// Moving `#replay-slider` to another frame draws that frame.
-async fn the_replay_slider_changes_the_frame(page: &Dashboard) {
-    let slider = page.element("#replay-slider").await.unwrap();
+async fn the_replay_slider_changes_the_frame(page: &Dashboard) -> anyhow::Result<()> {
+    let slider = page.element("#replay-slider").await?;
     let max: u64 = slider
         .attribute("max")
-        .await
-        .unwrap()
+        .await?
         .and_then(|m| m.parse().ok())
-        .expect("#replay-slider has a numeric max");
-    assert!(
+        .context("#replay-slider has no numeric max")?;
+    ensure!(
         max >= 2,
         "sod_1d records 21 frames; the slider ends at {max}"
     );
     let shown = page
         .wait_number("#particles", "data-frame-index", CATCH_UP, |_| true)
-        .await
-        .unwrap() as u64;
-    let canvas = page.element("#particles").await.unwrap();
-    let before = Picture::decode(&canvas.screenshot().await.unwrap()).unwrap();
+        .await? as u64;
+    let canvas = page.element("#particles").await?;
+    let before = Picture::decode(&canvas.screenshot().await?)?;
     let target = if shown == 0 { max } else { 0 };
-    page.set_replay(target).await.unwrap();
+    page.set_replay(target).await?;
     page.wait_number("#particles", "data-frame-index", CATCH_UP, |k| {
         k == target as f64
     })
-    .await
-    .unwrap();
+    .await?;
     // Drawing follows the attribute within a frame or two.
     tokio::time::sleep(Duration::from_millis(300)).await;
-    let after = Picture::decode(&canvas.screenshot().await.unwrap()).unwrap();
-    let changed = before.differing_pixels(&after).unwrap();
-    assert!(
+    let after = Picture::decode(&canvas.screenshot().await?)?;
+    let changed = before.differing_pixels(&after)?;
+    ensure!(
         changed >= 50,
         "frame {shown} and frame {target} differ in only {changed} pixels"
     );
-    let t = page
-        .wait_text("#frame-t", CATCH_UP, |t| !t.trim().is_empty())
-        .await
-        .unwrap();
-    assert!(!t.is_empty());
+    page.wait_text("#frame-t", CATCH_UP, |t| !t.trim().is_empty())
+        .await?;
+    Ok(())
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -170,6 +170,47 @@ impl Dashboard {
         Ok(())
     }
 
+    /// Saves the page's picture, HTML and console log under the target's temporary folder
+    /// for a failed test to show; returns where (or why not).
+    pub async fn dump(&self, test: &str) -> String {
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+        let saved = async {
+            std::fs::create_dir_all(&dir)?;
+            std::fs::write(dir.join("page.png"), self.session.screenshot().await?)?;
+            let html = self
+                .session
+                .execute("return document.documentElement.outerHTML;", vec![])
+                .await?;
+            std::fs::write(dir.join("page.html"), html.as_str().unwrap_or_default())?;
+            let log: Vec<String> = self
+                .session
+                .browser_log()
+                .await?
+                .into_iter()
+                .map(|e| format!("{} {}", e.level, e.message))
+                .collect();
+            std::fs::write(dir.join("console.txt"), log.join("\n"))?;
+            anyhow::Ok(())
+        };
+        match saved.await {
+            Ok(()) => dir.display().to_string(),
+            Err(e) => format!("not saved: {e:#}"),
+        }
+    }
+
+    /// Reads the console's errors since the last read: each must contain one of `expected`
+    /// (the logged failure of a request the test made fail on purpose, say).
+    pub async fn expect_console_errors(&self, expected: &[&str]) -> anyhow::Result<()> {
+        let unexpected: Vec<String> = self
+            .console_errors()
+            .await?
+            .into_iter()
+            .filter(|e| !expected.iter().any(|x| e.contains(x)))
+            .collect();
+        anyhow::ensure!(unexpected.is_empty(), "console errors: {unexpected:#?}");
+        Ok(())
+    }
+
     /// The console's errors (level SEVERE) since the last call.
     pub async fn console_errors(&self) -> anyhow::Result<Vec<String>> {
         Ok(self
