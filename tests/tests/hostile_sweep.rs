@@ -308,6 +308,19 @@ fn a_hostile_sweep_is_answered_with_4xx_problems() {
         ),
         ("a raw traversal", get("/v1/jobs/../../etc/passwd")),
         ("%FF in the path", get("/v1/jobs/%FF")),
+        (
+            "a raw traversal of the dashboard",
+            get("/assets/../../Cargo.toml"),
+        ),
+        (
+            "an encoded traversal of the dashboard",
+            get("/assets/..%2F..%2FCargo.toml"),
+        ),
+        ("%FF in a dashboard file", get("/assets/%FF")),
+        (
+            "PUT on a dashboard file",
+            request("PUT", "/assets/style.css", "", b"x"),
+        ),
         ("an unknown resource", get("/v2/anything")),
         ("a 20,000-byte path", get(&long_path)),
         ("OPTIONS", request("OPTIONS", "/v1/jobs", "", b"")),
