@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use anyhow::{bail, Context};
 use serde_json::Value;
 
-use super::webdriver::{Element, Session, Tools};
+use super::webdriver::{is_stale, Element, Session, Tools};
 
 /// How often a wait looks again.
 const POLL: Duration = Duration::from_millis(50);
@@ -65,11 +65,12 @@ impl Dashboard {
         let mut last = None;
         while started.elapsed() < timeout {
             if let Some(e) = self.session.find_all(css).await?.into_iter().next() {
-                let text = e.text().await?;
-                if done(&text) {
-                    return Ok(text);
+                match e.text().await {
+                    Ok(text) if done(&text) => return Ok(text),
+                    Ok(text) => last = Some(text),
+                    Err(e) if is_stale(&e) => {}
+                    Err(e) => return Err(e),
                 }
-                last = Some(text);
             }
             tokio::time::sleep(POLL).await;
         }
@@ -103,7 +104,10 @@ impl Dashboard {
         let started = Instant::now();
         let mut last = None;
         while started.elapsed() < timeout {
-            last = self.number(css, name).await?;
+            last = match self.number(css, name).await {
+                Err(e) if is_stale(&e) => None,
+                other => other?,
+            };
             if let Some(n) = last.filter(|&n| done(n)) {
                 return Ok(n);
             }
@@ -136,10 +140,10 @@ impl Dashboard {
                 return Ok(id.to_string());
             }
             for row in self.session.find_all("#jobs tbody tr[data-job-id]").await? {
-                if let Some(id) = row.attribute("data-job-id").await? {
-                    if !before.contains(&id) {
-                        return Ok(id);
-                    }
+                match row.attribute("data-job-id").await {
+                    Ok(Some(id)) if !before.contains(&id) => return Ok(id),
+                    Err(e) if !is_stale(&e) => return Err(e),
+                    _ => {}
                 }
             }
             tokio::time::sleep(POLL).await;

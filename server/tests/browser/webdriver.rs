@@ -3,6 +3,7 @@
 //! text and attributes, run a script, take screenshots, read the console log).
 
 use std::net::TcpListener;
+use std::os::unix::process::CommandExt as _;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -45,7 +46,8 @@ fn tool(variable: &str, names: &[&str]) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// A chromedriver listening on a free local port; killed when dropped.
+/// A chromedriver listening on a free local port. Dropped (a test's panic included), it is
+/// killed with every browser it started: they share its process group.
 #[derive(Debug)]
 pub struct Driver {
     process: Child,
@@ -59,6 +61,7 @@ impl Driver {
         let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
         let process = Command::new(&tools.chromedriver)
             .arg(format!("--port={port}"))
+            .process_group(0)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -120,18 +123,32 @@ impl Driver {
         let id = value["sessionId"]
             .as_str()
             .context("no sessionId in the new session's answer")?;
-        Ok(Session {
+        let session = Session {
             http: self.http.clone(),
             base: format!("{}/session/{id}", self.url),
-        })
+        };
+        session.set_viewport(width, height).await?;
+        Ok(session)
     }
 }
 
 impl Drop for Driver {
     fn drop(&mut self) {
+        // Chromium outlives a killed chromedriver: kill the group, browsers and all.
+        let group = format!("-{}", self.process.id());
+        let _ = Command::new("kill")
+            .args(["-KILL", "--", &group])
+            .stderr(Stdio::null())
+            .status();
         let _ = self.process.kill();
         let _ = self.process.wait();
     }
+}
+
+/// Whether `e` says that an element was replaced since it was found (the page re-renders):
+/// the caller looks again.
+pub fn is_stale(e: &anyhow::Error) -> bool {
+    format!("{e:#}").contains("stale element reference")
 }
 
 /// The `value` of a WebDriver answer, or its error as text.
@@ -198,6 +215,27 @@ impl Session {
 
     async fn get(&self, path: &str) -> anyhow::Result<Value> {
         self.command(reqwest::Method::GET, path, Value::Null).await
+    }
+
+    /// Resizes the window so that the page itself is `width`×`height`: `--window-size`
+    /// counts the (invisible) browser frame too.
+    async fn set_viewport(&self, width: u32, height: u32) -> anyhow::Result<()> {
+        let inner = self
+            .execute("return [window.innerWidth, window.innerHeight];", vec![])
+            .await?;
+        let rect = self.get("/window/rect").await?;
+        let grow = |outer: &Value, inner: &Value, want: u32| {
+            outer.as_i64().unwrap_or(0) - inner.as_i64().unwrap_or(0) + i64::from(want)
+        };
+        self.post(
+            "/window/rect",
+            json!({
+                "width": grow(&rect["width"], &inner[0], width),
+                "height": grow(&rect["height"], &inner[1], height),
+            }),
+        )
+        .await
+        .map(drop)
     }
 
     pub async fn goto(&self, url: &str) -> anyhow::Result<()> {
