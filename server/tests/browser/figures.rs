@@ -27,11 +27,24 @@ const FIRST_CHART: &str = "const done = arguments[arguments.length - 1];
   };
   look();";
 
-/// Runs in the page: the last frame fetch's timing, the last draw and the JS heap.
+/// Runs in the page: the last frame fetch's timing, the last draw, one more render of the
+/// view waited for to the end (a pixel read back: WebGL works asynchronously) when the page
+/// exposes its view, and the JS heap.
 const FRAME_FIGURES: &str = "const frames = performance.getEntriesByType('resource')
-    .filter(e => /\\/frames\\/[^/?]+/.test(e.name));
+    .filter(e => /\\/frames\\/[^/?]+/.test(e.name) && !e.name.includes('kind=boundary'));
   const last = frames[frames.length - 1];
+  const page = window.sphDashboard && window.sphDashboard.page;
+  const view = page && page.viewer && page.viewer.view;
+  let render_ms = null;
+  if (view && view.renderer && view.render) {
+    const gl = view.renderer.getContext();
+    const started = performance.now();
+    view.render();
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    render_ms = performance.now() - started;
+  }
   return {
+    render_ms,
     fetch_ms: last ? last.responseEnd - last.startTime : null,
     bytes: last ? last.encodedBodySize : null,
     url: last ? last.name : null,
@@ -52,11 +65,13 @@ pub async fn measure(tools: &Tools) -> anyhow::Result<()> {
     for n in SIZES {
         let f = frame_figures(&server, &driver, n).await?;
         println!(
-            "3D frame of {} particles: fetch {:.0} ms ({:.1} MB), draw {:.0} ms, JS heap {:.0} MB  [{}]",
+            "3D frame of {} particles: fetch {:.0} ms ({:.1} MB), draw {:.0} ms, \
+             render to the last pixel {:.0} ms, JS heap {:.0} MB  [{}]",
             f["particles"],
             f["fetch_ms"].as_f64().unwrap_or(f64::NAN),
             f["bytes"].as_f64().unwrap_or(f64::NAN) / 1e6,
             f["draw_ms"].as_f64().unwrap_or(f64::NAN),
+            f["render_ms"].as_f64().unwrap_or(f64::NAN),
             f["heap"].as_f64().unwrap_or(f64::NAN) / 1e6,
             f["url"].as_str().unwrap_or("no frame fetch seen"),
         );
