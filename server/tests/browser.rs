@@ -94,6 +94,22 @@ async fn check_the_dashboard(
         session: driver.session(1280, 800).await?,
         origin: server.url(""),
     };
+    let checked = check_late_and_after(server, first, &late, &id).await;
+    if checked.is_err() {
+        let picture = late.dump("the_dashboard_late_browser").await;
+        eprintln!("the late browser's page, console and picture: {picture}");
+    }
+    checked?;
+    late.session.quit().await
+}
+
+/// The late browser's view against the first's and the server's, then the replay.
+async fn check_late_and_after(
+    server: &Server,
+    first: &Dashboard,
+    late: &Dashboard,
+    id: &str,
+) -> anyhow::Result<()> {
     late.open("#/").await?;
     late.use_token(TOKEN).await?;
     late.expect_console_errors(&[BEFORE_THE_TOKEN]).await?;
@@ -102,9 +118,9 @@ async fn check_the_dashboard(
     first
         .wait_text("#job-status", RUN_TIMEOUT, |s| s.trim() == "succeeded")
         .await?;
-    let steps = diagnostics_lines(server, &id).await?;
+    let steps = diagnostics_lines(server, id).await?;
     ensure!(steps > 10, "sod_1d ran {steps} steps");
-    for (who, page) in [("first", first), ("late", &late)] {
+    for (who, page) in [("first", first), ("late", late)] {
         page.wait_text("#job-status", CATCH_UP, |s| s.trim() == "succeeded")
             .await
             .with_context(|| format!("the {who} browser"))?;
@@ -123,12 +139,12 @@ async fn check_the_dashboard(
     the_particles_are_drawn(first).await?;
     the_replay_slider_changes_the_frame(first).await?;
 
-    for (who, page) in [("first", first), ("late", &late)] {
+    for (who, page) in [("first", first), ("late", late)] {
         page.expect_console_errors(&[])
             .await
             .with_context(|| format!("the {who} browser"))?;
     }
-    late.session.quit().await
+    Ok(())
 }
 
 /// Pastes an invalid case: its 422's pointer appears as `#submit-errors li[data-pointer]`.

@@ -36,9 +36,20 @@ pub struct Dashboard {
 }
 
 impl Dashboard {
-    /// Opens `#/…` `route` of the page.
+    /// Opens `#/…` `route` of the page, and waits until its script runs and has shown a
+    /// page (`window.sphDashboard.ready`): a click before then would meet no handler.
     pub async fn open(&self, route: &str) -> anyhow::Result<()> {
-        self.session.goto(&format!("{}/{route}", self.origin)).await
+        self.session
+            .goto(&format!("{}/{route}", self.origin))
+            .await?;
+        let started = Instant::now();
+        while self.state().await?["ready"] != true {
+            if started.elapsed() > Duration::from_secs(10) {
+                bail!("window.sphDashboard.ready is not true 10 s after opening {route}");
+            }
+            tokio::time::sleep(POLL).await;
+        }
+        Ok(())
     }
 
     /// Types the token into `#token` and saves it.
