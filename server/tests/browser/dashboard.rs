@@ -42,22 +42,28 @@ impl Dashboard {
         self.session
             .goto(&format!("{}/{route}", self.origin))
             .await?;
+        self.wait_ready(&format!("opening {route}")).await
+    }
+
+    /// Waits until the page is shown (`window.sphDashboard.ready`) after `what`.
+    async fn wait_ready(&self, what: &str) -> anyhow::Result<()> {
         let started = Instant::now();
         while self.state().await?["ready"] != true {
             if started.elapsed() > Duration::from_secs(10) {
-                bail!("window.sphDashboard.ready is not true 10 s after opening {route}");
+                bail!("window.sphDashboard.ready is not true 10 s after {what}");
             }
             tokio::time::sleep(POLL).await;
         }
         Ok(())
     }
 
-    /// Types the token into `#token` and saves it.
+    /// Types the token into `#token`, saves it and waits for the page shown again with it.
     pub async fn use_token(&self, token: &str) -> anyhow::Result<()> {
         let field = self.element("#token").await?;
         field.clear().await?;
         field.send_keys(token).await?;
-        self.element("#token-save").await?.click().await
+        self.element("#token-save").await?.click().await?;
+        self.wait_ready("saving the token").await
     }
 
     /// The first element matching `css`, waiting up to 10 s for it.
