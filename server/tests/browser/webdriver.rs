@@ -199,10 +199,11 @@ impl Session {
     ) -> anyhow::Result<Value> {
         let url = format!("{}{path}", self.base);
         let request = self.http.request(method.clone(), &url);
-        let request = if method == reqwest::Method::GET {
-            request
-        } else {
+        // Only POST commands take a body (chromedriver refuses a DELETE with one).
+        let request = if method == reqwest::Method::POST {
             request.json(&body)
+        } else {
+            request
         };
         answer(request.send().await?)
             .await
