@@ -106,8 +106,10 @@ async fn time_to_first_chart(server: &Server, driver: &Driver) -> anyhow::Result
 /// dam_break_3d with about `n` particles, run for one fixed step: its page's frame figures.
 async fn frame_figures(server: &Server, driver: &Driver, n: f64) -> anyhow::Result<Value> {
     let mut case = preset("dam_break_3d")?;
-    // The column is 1×2×1: n particles at spacing (2/n)^(1/3).
-    case["particles"][0]["spacing"] = json!((2.0 / n).cbrt());
+    // The column is 1×2×1: m × 2m × m particles at spacing 1/m (a whole number of spacings).
+    let m = (n / 2.0).cbrt().round();
+    let n = 2.0 * m * m * m;
+    case["particles"][0]["spacing"] = json!(1.0 / m);
     case["time"] = json!({"end": 1e-5, "dt": 1e-5});
     case["name"] = json!(format!("dam_break_3d_{n:e}"));
     let job = server.submit(&case.to_string()).await;
@@ -127,7 +129,7 @@ async fn frame_figures(server: &Server, driver: &Driver, n: f64) -> anyhow::Resu
     };
     page.open(&format!("#/job/{}", job.id)).await?;
     let drawn = page
-        .wait_number("#particles", "data-drawn", TIMEOUT, |d| d >= 0.99 * n)
+        .wait_number("#particles", "data-drawn", TIMEOUT, |d| d == n)
         .await?;
     // lastDrawMs is set once the draw is done; a moment for the frame after.
     tokio::time::sleep(Duration::from_millis(500)).await;
