@@ -65,9 +65,9 @@ pub async fn measure(tools: &Tools) -> anyhow::Result<()> {
     for n in SIZES {
         let f = frame_figures(&server, &driver, n).await?;
         println!(
-            "3D frame of {} particles: fetch {:.0} ms ({:.1} MB), draw {:.0} ms, \
+            "3D frame of {:.0} particles: fetch {:.0} ms ({:.1} MB), draw {:.0} ms, \
              render to the last pixel {:.0} ms, JS heap {:.0} MB  [{}]",
-            f["particles"],
+            f["particles"].as_f64().unwrap_or(f64::NAN),
             f["fetch_ms"].as_f64().unwrap_or(f64::NAN),
             f["bytes"].as_f64().unwrap_or(f64::NAN) / 1e6,
             f["draw_ms"].as_f64().unwrap_or(f64::NAN),
