@@ -5,6 +5,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use sph_runner::reference::panels::{self as palette, bounds, padded, Colour};
+
 use super::{plotting, FAMILY};
 
 /// How a series is drawn.
@@ -52,17 +54,17 @@ impl Series {
     }
 }
 
-/// Colours, after matplotlib's tab10.
-pub(super) const RED: RGBColor = RGBColor(214, 39, 40);
-pub(super) const BLUE: RGBColor = RGBColor(31, 119, 180);
-pub(super) const GREEN: RGBColor = RGBColor(44, 160, 44);
-pub(super) const BLACK: RGBColor = RGBColor(0, 0, 0);
-pub(super) const PURPLE: RGBColor = RGBColor(148, 103, 189);
-pub(super) const ORANGE: RGBColor = RGBColor(255, 127, 14);
-pub(super) const BROWN: RGBColor = RGBColor(140, 86, 75);
-pub(super) const GREY: RGBColor = RGBColor(127, 127, 127);
-/// Distinct colours for series told apart by colour only (the times of a profile).
-pub(super) const PALETTE: [RGBColor; 7] = [BLUE, ORANGE, GREEN, RED, PURPLE, BROWN, GREY];
+/// A colour of the runner's palette, for plotters.
+pub(super) const fn rgb(c: Colour) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
+}
+
+/// The colours of the diagnostics (the runner's palette, after matplotlib's tab10).
+pub(super) const RED: RGBColor = rgb(palette::RED);
+pub(super) const BLUE: RGBColor = rgb(palette::BLUE);
+pub(super) const GREEN: RGBColor = rgb(palette::GREEN);
+pub(super) const BLACK: RGBColor = rgb(palette::BLACK);
+pub(super) const PURPLE: RGBColor = rgb(palette::PURPLE);
 
 /// Captions and layout of a panel.
 pub(super) struct Panel<'a> {
@@ -358,44 +360,6 @@ pub(super) fn legend_position(
         }
     }
     best.0
-}
-
-/// The smallest and largest finite value (`(0, 0)` if there is none).
-pub(super) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    if lo <= hi {
-        (lo, hi)
-    } else {
-        (0.0, 0.0)
-    }
-}
-
-/// Smallest half-width of an axis: plotters' tick placement breaks down on ranges near the
-/// f64 round-off of 1 (momenta of a periodic box, ~1e-16, spilled out of their panel), so
-/// round-off-sized data is drawn on a ±1e-13 axis, where it reads as zero.
-const MIN_HALF_WIDTH: f64 = 1e-13;
-
-/// `(lo, hi)` widened by `margin` of its span, or to a visible width if it is (nearly) a point.
-pub(super) fn padded((lo, hi): (f64, f64), margin: f64) -> (f64, f64) {
-    let scale = lo.abs().max(hi.abs());
-    let span = hi - lo;
-    let mid = 0.5 * (lo + hi);
-    if span <= 1e-12 * scale || span == 0.0 {
-        let half = if scale > 0.0 { 0.05 * scale } else { 1.0 };
-        let half = half.max(MIN_HALF_WIDTH);
-        return (mid - half, mid + half);
-    }
-    let half = (0.5 + margin) * span;
-    if half < MIN_HALF_WIDTH {
-        // Centred on 0 when the data is round-off about it, so the middle tick reads 0.
-        let mid = if mid.abs() < MIN_HALF_WIDTH { 0.0 } else { mid };
-        return (mid - MIN_HALF_WIDTH, mid + MIN_HALF_WIDTH);
-    }
-    (lo - margin * span, hi + margin * span)
 }
 
 /// Tick labels for an axis from `lo` to `hi` with at most `ticks` ticks: fixed notation with

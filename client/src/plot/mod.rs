@@ -1,17 +1,7 @@
 //! `sph plot`: one figure of a run. The top row is the diagnostics against time (energies,
 //! energy drift, momenta; [`diagnostics`]); below it, when the case declares a reference, the
-//! run against that reference: each reference implements [`Comparison`] in its own file —
-//!
-//! - [`shock_tube`]: the final profiles along the tube against the exact Riemann solution;
-//! - [`hydrostatic`]: the pressure against depth against `ρ0 g (H − z)`, and the errors in time;
-//! - [`channel_flow`]: Poiseuille or Couette velocity profiles across the channel at several
-//!   recorded times against the series solution at those times;
-//! - [`dam_break`]: the surge front `Z/a` against `T = t·sqrt(2g/a)` from every frame against
-//!   Martin & Moyce (1952);
-//! - [`taylor_green`]: the maximum speed against time against `U e^{−8π² U t/(Re L)}`;
-//! - [`lid_driven_cavity`]: u on the vertical centre line against Ghia et al. (1982);
-//! - [`kelvin_helmholtz`]: ln M of the seeded mode against the linear growth;
-//! - [`radial`]: Sedov–Taylor and Noh, the density against the distance from the centre.
+//! run's final frame against that reference: the panels the runner computes for it
+//! ([`sph_runner::reference::panels`], the same the dashboard shows), drawn by [`panels`].
 //!
 //! The measurements are the engine's reference modules' (the same `sph run` reports), as the
 //! runner built them from the case ([`sph_runner::reference::CaseReference`]). Drawn with
@@ -19,16 +9,9 @@
 //! rasterised with `ab_glyph` from DejaVu Sans embedded in the binary
 //! (`client/assets/DejaVuSans.ttf`, licence beside it), so plotting needs no system fonts.
 
-mod channel_flow;
 mod chart;
-mod dam_break;
 mod diagnostics;
-mod hydrostatic;
-mod kelvin_helmholtz;
-mod lid_driven_cavity;
-mod radial;
-mod shock_tube;
-mod taylor_green;
+mod panels;
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -41,7 +24,7 @@ use plotters::style::FontStyle;
 
 use sph_engine::Frame;
 use sph_proto::DiagnosticsRecord;
-use sph_runner::each_reference;
+use sph_runner::reference::panels::{panels_over, short, ReferencePanels};
 use sph_runner::reference::CaseReference;
 
 /// What one figure shows.
@@ -58,27 +41,9 @@ pub struct PlotInput<'a> {
     pub reference: Option<&'a CaseReference>,
 }
 
-/// The panels comparing a run with its reference, below the diagnostics: one implementation
-/// per reference, in its own file. The runner's list of references ([`each_reference`]) is the
-/// list of comparisons, so a reference without one does not compile.
-pub(crate) trait Comparison {
-    /// The panels' height in pixels.
-    const HEIGHT: u32;
-    /// Draws the panels into `area` from the run's final frame `last` (not empty) and its
-    /// recorded `frames` in time order (`last` among them).
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        last: &Frame,
-        frames: &[Frame],
-    ) -> anyhow::Result<()>;
-}
-
 /// Most points drawn per time-series line: longer series are reduced to the minimum and the
 /// maximum of each of `MAX_LINE_POINTS / 2` buckets, which keeps spikes visible.
 pub const MAX_LINE_POINTS: usize = 2000;
-/// Most particles drawn per profile panel (every k-th particle beyond that).
-pub const MAX_PROFILE_PARTICLES: usize = 20_000;
 
 const WIDTH: u32 = 1500;
 const TITLE_HEIGHT: u32 = 50;
@@ -90,7 +55,11 @@ static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// The figure's size in pixels (SVG user units): taller when it compares with a reference.
 pub fn canvas_size(input: &PlotInput) -> (u32, u32) {
-    let comparison = comparison(input).map_or(0, |(r, _)| comparison_height(r));
+    size_with(comparison(input).as_ref())
+}
+
+fn size_with(comparison: Option<&ReferencePanels>) -> (u32, u32) {
+    let comparison = comparison.map_or(0, panels::height);
     (WIDTH, TITLE_HEIGHT + DIAGNOSTICS_HEIGHT + comparison)
 }
 
@@ -101,16 +70,17 @@ pub fn plot(input: &PlotInput, out: &Path) -> anyhow::Result<()> {
         bail!("no diagnostics to plot");
     }
     register_font()?;
-    let size = canvas_size(input);
+    let comparison = comparison(input);
+    let size = size_with(comparison.as_ref());
     match format {
         Format::Svg => {
             let root = SVGBackend::new(out, size).into_drawing_area();
-            draw(&root, input)?;
+            draw(&root, input, comparison.as_ref())?;
             root.present().map_err(plotting)?;
         }
         Format::Png => {
             let root = BitMapBackend::new(out, size).into_drawing_area();
-            draw(&root, input)?;
+            draw(&root, input, comparison.as_ref())?;
             root.present().map_err(plotting)?;
         }
     }
@@ -154,22 +124,17 @@ fn plotting<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e}")
 }
 
-/// The reference and the final frame, when there is something to compare.
-fn comparison<'a>(input: &PlotInput<'a>) -> Option<(&'a CaseReference, &'a Frame)> {
-    let frame = input.frames.last().filter(|f| !f.x.is_empty())?;
-    Some((input.reference?, frame))
-}
-
-fn comparison_height(reference: &CaseReference) -> u32 {
-    fn height<C: Comparison>(_: &C) -> u32 {
-        C::HEIGHT
-    }
-    each_reference!(reference, r => height(r))
+/// The panels comparing the final frame with the reference, when there is something to
+/// compare (a reference and a final frame with particles).
+fn comparison(input: &PlotInput) -> Option<ReferencePanels> {
+    input.frames.last().filter(|f| !f.x.is_empty())?;
+    panels_over(input.reference?, input.frames)
 }
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     input: &PlotInput,
+    comparison: Option<&ReferencePanels>,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plotting)?;
     let t = input
@@ -191,22 +156,10 @@ fn draw<DB: DrawingBackend>(
 
     let (top, bottom) = body.split_vertically(DIAGNOSTICS_HEIGHT);
     diagnostics::draw(&top, input.diagnostics)?;
-    let Some((reference, last)) = comparison(input) else {
-        return Ok(());
-    };
-    each_reference!(reference, r => r.draw(&bottom, last, input.frames))
-}
-
-/// The particles of a frame of `n` drawn when at most `max` are: every k-th, and the legend
-/// label that says so.
-fn every_kth(n: usize, max: usize) -> (Vec<usize>, String) {
-    let stride = n.div_ceil(max.max(1)).max(1);
-    let label = if stride > 1 {
-        format!("particles (1 in {stride})")
-    } else {
-        "particles".to_string()
-    };
-    ((0..n).step_by(stride).collect(), label)
+    match comparison {
+        Some(figure) => panels::draw(&bottom, figure),
+        None => Ok(()),
+    }
 }
 
 /// At most `max` points of `points` (taken as ordered in x): all of them if there are few
@@ -240,15 +193,4 @@ pub fn decimate(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
     }
     out.push(points[points.len() - 1]);
     out
-}
-
-/// A time for a title: at most four decimals, no trailing zeros.
-fn short(t: f64) -> String {
-    let s = format!("{t:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s.is_empty() || s == "-" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
 }

@@ -2,7 +2,8 @@
 //! the case once per run and gives the error norms of a run against it ([`Reference`]): what
 //! `sph run` prints, `sph study` compares and `sph plot` draws. [`CaseReference`] is the list of
 //! the rooms; [`RunReference`] follows a run, sampling the output frames of references judged
-//! on a run's history.
+//! on a run's history. [`panels`] makes each reference's comparison panels as data, for
+//! `sph plot` and the dashboard.
 
 pub mod channel_flow;
 pub mod dam_break;
@@ -10,6 +11,7 @@ pub mod hydrostatic;
 pub mod kelvin_helmholtz;
 pub mod lid_driven_cavity;
 pub mod noh;
+pub mod panels;
 pub mod sedov;
 pub mod shock_tube;
 pub mod taylor_green;
@@ -80,7 +82,7 @@ pub enum CaseReference {
 }
 
 /// `$body` with `$r` bound to the reference inside a [`CaseReference`], whichever it is: the one
-/// list of the references, which `sph plot` walks too (so each must have its comparison).
+/// list of the references, which [`panels`](crate::reference::panels) walks too (so each must have its comparison).
 #[macro_export]
 macro_rules! each_reference {
     ($reference:expr, $r:ident => $body:expr) => {

@@ -2,27 +2,28 @@
 //! on every recorded frame, against the linear growth `σ t` anchored at the start of the linear
 //! phase, where the fit begins.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
 use sph_engine::reference::KelvinHelmholtz;
 use sph_engine::Frame;
 
-use super::chart::{xy_chart, Panel, Series, Style, BLUE, RED};
-use super::{short, Comparison};
+use super::{short, Comparison, Layout, Panel, Series, BLUE, RED};
 
 impl Comparison for KelvinHelmholtz {
-    const HEIGHT: u32 = 480;
+    /// ln M of the frame.
+    type Sample = f64;
+    const LAYOUT: Layout = Layout {
+        columns: 1,
+        row_height: 480,
+    };
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        _last: &Frame,
-        frames: &[Frame],
-    ) -> anyhow::Result<()> {
+    fn panel_sample(&self, frame: &Frame) -> f64 {
+        self.mode_amplitude(frame).ln()
+    }
+
+    fn panels(&self, _last: &Frame, samples: &[(f64, f64)]) -> Vec<Panel> {
         let kh = self;
-        let measured: Vec<(f64, f64)> = frames
+        let measured: Vec<(f64, f64)> = samples
             .iter()
-            .map(|f| (f.t, kh.mode_amplitude(f).ln()))
+            .copied()
             .filter(|(_, m)| m.is_finite())
             .collect();
         let [t0, t1] = kh.linear_phase;
@@ -31,20 +32,15 @@ impl Comparison for KelvinHelmholtz {
         let linear = anchor
             .map(|(ta, ma)| vec![(ta, ma), (t1, ma + sigma * (t1 - ta))])
             .unwrap_or_default();
-        let caption = format!(
+        let title = format!(
             "Seeded mode, Δv = {}, a = {}, linear σ = {:.3}",
             short(kh.layers.speed_difference),
             short(kh.layers.thickness),
             sigma
         );
-        xy_chart(
-            area,
-            &Panel::new(&caption, "t", "ln M"),
-            &[
-                Series::new("SPH", BLUE, Style::LineDots(3), measured),
-                Series::new("linear growth σ t (fit window)", RED, Style::Line, linear),
-            ],
-            None,
-        )
+        vec![Panel::new(title, "t", "ln M").with([
+            Series::measured("SPH", BLUE, 3, measured),
+            Series::line("linear growth σ t (fit window)", RED, linear),
+        ])]
     }
 }

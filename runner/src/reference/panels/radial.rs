@@ -1,20 +1,23 @@
-//! A point explosion or implosion (Sedov–Taylor, Noh): the final density against the distance
-//! from the centre, particles as dots against the exact self-similar profile.
+//! A point explosion or implosion (Sedov–Taylor, Noh): the density against the distance from
+//! the centre, particles as dots against the exact self-similar profile.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
 use sph_engine::reference::{Noh, Sedov};
 use sph_engine::Frame;
-use sph_runner::reference::SedovShells;
 
-use super::chart::{bounds, padded, xy_chart, Panel, Series, Style, BLUE, RED};
-use super::{every_kth, short, Comparison, MAX_PROFILE_PARTICLES};
+use super::{
+    bounds, every_kth, padded, short, Comparison, Layout, Panel, Series, BLUE,
+    MAX_PROFILE_PARTICLES, RED,
+};
+use crate::reference::SedovShells;
 
 /// Samples of the exact profile out to the farthest particle.
 const EXACT_SAMPLES: usize = 2000;
 
-/// The panel's height, shared by both.
-const HEIGHT: u32 = 520;
+/// The layout, shared by both.
+const LAYOUT: Layout = Layout {
+    columns: 1,
+    row_height: 520,
+};
 
 /// The exact density at a distance and time, and the centre.
 trait RadialProfile {
@@ -48,36 +51,28 @@ impl RadialProfile for Noh {
 }
 
 impl Comparison for SedovShells {
-    const HEIGHT: u32 = HEIGHT;
+    type Sample = ();
+    const LAYOUT: Layout = LAYOUT;
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        frame: &Frame,
-        _frames: &[Frame],
-    ) -> anyhow::Result<()> {
-        draw(area, &self.blast, frame)
+    fn panel_sample(&self, _frame: &Frame) {}
+
+    fn panels(&self, frame: &Frame, _samples: &[(f64, ())]) -> Vec<Panel> {
+        vec![density(&self.blast, frame)]
     }
 }
 
 impl Comparison for Noh {
-    const HEIGHT: u32 = HEIGHT;
+    type Sample = ();
+    const LAYOUT: Layout = LAYOUT;
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        frame: &Frame,
-        _frames: &[Frame],
-    ) -> anyhow::Result<()> {
-        draw(area, self, frame)
+    fn panel_sample(&self, _frame: &Frame) {}
+
+    fn panels(&self, frame: &Frame, _samples: &[(f64, ())]) -> Vec<Panel> {
+        vec![density(self, frame)]
     }
 }
 
-fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    exact: &dyn RadialProfile,
-    frame: &Frame,
-) -> anyhow::Result<()> {
+fn density(exact: &dyn RadialProfile, frame: &Frame) -> Panel {
     let c = exact.centre();
     let r: Vec<f64> = frame
         .x
@@ -93,16 +88,9 @@ fn draw<DB: DrawingBackend>(
         })
         .collect();
     let dots = shown.iter().map(|&i| (r[i], frame.rho[i])).collect();
-    let caption = format!("Density ρ against the distance r at t = {}", short(frame.t));
-    let series = [
-        Series::new(&particles_label, BLUE, Style::Dots(2), dots),
-        Series::new(exact.name(), RED, Style::Line, line),
-    ];
-    let layout = Panel {
-        x_margin: 0.0,
-        x_ticks: 8,
-        ..Panel::new(&caption, "r", "ρ")
-    };
-    xy_chart(area, &layout, &series, None)?;
-    Ok(())
+    let title = format!("Density ρ against the distance r at t = {}", short(frame.t));
+    Panel::new(title, "r", "ρ").tight_x().with([
+        Series::dots(particles_label, BLUE, 2, dots),
+        Series::line(exact.name(), RED, line),
+    ])
 }

@@ -1,26 +1,27 @@
-//! A shock tube: the final density, velocity, pressure and internal energy along the tube,
-//! particles as dots against the exact Riemann solution, in a 2×2 grid.
+//! A shock tube: the density, velocity, pressure and internal energy along the tube, particles
+//! as dots against the exact Riemann solution, in a 2×2 grid.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
 use sph_engine::reference::ShockTube;
 use sph_engine::Frame;
 
-use super::chart::{bounds, padded, xy_chart, Panel, Series, Style, BLUE, RED};
-use super::{every_kth, short, Comparison, MAX_PROFILE_PARTICLES};
+use super::{
+    bounds, every_kth, padded, short, Comparison, Layout, Panel, Series, BLUE,
+    MAX_PROFILE_PARTICLES, RED,
+};
 
 /// Samples of the exact solution across the tube.
 const EXACT_SAMPLES: usize = 2000;
 
 impl Comparison for ShockTube {
-    const HEIGHT: u32 = 760;
+    type Sample = ();
+    const LAYOUT: Layout = Layout {
+        columns: 2,
+        row_height: 380,
+    };
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        frame: &Frame,
-        _frames: &[Frame],
-    ) -> anyhow::Result<()> {
+    fn panel_sample(&self, _frame: &Frame) {}
+
+    fn panels(&self, frame: &Frame, _samples: &[(f64, ())]) -> Vec<Panel> {
         let tube = self;
         let (ax, t, gamma) = (tube.axis, frame.t, tube.exact.gamma());
         let (shown, particles_label) = every_kth(frame.x.len(), MAX_PROFILE_PARTICLES);
@@ -65,29 +66,24 @@ impl Comparison for ShockTube {
                 Box::new(|k| exact[k].internal_energy(gamma)),
             ),
         ];
-        let panels = area.split_evenly((2, 2));
-        for (panel, (name, symbol, particle, exact_at)) in panels.iter().zip(quantities.iter()) {
-            let dots = shown
-                .iter()
-                .map(|&i| (frame.x[i][ax], particle(i)))
-                .collect();
-            let line = xs
-                .iter()
-                .enumerate()
-                .map(|(k, &x)| (x, exact_at(k)))
-                .collect();
-            let caption = format!("{name} {symbol} along {axis} at t = {}", short(t));
-            let series = [
-                Series::new(&particles_label, BLUE, Style::Dots(2), dots),
-                Series::new("exact (Riemann)", RED, Style::Line, line),
-            ];
-            let layout = Panel {
-                x_margin: 0.0,
-                x_ticks: 8,
-                ..Panel::new(&caption, axis, symbol)
-            };
-            xy_chart(panel, &layout, &series, None)?;
-        }
-        Ok(())
+        quantities
+            .iter()
+            .map(|(name, symbol, particle, exact_at)| {
+                let points = shown
+                    .iter()
+                    .map(|&i| (frame.x[i][ax], particle(i)))
+                    .collect();
+                let line = xs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &x)| (x, exact_at(k)))
+                    .collect();
+                let title = format!("{name} {symbol} along {axis} at t = {}", short(t));
+                Panel::new(title, axis, symbol).tight_x().with([
+                    Series::dots(&particles_label, BLUE, 2, points),
+                    Series::line("exact (Riemann)", RED, line),
+                ])
+            })
+            .collect()
     }
 }
