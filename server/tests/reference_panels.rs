@@ -234,3 +234,38 @@ async fn a_running_job_is_compared_as_far_as_it_is_recorded() {
     server.wait_finished(&job.id).await;
     server.stop().await;
 }
+
+#[tokio::test]
+async fn the_reference_needs_the_read_token_and_a_read_slot() {
+    let data = tempfile::tempdir().unwrap();
+    let mut cfg = config(data.path());
+    cfg.token = Some("s3cret".into());
+    // No slot at all: every read of a recording is refused as busy.
+    cfg.max_heavy_reads = 0;
+    let server = Server::start(cfg).await;
+    let r = server
+        .http
+        .post(server.url("/v1/jobs"))
+        .bearer_auth("s3cret")
+        .body(ending_at(SOD_1D, 0.02))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::ACCEPTED);
+    let id = r.json::<sph_proto::JobInfo>().await.unwrap().id;
+    let path = format!("/v1/jobs/{id}/reference");
+    let r = server.get(&path).await;
+    assert_eq!(r.status(), StatusCode::UNAUTHORIZED);
+    for _ in 0..6000 {
+        let r = server.get_as(&format!("/v1/jobs/{id}"), "s3cret").await;
+        let info: sph_proto::JobInfo = r.json().await.unwrap();
+        if info.status.is_terminal() {
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(10)).await;
+    }
+    let r = server.get_as(&path, "s3cret").await;
+    let detail = problem(r, StatusCode::SERVICE_UNAVAILABLE).await;
+    assert!(detail.contains("max-heavy-reads"), "{detail}");
+    server.stop().await;
+}
