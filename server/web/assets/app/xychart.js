@@ -13,7 +13,7 @@ function ticks(lo, hi, count) {
   return out;
 }
 
-function range(values, include, log) {
+function range(values, include, log, tight = false) {
   let lo = Infinity;
   let hi = -Infinity;
   for (const v of values.concat(include)) {
@@ -23,12 +23,14 @@ function range(values, include, log) {
   }
   if (!(hi >= lo)) return [0, 1];
   if (log) return [Math.log10(lo) - 0.05, Math.log10(hi) + 0.05];
-  const pad = hi > lo ? (hi - lo) * 0.05 : Math.abs(hi) * 0.1 || 1;
+  const pad = tight && hi > lo ? 0 : hi > lo ? (hi - lo) * 0.05 : Math.abs(hi) * 0.1 || 1;
   return [lo - pad, hi + pad];
 }
 
 /// Draws `chart` = {title, x_label, y_label, series: [{name, style, points, colour?}],
-/// log_x?, log_y?, y_include?} into `canvas` (sized to its CSS box).
+/// log_x?, log_y?, y_include?, x_tight?} into `canvas` (sized to its CSS box); a series may
+/// also carry `markers` (dots on its line), `size` (their radius in pixels) and `legend`
+/// (false: not listed), as the reference panels of `GET /v1/jobs/{id}/reference` do.
 export function drawXY(canvas, chart) {
   const dpr = devicePixelRatio || 1;
   const w = canvas.clientWidth || 480;
@@ -41,7 +43,7 @@ export function drawXY(canvas, chart) {
   ctx.fillRect(0, 0, w, h);
   const box = { left: 64, right: w - 12, top: 26, bottom: h - 40 };
   const all = chart.series.flatMap((s) => s.points);
-  const [x0, x1] = range(all.map((p) => p[0]), [], chart.log_x);
+  const [x0, x1] = range(all.map((p) => p[0]), [], chart.log_x, chart.x_tight);
   const [y0, y1] = range(all.map((p) => p[1]), chart.y_include || [], chart.log_y);
   const tx = (v) => (chart.log_x ? Math.log10(v) : v);
   const ty = (v) => (chart.log_y ? Math.log10(v) : v);
@@ -85,16 +87,24 @@ export function drawXY(canvas, chart) {
       ctx.beginPath();
       pts.forEach((p, i) => (i ? ctx.lineTo(px(p[0]), py(p[1])) : ctx.moveTo(px(p[0]), py(p[1]))));
       ctx.stroke();
-    } else {
-      const r = s.style === 'squares' ? 3 : pts.length > 2000 ? 1 : 2;
-      for (const p of pts) ctx.fillRect(px(p[0]) - r, py(p[1]) - r, 2 * r, 2 * r);
+    }
+    if (s.style !== 'line' || s.markers) {
+      const r = s.size ? Math.min(4, s.size) : s.style === 'squares' ? 3 : pts.length > 2000 ? 1 : 2;
+      if (s.style === 'squares') {
+        ctx.lineWidth = 1.2;
+        for (const p of pts) ctx.strokeRect(px(p[0]) - r, py(p[1]) - r, 2 * r, 2 * r);
+      } else {
+        ctx.globalAlpha = pts.length > 2000 ? 0.6 : 1;
+        for (const p of pts) ctx.fillRect(px(p[0]) - r, py(p[1]) - r, 2 * r, 2 * r);
+        ctx.globalAlpha = 1;
+      }
     }
   });
   ctx.restore();
   ctx.font = '11px system-ui, sans-serif';
   ctx.textAlign = 'left';
-  chart.series.forEach((s, k) => {
-    ctx.fillStyle = s.colour || PALETTE[k % PALETTE.length];
+  chart.series.filter((s) => s.legend !== false).forEach((s, k) => {
+    ctx.fillStyle = s.colour || PALETTE[chart.series.indexOf(s) % PALETTE.length];
     ctx.fillRect(box.left + 8, box.top + 8 + k * 15, 10, 10);
     ctx.fillStyle = '#111827';
     ctx.fillText(s.name, box.left + 22, box.top + 17 + k * 15);
