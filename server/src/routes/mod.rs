@@ -3,6 +3,7 @@
 mod data;
 mod jobs;
 mod meta;
+mod reference;
 mod watch;
 
 use std::sync::Arc;
@@ -42,6 +43,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs/{id}/replay", get(watch::replay))
         .route("/", get(crate::web::index))
         .route("/assets/{*path}", get(crate::web::asset))
+        .route("/v1/jobs/{id}/reference", get(reference::reference))
         .fallback(|| async { ApiError::NotFound("no such resource".into()) })
         .layer(middleware::from_fn_with_state(
             state.clone(),
