@@ -3,6 +3,7 @@
 mod data;
 mod jobs;
 mod meta;
+mod presets;
 mod watch;
 
 use std::sync::Arc;
@@ -40,6 +41,8 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs/{id}/recording", get(data::recording))
         .route("/v1/jobs/{id}/stream", get(watch::stream))
         .route("/v1/jobs/{id}/replay", get(watch::replay))
+        .route("/v1/presets", get(presets::list))
+        .route("/v1/presets/{*name}", get(presets::get))
         .fallback(|| async { ApiError::NotFound("no such resource".into()) })
         .layer(middleware::from_fn_with_state(
             state.clone(),
