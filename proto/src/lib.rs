@@ -74,7 +74,7 @@ pub use case_spec::{
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{CheckpointInfo, JobInfo, JobList, JobStatus, Resumed};
 pub use schema::{case_schema, case_schema_text};
-pub use stream::{DiagnosticsRecord, StatusRecord, StreamMessage, Vec3};
+pub use stream::{DiagnosticsRecord, FrameRecord, StatusRecord, StreamMessage, Vec3};
 pub use validate::validate_case;
 
 /// Parses case JSON into its wire form, without validating the values.

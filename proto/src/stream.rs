@@ -97,12 +97,26 @@ pub struct StatusRecord {
     pub error: Option<String>,
 }
 
+/// A fluid frame of the recording, as a watcher that asked for `frames=true` hears of it:
+/// `GET /v1/jobs/{id}/frames/{index}` serves it by the time the message is sent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct FrameRecord {
+    /// Position of the frame among the recording's `/particles` frames, from 0.
+    pub index: u64,
+    pub step: u64,
+    pub t: f64,
+    /// Number of particles in the frame.
+    pub particles: u64,
+}
+
 /// One WebSocket text frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum StreamMessage {
     Diagnostics(DiagnosticsRecord),
     Status(StatusRecord),
+    /// Only to watchers that asked for `frames=true`.
+    Frame(FrameRecord),
     /// A slow watcher missed `skipped` live messages (the recording did not).
     Lagged {
         skipped: u64,
@@ -127,5 +141,21 @@ mod tests {
         // A missing number is still an error, and so is a string.
         assert!(serde_json::from_str::<Vec3>(r#"{"x":0.0,"y":0.0}"#).is_err());
         assert!(serde_json::from_str::<Vec3>(r#"{"x":"a","y":0.0,"z":0.0}"#).is_err());
+    }
+
+    #[test]
+    fn a_frame_message_is_tagged_frame() {
+        let m = StreamMessage::Frame(FrameRecord {
+            index: 2,
+            step: 40,
+            t: 0.1,
+            particles: 400,
+        });
+        let text = serde_json::to_string(&m).unwrap();
+        assert_eq!(
+            text,
+            r#"{"type":"frame","index":2,"step":40,"t":0.1,"particles":400}"#
+        );
+        assert_eq!(serde_json::from_str::<StreamMessage>(&text).unwrap(), m);
     }
 }

@@ -13,10 +13,13 @@
 //! | `GET /v1/jobs/{id}` | `JobInfo`; `step` and `t` are live while the job runs |
 //! | `POST /v1/jobs/{id}/cancel` | 202 + `JobInfo` (a queued job is cancelled at once, a running one at its next step); 409 when finished |
 //! | `DELETE /v1/jobs/{id}` | 204; 409 while queued or running (cancel first) |
-//! | `GET /v1/jobs/{id}/stream?every=N` | WebSocket: history from the first message, then live; a finished job's from its recording |
+//! | `GET /v1/jobs/{id}/stream?every=N&frames=true` | WebSocket: history from the first message, then live; a finished job's from its recording; `frame` messages with `frames=true` |
 //! | `GET /v1/jobs/{id}/diagnostics` | NDJSON, one `diagnostics` stream message (with `type`) per step |
 //! | `GET /v1/jobs/{id}/recording` | `application/x-mcap`, Range supported; 409 until finished, 404 without one |
 //! | `GET /v1/jobs/{id}/replay?speed=X&every=N` | WebSocket: the recording paced by sim time / X (0: no pauses); 409 until finished |
+//! | `GET /v1/jobs/{id}/frames?kind=` | the frame list `{dimension, fields, complete, frames}` (docs/frames.md) |
+//! | `GET /v1/jobs/{id}/frames/{k}?fields=&precision=&kind=` | one frame (`k` or `latest`), `application/x-sph-frame` ([`frames::format`]) |
+//! | `GET /v1/presets`, `GET /v1/presets/{name}` | the embedded preset cases; one case's JSON |
 //! | `GET /v1/health`, `GET /v1/schema/case` | `{status, running, queued}`; the case's JSON Schema |
 //!
 //! Every error is `application/problem+json` ([`ApiError`]). With `--token` (or
@@ -38,6 +41,7 @@ pub mod auth;
 pub mod config;
 mod connections;
 pub mod error;
+pub mod frames;
 pub mod ids;
 pub mod jobs;
 mod origin;

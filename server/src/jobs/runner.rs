@@ -169,7 +169,11 @@ impl Observer for JobObserver {
         Ok(())
     }
 
-    fn on_frame(&mut self, _frame: &Frame) -> Result<(), ObserverError> {
+    /// The recorder has the frame already; the hub keeps it as the newest (a copy, one frame).
+    fn on_frame(&mut self, frame: &Frame) -> Result<(), ObserverError> {
+        if let Some(hub) = &self.hub {
+            hub.publish_frame(frame.clone());
+        }
         self.check_recording_size()
     }
 
@@ -178,6 +182,9 @@ impl Observer for JobObserver {
     fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
         if s.status.is_terminal() {
             self.recover_unfinished_recording(s);
+        }
+        if s.status == JobStatus::Running {
+            self.preload_recorded_frames();
         }
         let info = self.job.apply(s);
         if let Err(e) = self.store.write_status(&info) {
@@ -223,6 +230,23 @@ impl Observer for JobObserver {
 }
 
 impl JobObserver {
+    /// The run starts: the frames its recording already holds (a continued recording's, copied
+    /// up to the checkpoint; none for a fresh one) come before its own in the hub's count.
+    fn preload_recorded_frames(&self) {
+        let Some(hub) = &self.hub else { return };
+        if !self.partial.exists() {
+            return;
+        }
+        let source = crate::frames::Source {
+            path: self.partial.clone(),
+            lenient: true,
+        };
+        match crate::frames::list(&source, crate::frames::FrameKind::Fluid) {
+            Ok(records) => hub.preload_frames(records),
+            Err(e) => tracing::warn!(error = %e, "the recording's earlier frames are not counted"),
+        }
+    }
+
     /// A recording the runner could not finish (its writes failed) is recovered into a
     /// readable file before anyone hears the job ended; on a full disk that fails too, and the
     /// `.partial` stays (served as it is, recovered at the next start, freed by DELETE).

@@ -1,6 +1,7 @@
 //! The REST and WebSocket routes of docs/design.md §2.
 
 mod data;
+mod frames;
 mod jobs;
 mod meta;
 mod presets;
@@ -43,6 +44,8 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs/{id}/replay", get(watch::replay))
         .route("/v1/presets", get(presets::list))
         .route("/v1/presets/{*name}", get(presets::get))
+        .route("/v1/jobs/{id}/frames", get(frames::list))
+        .route("/v1/jobs/{id}/frames/{k}", get(frames::frame))
         .fallback(|| async { ApiError::NotFound("no such resource".into()) })
         .layer(middleware::from_fn_with_state(
             state.clone(),

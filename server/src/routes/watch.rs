@@ -22,6 +22,8 @@ pub struct StreamParams {
     /// No diagnostics of an earlier step (a watcher reconnecting after the last step it saw);
     /// the statuses are sent all the same. Default 0.
     from_step: Option<u64>,
+    /// A `frame` message for each fluid frame recorded. Default false.
+    frames: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -30,6 +32,8 @@ pub struct ReplayParams {
     /// Simulation seconds per wall-clock second; 0 sends as fast as possible. Default 1.
     speed: Option<f64>,
     every: Option<u64>,
+    /// A `frame` message for each fluid frame the replay passes. Default false.
+    frames: Option<bool>,
 }
 
 fn every(every: Option<u64>) -> Result<u64, ApiError> {
@@ -48,7 +52,7 @@ fn upgrade(
         .map_err(|e| ApiError::BadRequest(format!("a WebSocket is needed here: {}", e.body_text())))
 }
 
-/// `GET /v1/jobs/{id}/stream?every=N&from_step=K`. A non-integer or negative parameter is
+/// `GET /v1/jobs/{id}/stream?every=N&from_step=K&frames=true`. A non-integer or negative parameter is
 /// refused by the query's parsing (400, naming it).
 pub async fn stream(
     State(state): State<AppState>,
@@ -59,7 +63,8 @@ pub async fn stream(
     let Query(params) = params.map_err(|e| ApiError::BadRequest(e.body_text()))?;
     let every = every(params.every)?;
     let from_step = params.from_step.unwrap_or(0);
-    let decimator = Decimator::new(every, from_step);
+    let frames = params.frames.unwrap_or(false);
+    let decimator = Decimator::new(every, from_step).with_frames(frames);
     let job = state.jobs.get(&job_id(id)?)?;
     let ws = upgrade(ws)?;
     if let Some(hub) = job.hub() {
@@ -85,13 +90,16 @@ pub async fn stream(
     // Finished (possibly before a restart): serve the recording, or at least the final status.
     let last = final_status(&job.info());
     let events = match open_recording(&state, &job).await {
+        Ok(Some(_)) if frames => {
+            reader::finished_with_frames(state.jobs.store().recording(&job.id), heavy_read(&state)?)
+        }
         Ok(Some(file)) => reader::finished(file, false, None, heavy_read(&state)?),
         Ok(None) | Err(_) => tokio::sync::mpsc::channel(1).1,
     };
     Ok(ws.on_upgrade(move |socket| send_recorded(socket, None, events, 0.0, decimator, last)))
 }
 
-/// `GET /v1/jobs/{id}/replay?speed=X&every=N`: 409 unless the job has finished, 404 when it
+/// `GET /v1/jobs/{id}/replay?speed=X&every=N&frames=true`: 409 unless the job has finished, 404 when it
 /// has no recording.
 pub async fn replay(
     State(state): State<AppState>,
@@ -124,7 +132,12 @@ pub async fn replay(
             job.id
         )));
     };
-    let mut events = reader::finished(file, false, None, permit);
+    let frames = params.frames.unwrap_or(false);
+    let mut events = if frames {
+        reader::finished_with_frames(state.jobs.store().recording(&job.id), permit)
+    } else {
+        reader::finished(file, false, None, permit)
+    };
     // Nothing to replay from a file unreadable from its first record.
     let first = match events.recv().await {
         Some(Event::Unreadable(reason)) => {
@@ -136,7 +149,7 @@ pub async fn replay(
         first => first,
     };
     let last = final_status(&job.info());
-    let decimator = Decimator::new(every, 0);
+    let decimator = Decimator::new(every, 0).with_frames(frames);
     Ok(ws.on_upgrade(move |socket| send_recorded(socket, first, events, speed, decimator, last)))
 }
 

@@ -1,5 +1,7 @@
 //! `?from_step=K&every=N`: diagnostics from step K on whose step is a multiple of N, plus the
 //! last one before the terminal status; every status and `lagged` message passes, in order.
+//! `frame` messages pass only with `?frames=true`, whatever `every` and `from_step` (they are
+//! not steps: they neither count for `every` nor release a held-back step).
 
 use super::hub::{Item, Kind};
 
@@ -10,17 +12,25 @@ pub struct Decimator {
     every: u64,
     /// Diagnostics of earlier steps are dropped (a watcher resuming after a reconnect).
     from_step: u64,
+    /// The watcher asked for `frame` messages.
+    frames: bool,
     pending: Option<Item>,
 }
 
 impl Decimator {
-    /// `every` ≥ 1; 1 and `from_step` 0 pass everything.
+    /// `every` ≥ 1; 1 and `from_step` 0 pass every step.
     pub fn new(every: u64, from_step: u64) -> Decimator {
         Decimator {
             every: every.max(1),
             from_step,
+            frames: false,
             pending: None,
         }
+    }
+
+    /// Passes `frame` messages too.
+    pub fn with_frames(self, frames: bool) -> Decimator {
+        Decimator { frames, ..self }
     }
 
     /// Pushes what `item` releases, in order, onto `out`.
@@ -32,6 +42,8 @@ impl Decimator {
                 self.pending = None;
                 out.push(item);
             }
+            Kind::Frame if self.frames => out.push(item),
+            Kind::Frame => {}
             Kind::Status { .. } | Kind::Lagged => {
                 out.extend(self.pending.take());
                 out.push(item);
@@ -101,5 +113,33 @@ mod tests {
         let out = run_from(1, 100, 9);
         assert!(steps(&out).is_empty());
         assert_eq!(out.len(), 2);
+    }
+
+    #[test]
+    fn frames_pass_only_when_asked_and_do_not_count_as_steps() {
+        use sph_proto::{FrameRecord, StreamMessage};
+        let frame = |index| {
+            Item::new(&StreamMessage::Frame(FrameRecord {
+                index,
+                step: index * 10,
+                t: 0.0,
+                particles: 4,
+            }))
+        };
+        for frames in [false, true] {
+            let mut d = Decimator::new(4, 2).with_frames(frames);
+            let mut out = Vec::new();
+            for s in 0..=9 {
+                d.push(Item::new(&diag(s)), &mut out);
+                if s % 3 == 0 {
+                    d.push(frame(s / 3), &mut out);
+                }
+            }
+            d.push(Item::new(&status(JobStatus::Succeeded)), &mut out);
+            let kinds: Vec<Kind> = out.into_iter().map(|i| i.kind).collect();
+            assert_eq!(steps(&kinds), [4, 8, 9], "frames={frames}");
+            let sent = kinds.iter().filter(|k| **k == Kind::Frame).count();
+            assert_eq!(sent, if frames { 4 } else { 0 });
+        }
     }
 }

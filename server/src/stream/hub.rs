@@ -5,15 +5,24 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use axum::extract::ws::Utf8Bytes;
-use sph_proto::StreamMessage;
+use sph_engine::Frame;
+use sph_proto::{FrameRecord, StreamMessage};
 use tokio::sync::broadcast;
+
+use super::frames::{FrameLog, Newest};
 
 /// What an [`Item`] is, for decimation and for knowing when a stream ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    Diagnostics { step: u64 },
-    Status { terminal: bool },
+    Diagnostics {
+        step: u64,
+    },
+    Status {
+        terminal: bool,
+    },
     Lagged,
+    /// A fluid frame was recorded (sent only to watchers that asked for frames).
+    Frame,
 }
 
 /// One stream message, serialized once and shared by every watcher.
@@ -32,6 +41,7 @@ impl Item {
                 terminal: s.status.is_terminal(),
             },
             StreamMessage::Lagged { .. } => Kind::Lagged,
+            StreamMessage::Frame(_) => Kind::Frame,
         };
         // Plain data with finite numbers serializes; a NaN would become `null`, not an error.
         let text = serde_json::to_string(message).unwrap_or_else(|_| "{}".into());
@@ -48,6 +58,7 @@ impl Item {
             Kind::Diagnostics { .. } => "diagnostics",
             Kind::Status { .. } => "status",
             Kind::Lagged => "lagged",
+            Kind::Frame => "frame",
         };
         let json = String::from_utf8_lossy(json);
         // The reader passes on JSON objects only.
@@ -95,6 +106,7 @@ struct State {
     /// Diagnostics have left the tail.
     evicted: bool,
     finished: bool,
+    frames: FrameLog,
 }
 
 impl State {
@@ -147,6 +159,39 @@ impl Hub {
         if state.finished {
             return;
         }
+        self.append(&mut state, item);
+    }
+
+    /// Keeps `frame` as the newest fluid frame, then publishes its `frame` message: a watcher
+    /// who hears of it can fetch it at once.
+    pub fn publish_frame(&self, frame: Frame) {
+        let frame = std::sync::Arc::new(frame);
+        let mut state = self.lock();
+        if state.finished {
+            return;
+        }
+        let record = state.frames.push(frame);
+        self.append(&mut state, Item::new(&StreamMessage::Frame(record)));
+    }
+
+    /// The fluid frames the recording held before this run's first (a continued recording).
+    pub fn preload_frames(&self, records: Vec<FrameRecord>) {
+        self.lock().frames.preload(records);
+    }
+
+    /// Every fluid frame recorded so far.
+    pub fn frame_records(&self) -> Vec<FrameRecord> {
+        self.lock().frames.records()
+    }
+
+    /// How many fluid frames were recorded so far, and the newest one this run recorded.
+    pub fn newest_frame(&self) -> (u64, Option<Newest>) {
+        let state = self.lock();
+        (state.frames.len(), state.frames.newest())
+    }
+
+    /// Appends `item` to the tail (or the head) and sends it to the watchers.
+    fn append(&self, state: &mut State, item: Item) {
         state.finished = item.is_terminal();
         let before_steps = state.tail.is_empty() && !state.evicted;
         if before_steps && !matches!(item.kind, Kind::Diagnostics { .. }) {

@@ -11,11 +11,13 @@
 //! message and skips ahead; the job never waits for it.
 
 mod decimate;
+mod frames;
 mod hub;
 pub mod reader;
 mod socket;
 
 pub use decimate::Decimator;
+pub use frames::Newest;
 pub use hub::{Hub, Item, Kind, Start, Subscription};
 pub use reader::{Event, Timed};
 pub use socket::{send_live, send_recorded, Live};

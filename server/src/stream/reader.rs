@@ -5,6 +5,8 @@
 //!
 //! - [`finished`]: a finished job's recording, every `/status` and `/diagnostics` message as
 //!   recorded, then [`Event::Unreadable`] if it stops being readable before its end.
+//! - [`finished_with_frames`]: the same with a `frame` message for each fluid frame, for the
+//!   watchers that asked for them (every point cloud is decoded, so this costs more).
 //! - [`catch_up`]: a running job's steps from its `.partial` (the part flushed so far, then
 //!   whatever the flusher writes out while it reads), from a given step on, until the hub's
 //!   tail reaches back to the next step; then [`Event::Resume`] with the tail after it and the
@@ -12,12 +14,14 @@
 
 use std::fs::File;
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
+use sph_proto::{FrameRecord, StreamMessage};
 use sph_runner::logged::{for_each_logged, Logged, ReadMode};
-use sph_runner::recording::Tail;
+use sph_runner::recorder::RecordError;
+use sph_runner::recording::{for_each_message_lenient, Message, Tail};
 use tokio::sync::{mpsc, OwnedSemaphorePermit};
 
 use super::hub::{Hub, Item, Kind, Subscription};
@@ -150,6 +154,62 @@ pub fn finished(
         }
     });
     rx
+}
+
+/// [`finished`] for a watcher that asked for frames: the recording at `path`, its `/status`
+/// and `/diagnostics` messages and a `frame` message for each `/particles` frame, in file order
+/// (the messages are those the records decode to, written again).
+pub fn finished_with_frames(path: PathBuf, permit: OwnedSemaphorePermit) -> mpsc::Receiver<Event> {
+    let (tx, rx) = Out::new(None);
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        let read = each_with_frames(&path, |timed| match tx.send(Event::Item(timed)) {
+            true => ControlFlow::Continue(()),
+            false => ControlFlow::Break(()),
+        });
+        match read {
+            Ok(Tail::Complete) => {
+                tx.send(Event::End);
+            }
+            Ok(Tail::Stopped) => {}
+            Ok(Tail::Truncated { reason }) => {
+                tracing::warn!(reason, "recording unreadable");
+                tx.send(Event::Unreadable(reason));
+            }
+            Err(e) => {
+                tracing::warn!(error = %e, "recording unreadable");
+                tx.send(Event::Unreadable(e.to_string()));
+            }
+        }
+    });
+    rx
+}
+
+/// The stream messages of the recording at `path`, frames included, to `f`.
+fn each_with_frames(
+    path: &Path,
+    mut f: impl FnMut(Timed) -> ControlFlow<()>,
+) -> Result<Tail, RecordError> {
+    let mut index = 0;
+    for_each_message_lenient(path, |_, message| {
+        let (t, message) = match message {
+            Message::Diagnostics(d) => (d.t, StreamMessage::Diagnostics(d)),
+            Message::Status(s) => (s.t, StreamMessage::Status(s)),
+            Message::Particles(frame) => {
+                let record = FrameRecord {
+                    index,
+                    step: frame.step,
+                    t: frame.t,
+                    particles: frame.rho.len() as u64,
+                };
+                index += 1;
+                (frame.t, StreamMessage::Frame(record))
+            }
+            Message::Boundary(_) | Message::Case(_) => return ControlFlow::Continue(()),
+        };
+        let item = Item::new(&message);
+        f(Timed { t, item })
+    })
 }
 
 /// Catches a watcher of a running job up from its recording (`partial`, or `path` once it has
