@@ -60,10 +60,11 @@ fn connect(url: &str, token: Option<&str>) -> Result<Socket, Stop> {
 fn read_messages(mut ws: Socket, on: &mut dyn FnMut(StreamMessage)) -> Stop {
     loop {
         match ws.read() {
-            Ok(tungstenite::Message::Text(t)) => match parse_message(t.as_str()) {
+            // A newer server's message types are skipped.
+            Ok(tungstenite::Message::Text(t)) => match StreamMessage::parse_known(t.as_str()) {
                 Ok(Some(msg)) => on(msg),
                 Ok(None) => {}
-                Err(e) => return Stop::Fatal(e),
+                Err(e) => return Stop::Fatal(format!("bad stream message: {e}")),
             },
             Ok(tungstenite::Message::Close(_)) => return Stop::Closed,
             Ok(_) => {}
@@ -72,26 +73,6 @@ fn read_messages(mut ws: Socket, on: &mut dyn FnMut(StreamMessage)) -> Stop {
             }
             Err(e) => return Stop::Lost(format!("stream interrupted: {e}")),
         }
-    }
-}
-
-/// The message types this client knows; a newer server may send others.
-const KNOWN_TYPES: [&str; 4] = ["diagnostics", "status", "lagged", "frame"];
-
-/// A stream message, or `None` for a JSON object of a type this client does not know (skipped,
-/// so that a newer server's messages do not break it); an error for anything else.
-fn parse_message(text: &str) -> Result<Option<StreamMessage>, String> {
-    #[derive(serde::Deserialize)]
-    struct Tagged {
-        #[serde(rename = "type")]
-        kind: String,
-    }
-    match serde_json::from_str(text) {
-        Ok(msg) => Ok(Some(msg)),
-        Err(e) => match serde_json::from_str::<Tagged>(text) {
-            Ok(t) if !KNOWN_TYPES.contains(&t.kind.as_str()) => Ok(None),
-            _ => Err(format!("bad stream message: {e}")),
-        },
     }
 }
 
@@ -512,27 +493,5 @@ mod tests {
         let waits: Vec<u128> = (1..=8).map(|n| b.delay(n).as_millis()).collect();
         assert_eq!(waits, [250, 500, 1000, 2000, 4000, 5000, 5000, 5000]);
         assert_eq!(b.delay(u32::MAX), b.max);
-    }
-
-    #[test]
-    fn messages_of_unknown_types_are_skipped_and_bad_ones_are_errors() {
-        let status = r#"{"type":"status","status":"running","step":0,"t":0.0}"#;
-        assert!(matches!(
-            parse_message(status),
-            Ok(Some(StreamMessage::Status(_)))
-        ));
-        let frame = r#"{"type":"frame","index":0,"step":0,"t":0.0,"particles":4}"#;
-        assert!(matches!(
-            parse_message(frame),
-            Ok(Some(StreamMessage::Frame(_)))
-        ));
-        assert!(matches!(
-            parse_message(r#"{"type":"heartbeat","at":12}"#),
-            Ok(None)
-        ));
-        // A known type that does not parse, an object without a type, and no JSON at all.
-        assert!(parse_message(r#"{"type":"status","step":"x"}"#).is_err());
-        assert!(parse_message(r#"{"step":1}"#).is_err());
-        assert!(parse_message("not json").is_err());
     }
 }

@@ -123,6 +123,28 @@ pub enum StreamMessage {
     },
 }
 
+impl StreamMessage {
+    /// The `type`s of the messages this version knows.
+    pub const TYPES: [&'static str; 4] = ["diagnostics", "status", "lagged", "frame"];
+
+    /// A message's JSON text: the message, `None` for an object whose `type` is not one of
+    /// [`Self::TYPES`] (a newer server's, which an older client skips), an error otherwise.
+    pub fn parse_known(text: &str) -> Result<Option<StreamMessage>, serde_json::Error> {
+        #[derive(Deserialize)]
+        struct Tagged {
+            #[serde(rename = "type")]
+            kind: String,
+        }
+        match serde_json::from_str(text) {
+            Ok(message) => Ok(Some(message)),
+            Err(e) => match serde_json::from_str::<Tagged>(text) {
+                Ok(t) if !Self::TYPES.contains(&t.kind.as_str()) => Ok(None),
+                _ => Err(e),
+            },
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -157,5 +179,19 @@ mod tests {
             r#"{"type":"frame","index":2,"step":40,"t":0.1,"particles":400}"#
         );
         assert_eq!(serde_json::from_str::<StreamMessage>(&text).unwrap(), m);
+    }
+
+    #[test]
+    fn messages_of_unknown_types_are_skipped_and_bad_ones_are_errors() {
+        let parse = StreamMessage::parse_known;
+        let status = r#"{"type":"status","status":"running","step":0,"t":0.0}"#;
+        assert!(matches!(parse(status), Ok(Some(StreamMessage::Status(_)))));
+        let frame = r#"{"type":"frame","index":0,"step":0,"t":0.0,"particles":4}"#;
+        assert!(matches!(parse(frame), Ok(Some(StreamMessage::Frame(_)))));
+        assert!(matches!(parse(r#"{"type":"heartbeat","at":12}"#), Ok(None)));
+        // A known type that does not parse, an object without a type, and no JSON at all.
+        assert!(parse(r#"{"type":"status","step":"x"}"#).is_err());
+        assert!(parse(r#"{"step":1}"#).is_err());
+        assert!(parse("not json").is_err());
     }
 }
