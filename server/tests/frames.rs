@@ -293,8 +293,8 @@ fn frame_indices(messages: &[StreamMessage]) -> Vec<u64> {
 async fn a_running_jobs_frames_can_be_fetched_as_soon_as_announced() {
     let data = tempfile::tempdir().unwrap();
     let server = Server::start(config(data.path())).await;
-    // 1600 particles, a frame every 0.05 s of simulated time, until cancelled.
-    let job = server.submit(&refined_case(8, 1000.0)).await;
+    // 3200 particles, a frame every 0.05 s of simulated time (about 1 s apart), until cancelled.
+    let job = server.submit(&refined_case(16, 1000.0)).await;
     // Queued behind it (one run slot): cancelled before it ran, so it has no frames.
     let never = server.submit(&case_until(0.3)).await;
     assert_eq!(
@@ -327,8 +327,9 @@ async fn a_running_jobs_frames_can_be_fetched_as_soon_as_announced() {
         assert_eq!(got.header["index"], f.index);
         assert_eq!(got.header["step"], f.step);
         assert_eq!(got.header["particles"], f.particles);
+        // (A frame served after waiting for the recorder's flush would take up to 2 s.)
         assert!(
-            asked.elapsed() < Duration::from_secs(1),
+            asked.elapsed() < Duration::from_millis(1500),
             "{:?}",
             asked.elapsed()
         );

@@ -399,6 +399,60 @@ pub(crate) mod tests {
         assert!(sub.history[0].is_terminal());
     }
 
+    fn frame(step: u64, particles: usize) -> Frame {
+        Frame {
+            step,
+            t: step as f64 * 0.1,
+            x: vec![[0.0; 3]; particles],
+            v: vec![[0.0; 3]; particles],
+            rho: vec![1.0; particles],
+            p: vec![1.0; particles],
+            u: vec![1.0; particles],
+            h: vec![0.1; particles],
+            m: vec![0.1; particles],
+        }
+    }
+
+    #[test]
+    fn a_frame_message_names_the_newest_frame_kept_and_counts_after_a_preload() {
+        let hub = Hub::new(64);
+        let earlier = |index| FrameRecord {
+            index,
+            step: index * 10,
+            t: index as f64,
+            particles: 3,
+        };
+        hub.preload_frames(vec![earlier(0), earlier(1)]);
+        assert!(hub.newest_frame().1.is_none(), "no frame of this run yet");
+        let Start::Memory(sub) = hub.subscribe() else {
+            panic!("nothing was published yet");
+        };
+        let mut live = sub.live.unwrap();
+        hub.publish(&diag(20));
+        hub.publish_frame(frame(20, 3));
+        assert_eq!(
+            live.try_recv().unwrap().kind,
+            Kind::Diagnostics { step: 20 }
+        );
+        let item = live.try_recv().unwrap();
+        assert_eq!(item.kind, Kind::Frame);
+        let StreamMessage::Frame(record) = serde_json::from_str(item.text.as_str()).unwrap() else {
+            panic!("not a frame message: {}", item.text.as_str());
+        };
+        assert_eq!((record.index, record.step, record.particles), (2, 20, 3));
+        let (count, newest) = hub.newest_frame();
+        let newest = newest.unwrap();
+        assert_eq!((count, newest.record, newest.frame.step), (3, record, 20));
+        hub.publish_frame(frame(30, 3));
+        assert_eq!(hub.newest_frame().1.unwrap().record.index, 3);
+        let steps: Vec<u64> = hub.frame_records().iter().map(|r| r.step).collect();
+        assert_eq!(steps, [0, 10, 20, 30]);
+        // After the terminal status, nothing more is kept.
+        hub.publish(&status(JobStatus::Succeeded));
+        hub.publish_frame(frame(40, 3));
+        assert_eq!(hub.newest_frame().0, 4);
+    }
+
     #[test]
     fn a_recorded_message_is_the_live_text_and_passes_nulls_through() {
         let StreamMessage::Diagnostics(d) = diag(7) else {
