@@ -263,11 +263,16 @@ fn find_flushed(mut source: Source, kind: FrameKind, wanted: Wanted) -> Result<F
                 source.path = path;
             }
         }
-        let found = frames::find(&source, kind, wanted)?;
-        if matches!(found, Found::Frame { .. }) || Instant::now() >= deadline {
-            return Ok(found);
+        let found = match frames::find(&source, kind, wanted) {
+            // Renamed between the look and the opening: try again under the final name.
+            Err(_) if !source.path.exists() && Instant::now() < deadline => None,
+            found => Some(found?),
+        };
+        match found {
+            Some(found @ Found::Frame { .. }) => return Ok(found),
+            Some(found) if Instant::now() >= deadline => return Ok(found),
+            _ => std::thread::sleep(FLUSH_POLL),
         }
-        std::thread::sleep(FLUSH_POLL);
     }
 }
 
