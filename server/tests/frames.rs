@@ -483,7 +483,7 @@ async fn a_continued_job_numbers_its_frames_after_the_recorded_ones() {
         .collect();
     assert!(
         announced.iter().any(|f| f.index >= before),
-        "frames of the continued run"
+        "frames of the continued run: {heard:?}"
     );
     for f in &announced {
         let frame = &rec.frames[f.index as usize];

@@ -50,6 +50,19 @@ impl Job {
         lock(&self.hub).take();
     }
 
+    /// Forgets `hub`, the one a run fed, once that run is over; a newer one stays (the job
+    /// was continued between the run's terminal status and the end of its thread).
+    pub fn drop_hub_of(&self, ran_with: Option<&Arc<Hub>>) {
+        let mut hub = lock(&self.hub);
+        if hub
+            .as_ref()
+            .zip(ran_with)
+            .is_some_and(|(h, r)| Arc::ptr_eq(h, r))
+        {
+            hub.take();
+        }
+    }
+
     /// Asks the running job to stop at its next step.
     pub fn request_cancel(&self) {
         lock(&self.cancel_at).get_or_insert_with(Instant::now);
@@ -112,4 +125,29 @@ pub fn apply_status(info: &mut JobInfo, s: &StatusRecord) {
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     // Every update is a plain assignment: the data stays consistent after a panic elsewhere.
     m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_drops_its_own_hub_and_not_a_continuations() {
+        let info: JobInfo = serde_json::from_value(serde_json::json!({
+            "id": "01ARZ3NDEKTSV4RRFFQ69G5FAV", "name": "q", "status": "running", "step": 0,
+            "t": 0.0, "t_end": 1.0, "particles": 1, "created": ""
+        }))
+        .unwrap();
+        let first = Arc::new(Hub::new(4));
+        let job = Job::new(info.clone(), Some(Arc::clone(&first)));
+        let second = Arc::new(Hub::new(4));
+        // Continued after the first run's terminal status, before its thread ended.
+        job.restart(info, Arc::clone(&second));
+        job.drop_hub_of(Some(&first));
+        assert!(job.hub().is_some_and(|h| Arc::ptr_eq(&h, &second)));
+        job.drop_hub_of(None);
+        assert!(job.hub().is_some());
+        job.drop_hub_of(Some(&second));
+        assert!(job.hub().is_none());
+    }
 }

@@ -38,7 +38,7 @@ pub(super) fn spawn(manager: Arc<Manager>, pending: Pending) {
         let status = failed(0, 0.0, "the server could not start the job".into());
         let mut observer = JobObserver::new(&manager, &job);
         let _ = observer.on_status(&status);
-        job.drop_hub();
+        job.drop_hub_of(observer.hub.as_ref());
         manager.job_ended();
     }
 }
@@ -102,7 +102,7 @@ fn drive(manager: &Manager, pending: Pending) {
             let _ = observer.on_status(&failed(info.step, info.t, reason));
         }
     }
-    job.drop_hub();
+    job.drop_hub_of(observer.hub.as_ref());
 }
 
 fn failed(step: u64, t: f64, error: String) -> StatusRecord {
