@@ -60,8 +60,10 @@ fn connect(url: &str, token: Option<&str>) -> Result<Socket, Stop> {
 fn read_messages(mut ws: Socket, on: &mut dyn FnMut(StreamMessage)) -> Stop {
     loop {
         match ws.read() {
-            Ok(tungstenite::Message::Text(t)) => match serde_json::from_str(t.as_str()) {
-                Ok(msg) => on(msg),
+            // A newer server's message types are skipped.
+            Ok(tungstenite::Message::Text(t)) => match StreamMessage::parse_known(t.as_str()) {
+                Ok(Some(msg)) => on(msg),
+                Ok(None) => {}
                 Err(e) => return Stop::Fatal(format!("bad stream message: {e}")),
             },
             Ok(tungstenite::Message::Close(_)) => return Stop::Closed,
@@ -185,7 +187,7 @@ fn follow_with(
                     statuses.push(s.clone());
                     ended |= s.status.is_terminal();
                 }
-                StreamMessage::Lagged { .. } => {}
+                StreamMessage::Lagged { .. } | StreamMessage::Frame(_) => {}
             }
             news = true;
             show(m);
@@ -275,6 +277,7 @@ impl Display {
             }
             StreamMessage::Status(s) => self.last_status = Some(s),
             StreamMessage::Lagged { skipped } => self.lagged += skipped,
+            StreamMessage::Frame(_) => {}
         }
     }
 

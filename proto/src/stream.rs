@@ -97,16 +97,52 @@ pub struct StatusRecord {
     pub error: Option<String>,
 }
 
+/// A fluid frame of the recording, as a watcher that asked for `frames=true` hears of it:
+/// `GET /v1/jobs/{id}/frames/{index}` serves it by the time the message is sent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct FrameRecord {
+    /// Position of the frame among the recording's `/particles` frames, from 0.
+    pub index: u64,
+    pub step: u64,
+    pub t: f64,
+    /// Number of particles in the frame.
+    pub particles: u64,
+}
+
 /// One WebSocket text frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum StreamMessage {
     Diagnostics(DiagnosticsRecord),
     Status(StatusRecord),
+    /// Only to watchers that asked for `frames=true`.
+    Frame(FrameRecord),
     /// A slow watcher missed `skipped` live messages (the recording did not).
     Lagged {
         skipped: u64,
     },
+}
+
+impl StreamMessage {
+    /// The `type`s of the messages this version knows.
+    pub const TYPES: [&'static str; 4] = ["diagnostics", "status", "lagged", "frame"];
+
+    /// A message's JSON text: the message, `None` for an object whose `type` is not one of
+    /// [`Self::TYPES`] (a newer server's, which an older client skips), an error otherwise.
+    pub fn parse_known(text: &str) -> Result<Option<StreamMessage>, serde_json::Error> {
+        #[derive(Deserialize)]
+        struct Tagged {
+            #[serde(rename = "type")]
+            kind: String,
+        }
+        match serde_json::from_str(text) {
+            Ok(message) => Ok(Some(message)),
+            Err(e) => match serde_json::from_str::<Tagged>(text) {
+                Ok(t) if !Self::TYPES.contains(&t.kind.as_str()) => Ok(None),
+                _ => Err(e),
+            },
+        }
+    }
 }
 
 #[cfg(test)]
@@ -127,5 +163,35 @@ mod tests {
         // A missing number is still an error, and so is a string.
         assert!(serde_json::from_str::<Vec3>(r#"{"x":0.0,"y":0.0}"#).is_err());
         assert!(serde_json::from_str::<Vec3>(r#"{"x":"a","y":0.0,"z":0.0}"#).is_err());
+    }
+
+    #[test]
+    fn a_frame_message_is_tagged_frame() {
+        let m = StreamMessage::Frame(FrameRecord {
+            index: 2,
+            step: 40,
+            t: 0.1,
+            particles: 400,
+        });
+        let text = serde_json::to_string(&m).unwrap();
+        assert_eq!(
+            text,
+            r#"{"type":"frame","index":2,"step":40,"t":0.1,"particles":400}"#
+        );
+        assert_eq!(serde_json::from_str::<StreamMessage>(&text).unwrap(), m);
+    }
+
+    #[test]
+    fn messages_of_unknown_types_are_skipped_and_bad_ones_are_errors() {
+        let parse = StreamMessage::parse_known;
+        let status = r#"{"type":"status","status":"running","step":0,"t":0.0}"#;
+        assert!(matches!(parse(status), Ok(Some(StreamMessage::Status(_)))));
+        let frame = r#"{"type":"frame","index":0,"step":0,"t":0.0,"particles":4}"#;
+        assert!(matches!(parse(frame), Ok(Some(StreamMessage::Frame(_)))));
+        assert!(matches!(parse(r#"{"type":"heartbeat","at":12}"#), Ok(None)));
+        // A known type that does not parse, an object without a type, and no JSON at all.
+        assert!(parse(r#"{"type":"status","step":"x"}"#).is_err());
+        assert!(parse(r#"{"step":1}"#).is_err());
+        assert!(parse("not json").is_err());
     }
 }

@@ -5,15 +5,24 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use axum::extract::ws::Utf8Bytes;
-use sph_proto::StreamMessage;
+use sph_engine::Frame;
+use sph_proto::{FrameRecord, StreamMessage};
 use tokio::sync::broadcast;
+
+use super::frames::{FrameLog, Newest};
 
 /// What an [`Item`] is, for decimation and for knowing when a stream ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    Diagnostics { step: u64 },
-    Status { terminal: bool },
+    Diagnostics {
+        step: u64,
+    },
+    Status {
+        terminal: bool,
+    },
     Lagged,
+    /// A fluid frame was recorded (sent only to watchers that asked for frames).
+    Frame,
 }
 
 /// One stream message, serialized once and shared by every watcher.
@@ -32,6 +41,7 @@ impl Item {
                 terminal: s.status.is_terminal(),
             },
             StreamMessage::Lagged { .. } => Kind::Lagged,
+            StreamMessage::Frame(_) => Kind::Frame,
         };
         // Plain data with finite numbers serializes; a NaN would become `null`, not an error.
         let text = serde_json::to_string(message).unwrap_or_else(|_| "{}".into());
@@ -48,6 +58,7 @@ impl Item {
             Kind::Diagnostics { .. } => "diagnostics",
             Kind::Status { .. } => "status",
             Kind::Lagged => "lagged",
+            Kind::Frame => "frame",
         };
         let json = String::from_utf8_lossy(json);
         // The reader passes on JSON objects only.
@@ -95,6 +106,7 @@ struct State {
     /// Diagnostics have left the tail.
     evicted: bool,
     finished: bool,
+    frames: FrameLog,
 }
 
 impl State {
@@ -147,6 +159,39 @@ impl Hub {
         if state.finished {
             return;
         }
+        self.append(&mut state, item);
+    }
+
+    /// Keeps `frame` as the newest fluid frame, then publishes its `frame` message: a watcher
+    /// who hears of it can fetch it at once.
+    pub fn publish_frame(&self, frame: Frame) {
+        let frame = std::sync::Arc::new(frame);
+        let mut state = self.lock();
+        if state.finished {
+            return;
+        }
+        let record = state.frames.push(frame);
+        self.append(&mut state, Item::new(&StreamMessage::Frame(record)));
+    }
+
+    /// The fluid frames the recording held before this run's first (a continued recording).
+    pub fn preload_frames(&self, records: Vec<FrameRecord>) {
+        self.lock().frames.preload(records);
+    }
+
+    /// Every fluid frame recorded so far.
+    pub fn frame_records(&self) -> Vec<FrameRecord> {
+        self.lock().frames.records()
+    }
+
+    /// How many fluid frames were recorded so far, and the newest one this run recorded.
+    pub fn newest_frame(&self) -> (u64, Option<Newest>) {
+        let state = self.lock();
+        (state.frames.len(), state.frames.newest())
+    }
+
+    /// Appends `item` to the tail (or the head) and sends it to the watchers.
+    fn append(&self, state: &mut State, item: Item) {
         state.finished = item.is_terminal();
         let before_steps = state.tail.is_empty() && !state.evicted;
         if before_steps && !matches!(item.kind, Kind::Diagnostics { .. }) {
@@ -352,6 +397,60 @@ pub(crate) mod tests {
         assert!(sub.live.is_none());
         assert_eq!(sub.history.len(), 1);
         assert!(sub.history[0].is_terminal());
+    }
+
+    fn frame(step: u64, particles: usize) -> Frame {
+        Frame {
+            step,
+            t: step as f64 * 0.1,
+            x: vec![[0.0; 3]; particles],
+            v: vec![[0.0; 3]; particles],
+            rho: vec![1.0; particles],
+            p: vec![1.0; particles],
+            u: vec![1.0; particles],
+            h: vec![0.1; particles],
+            m: vec![0.1; particles],
+        }
+    }
+
+    #[test]
+    fn a_frame_message_names_the_newest_frame_kept_and_counts_after_a_preload() {
+        let hub = Hub::new(64);
+        let earlier = |index| FrameRecord {
+            index,
+            step: index * 10,
+            t: index as f64,
+            particles: 3,
+        };
+        hub.preload_frames(vec![earlier(0), earlier(1)]);
+        assert!(hub.newest_frame().1.is_none(), "no frame of this run yet");
+        let Start::Memory(sub) = hub.subscribe() else {
+            panic!("nothing was published yet");
+        };
+        let mut live = sub.live.unwrap();
+        hub.publish(&diag(20));
+        hub.publish_frame(frame(20, 3));
+        assert_eq!(
+            live.try_recv().unwrap().kind,
+            Kind::Diagnostics { step: 20 }
+        );
+        let item = live.try_recv().unwrap();
+        assert_eq!(item.kind, Kind::Frame);
+        let StreamMessage::Frame(record) = serde_json::from_str(item.text.as_str()).unwrap() else {
+            panic!("not a frame message: {}", item.text.as_str());
+        };
+        assert_eq!((record.index, record.step, record.particles), (2, 20, 3));
+        let (count, newest) = hub.newest_frame();
+        let newest = newest.unwrap();
+        assert_eq!((count, newest.record, newest.frame.step), (3, record, 20));
+        hub.publish_frame(frame(30, 3));
+        assert_eq!(hub.newest_frame().1.unwrap().record.index, 3);
+        let steps: Vec<u64> = hub.frame_records().iter().map(|r| r.step).collect();
+        assert_eq!(steps, [0, 10, 20, 30]);
+        // After the terminal status, nothing more is kept.
+        hub.publish(&status(JobStatus::Succeeded));
+        hub.publish_frame(frame(40, 3));
+        assert_eq!(hub.newest_frame().0, 4);
     }
 
     #[test]
