@@ -21,9 +21,10 @@
 //! | `GET /v1/jobs/{id}/frames/{k}?fields=&precision=&kind=` | one frame (`k` or `latest`), `application/x-sph-frame` ([`frames::format`]) |
 //! | `GET /v1/presets`, `GET /v1/presets/{name}` | the embedded preset cases; one case's JSON |
 //! | `GET /v1/health`, `GET /v1/schema/case` | `{status, running, queued}`; the case's JSON Schema |
+//! | `GET /`, `GET /assets/{path}` | the dashboard ([`web`]): embedded files, `ETag`, 304, open without a token |
 //!
 //! Every error is `application/problem+json` ([`ApiError`]). With `--token` (or
-//! `--token-file`), every request but `GET /v1/health` needs `Authorization: Bearer TOKEN`
+//! `--token-file`), every request but `GET /v1/health` and the dashboard's files needs `Authorization: Bearer TOKEN`
 //! (401 otherwise); `--read-token` allows reads only, `--public-read` leaves reads open
 //! ([`auth`]). WebSocket clients may offer the token as the subprotocol `bearer.TOKEN`
 //! beside `sph.v1`.
@@ -49,6 +50,7 @@ pub mod recorded;
 mod routes;
 pub mod state;
 pub mod stream;
+pub mod web;
 
 use std::future::Future;
 use std::sync::Arc;

@@ -43,6 +43,8 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/jobs/{id}/recording", get(data::recording))
         .route("/v1/jobs/{id}/stream", get(watch::stream))
         .route("/v1/jobs/{id}/replay", get(watch::replay))
+        .route("/", get(crate::web::index))
+        .route("/assets/{*path}", get(crate::web::asset))
         .route("/v1/jobs/{id}/reference", get(reference::reference))
         .route("/v1/presets", get(presets::list))
         .route("/v1/presets/{*name}", get(presets::get))
