@@ -42,6 +42,8 @@ const TEMPLATE = `
 </section>
 <div class="charts">${CHARTS.map(([id]) => `<div class="chart" id="${id}"></div>`).join('')}</div>`;
 
+const TERMINAL = ['succeeded', 'failed', 'cancelled', 'paused'];
+
 /// How many times a lost stream is opened again before the page gives up.
 const MAX_RECONNECTS = 30;
 
@@ -70,6 +72,8 @@ export async function showJob(root, id) {
   const page = { id, info, diagnostics, charts, viewer, referenceView, redraw, finished: false };
   showStatus(page, info);
   if (listed.frames.length) viewer.show(listed.complete ? listed.frames.length - 1 : 'latest');
+  // A job that has already ended needs no frame messages: its frames are listed.
+  page.frameMessages = !TERMINAL.includes(info.status);
   follow(page, 0);
   state.page = page;
   state.ready = true;
@@ -100,7 +104,8 @@ function updateEta(page, t) {
 /// Opens the stream from step `from` (again after a lost connection, from the next step).
 function follow(page, attempt) {
   const from = page.diagnostics.lastStep + 1;
-  const query = from > 0 ? `frames=true&from_step=${from}` : 'frames=true';
+  const query = [page.frameMessages ? 'frames=true' : '', from > 0 ? `from_step=${from}` : '']
+    .filter(Boolean).join('&');
   page.ws = api.stream(page.id, query, (m) => onMessage(page, m), () => {
     page.redraw();
     if (page.finished || state.page !== page) return;
@@ -122,7 +127,7 @@ function onMessage(page, m) {
   } else if (m.type === 'status') {
     Object.assign(page.info, { status: m.status, step: m.step, t: m.t, error: m.error });
     showStatus(page, page.info);
-    if (['succeeded', 'failed', 'cancelled', 'paused'].includes(m.status)) finish(page);
+    if (TERMINAL.includes(m.status)) finish(page);
   }
 }
 

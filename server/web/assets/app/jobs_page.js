@@ -8,9 +8,9 @@ const TEMPLATE = `
 <div class="row">
   <section class="panel grow">
     <h2>Jobs</h2>
-    <table id="jobs"><thead><tr><th></th><th>name</th><th>status</th><th>progress</th>
+    <div class="table-wrap"><table id="jobs"><thead><tr><th></th><th>name</th><th>status</th><th>progress</th>
       <th>particles</th><th>started</th><th>finished</th><th>wall</th><th></th></tr></thead>
-      <tbody></tbody></table>
+      <tbody></tbody></table></div>
     <p><button id="compare" type="button">Compare selected</button>
       <span class="muted">(two or more: their diagnostics on the same charts, and their errors against cost)</span></p>
   </section>

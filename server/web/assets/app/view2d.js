@@ -6,7 +6,7 @@ import { LUT, index } from './colour.js';
 import { drawXY } from './xychart.js';
 
 const BACKGROUND = 0xff1a1310; // #10131a as little-endian RGBA
-const WALL = 0xff9ca3af >>> 0;
+const WALL = 0xffafa39c >>> 0; // #9ca3af
 
 function rgba([r, g, b]) {
   return (0xff000000 | (b << 16) | (g << 8) | r) >>> 0;

@@ -16,7 +16,10 @@ export class View3D {
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.addEventListener('change', () => this.render());
     this.fluid = this.points(3);
+    // Walls faint and drawn last without depth writes, so the fluid shows through them.
     this.walls = this.points(2);
+    Object.assign(this.walls.material, { transparent: true, opacity: 0.18, depthWrite: false });
+    this.walls.renderOrder = 1;
     this.fitted = false;
   }
 
@@ -51,7 +54,7 @@ export class View3D {
   draw(fluid, walls, field, min, max) {
     const values = fluid.columns[field];
     View3D.fill(this.fluid, fluid, (i) => LUT[index(values[i], min, max)]);
-    if (walls) View3D.fill(this.walls, walls, () => [110, 116, 128]);
+    if (walls) View3D.fill(this.walls, walls, () => [156, 163, 175]);
     this.walls.visible = Boolean(walls);
     const n = fluid.header.particles;
     this.fluid.material.size = n > 200000 ? 1.5 : n > 20000 ? 2.5 : 4;

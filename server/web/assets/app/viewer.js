@@ -38,8 +38,8 @@ export class Viewer {
 
   /// Asks for frame `index` (a number or 'latest'); only the newest request is kept.
   show(index, force = false) {
-    if (!force && this.frame && this.frame.header.index === index) return;
     this.pending = index;
+    this.force = this.force || force;
     this.pump();
   }
 
@@ -52,6 +52,8 @@ export class Viewer {
     }
     const index = this.pending;
     this.pending = null;
+    if (!this.force && this.frame && this.frame.header.index === index) return;
+    this.force = false;
     this.busy = true;
     this.lastStart = performance.now();
     try {
