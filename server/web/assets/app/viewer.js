@@ -10,6 +10,18 @@ import { View1D, View2D } from './view2d.js';
 /// The fields a user may colour by, with their labels.
 export const COLOUR_FIELDS = [['rho', 'ρ'], ['p', 'p'], ['speed', '|v|'], ['u', 'u'], ['h', 'h']];
 
+/// The colour range: the 1st and 99th percentiles of (a sample of at most ~10,000 of) the
+/// values, so that a few outliers (a splash, a particle at a wall) do not flatten the rest.
+export function robustRange(values) {
+  const stride = Math.max(1, Math.floor(values.length / 10000));
+  const sample = [];
+  for (let i = 0; i < values.length; i += stride) if (Number.isFinite(values[i])) sample.push(values[i]);
+  if (!sample.length) return { min: 0, max: 1 };
+  sample.sort((a, b) => a - b);
+  const at = (q) => sample[Math.min(sample.length - 1, Math.floor(q * (sample.length - 1)))];
+  return { min: at(0.01), max: at(0.99) };
+}
+
 /// The least time between the starts of two frame fetches (≤ 10 view updates a second).
 const MIN_INTERVAL_MS = 100;
 
@@ -74,7 +86,7 @@ export class Viewer {
     if (this.walls === undefined && this.dimension > 1) this.walls = await this.loadWalls();
     const frame = await fetchFrame(this.id, index, this.fields());
     const field = this.el.field.value;
-    const range = frame.header.fields.find((f) => f.name === field);
+    const range = robustRange(frame.columns[field]);
     const label = this.el.field.selectedOptions[0].textContent;
     const started = performance.now();
     const drawn = this.view.draw(frame, this.walls, field, range.min, range.max, label);
