@@ -150,7 +150,7 @@ mod tests {
         h
     }
 
-    fn header_of<'a>(r: &'a Response, name: header::HeaderName) -> &'a str {
+    fn header_of(r: &Response, name: header::HeaderName) -> &str {
         r.headers()[name].to_str().unwrap()
     }
 
