@@ -1,5 +1,6 @@
 //! The README's pictures of the dashboard at 1280×800: the jobs page with jobs in every
-//! state, a 2D dam break while it runs, and a 3D dam break. Written to `$SPH_SCREENSHOTS`, or
+//! state, a 2D dam break while it runs (at half the preset's spacing, so that it still runs
+//! when the picture is taken), and a 3D dam break. Written to `$SPH_SCREENSHOTS`, or
 //! docs/screenshots/ of the repository.
 
 use std::path::PathBuf;
@@ -44,7 +45,11 @@ pub async fn take(tools: &Tools) -> anyhow::Result<()> {
     server.wait_finished(&sod.id).await;
     let cancelled = server.submit(&preset("sod_2d")).await;
     server.cancel(&cancelled.id).await;
-    let dam_2d = server.submit(&preset("dam_break_2d")).await;
+    // At half the preset's spacing (8712 particles, about a minute here instead of ten
+    // seconds), so that the live picture is surely taken while it runs; cancelled once taken.
+    let mut fine_2d: serde_json::Value = serde_json::from_str(&preset("dam_break_2d"))?;
+    fine_2d["particles"][0]["spacing"] = serde_json::json!(1.0 / 66.0);
+    let dam_2d = server.submit(&fine_2d.to_string()).await;
     let dam_3d = server.submit(&preset("dam_break_3d")).await;
 
     let driver = Driver::start(tools).await?;
@@ -63,16 +68,19 @@ pub async fn take(tools: &Tools) -> anyhow::Result<()> {
 
     page.open(&format!("#/job/{}", dam_2d.id)).await?;
     // Mid-run: a few frames in, the surge on its way.
-    page.wait_number("#particles", "data-frame-index", RUN_TIMEOUT, |k| k >= 3.0)
+    // Mid-run: the surge on its way (t ≥ 0.25 of 0.6), a frame drawn.
+    server.wait_until(&dam_2d.id, |j| j.t >= 0.25).await;
+    page.wait_number("#particles", "data-drawn", RUN_TIMEOUT, |n| n > 0.0)
         .await?;
     page.wait_number("#chart-energy", "data-points", RUN_TIMEOUT, |n| n > 0.0)
         .await?;
+    save(&page, &out, "dam_break_2d.png").await?;
     let status = server.job(&dam_2d.id).await.status;
     ensure!(
         status == JobStatus::Running,
         "dam_break_2d is {status:?}, no longer running: not a live picture"
     );
-    save(&page, &out, "dam_break_2d.png").await?;
+    server.cancel(&dam_2d.id).await;
 
     let started = Instant::now();
     while !server.job(&dam_3d.id).await.status.is_terminal() {
@@ -91,7 +99,6 @@ pub async fn take(tools: &Tools) -> anyhow::Result<()> {
 
     page.session.quit().await?;
     drop(driver);
-    server.cancel(&dam_2d.id).await;
     server.stop().await;
     Ok(())
 }
