@@ -2,6 +2,7 @@
 //! [`run`], so a case gives the same diagnostics, frames and recording either way.
 
 pub mod checkpoint;
+pub mod export;
 mod frame_clock;
 mod job;
 pub mod logged;
