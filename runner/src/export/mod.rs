@@ -2,10 +2,10 @@
 //! gives each file its time.
 //!
 //! [`export`] streams the recording ([`crate::recording::for_each_message`]), so it holds one
-//! fluid frame and the latest wall frame at a time, never the whole recording. Each file holds
-//! the fluid particles of a `/particles` frame followed by the wall particles of the latest
-//! `/boundary` frame before it in the file (the recorder writes a frame's walls before its
-//! fluid), told apart by the `kind` array ([`vtk_xml`] lists the arrays).
+//! fluid frame or two and the latest wall frame at a time, never the whole recording. Each file
+//! holds the fluid particles of a `/particles` frame followed by the wall particles of the
+//! latest `/boundary` frame at or before its time, told apart by the `kind` array ([`vtk_xml`]
+//! lists the arrays).
 //!
 //! Files go to a [`Sink`]: a directory for `sph export`, a zip archive for sphd's
 //! `GET /v1/jobs/{id}/export`, so both produce the same bytes.
@@ -118,35 +118,84 @@ pub fn export(
     format: Format,
     sink: &mut dyn Sink,
 ) -> Result<Exported, ExportError> {
-    let mut wall: Option<Frame> = None;
-    let mut frames = Vec::new();
-    let mut failed = None;
+    let mut out = Writer {
+        format,
+        sink,
+        wall: None,
+        pending: None,
+        frames: Vec::new(),
+        failed: None,
+    };
     for_each_message(recording, |_, message| {
-        match message {
-            Message::Boundary(frame) => wall = Some(frame),
-            Message::Particles(fluid) => {
-                let name = frame_file_name(frames.len(), format);
-                let particles = vtk_xml::Particles {
-                    fluid: &fluid,
-                    wall: wall.as_ref(),
-                };
-                if let Err(e) = sink.file(&name, &mut |out| vtk_xml::write(out, format, &particles))
-                {
-                    failed = Some(e);
-                    return ControlFlow::Break(());
-                }
-                frames.push((name, fluid.t));
+        let written = match message {
+            Message::Boundary(wall) => out.wall(wall),
+            Message::Particles(fluid) => out.fluid(fluid),
+            Message::Case(_) | Message::Diagnostics(_) | Message::Status(_) => Ok(()),
+        };
+        match written {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                out.failed = Some(e);
+                ControlFlow::Break(())
             }
-            Message::Case(_) | Message::Diagnostics(_) | Message::Status(_) => {}
         }
-        ControlFlow::Continue(())
     })?;
-    if let Some(e) = failed {
+    if let Some(e) = out.failed.take() {
         return Err(ExportError::Write(e));
     }
-    sink.file(COLLECTION, &mut |out| pvd::write(out, &frames))
+    out.flush().map_err(ExportError::Write)?;
+    let frames = out.frames;
+    out.sink
+        .file(COLLECTION, &mut |w| pvd::write(w, &frames))
         .map_err(ExportError::Write)?;
     Ok(Exported { frames })
+}
+
+/// The export's state while streaming. The runner records a step's walls after its fluid
+/// frame, so a fluid frame waits (`pending`) until the next message shows whether walls of
+/// its time follow.
+struct Writer<'s> {
+    format: Format,
+    sink: &'s mut dyn Sink,
+    /// The latest `/boundary` frame so far.
+    wall: Option<Frame>,
+    pending: Option<Frame>,
+    frames: Vec<(String, f64)>,
+    failed: Option<io::Error>,
+}
+
+impl Writer<'_> {
+    fn wall(&mut self, wall: Frame) -> io::Result<()> {
+        // Walls of a later time are not the pending frame's.
+        if self.pending.as_ref().is_some_and(|f| wall.t > f.t) {
+            self.flush()?;
+        }
+        self.wall = Some(wall);
+        Ok(())
+    }
+
+    fn fluid(&mut self, fluid: Frame) -> io::Result<()> {
+        self.flush()?;
+        self.pending = Some(fluid);
+        Ok(())
+    }
+
+    /// Writes the pending frame, if any, with the latest walls.
+    fn flush(&mut self) -> io::Result<()> {
+        let Some(fluid) = self.pending.take() else {
+            return Ok(());
+        };
+        let name = frame_file_name(self.frames.len(), self.format);
+        let particles = vtk_xml::Particles {
+            fluid: &fluid,
+            wall: self.wall.as_ref(),
+        };
+        let format = self.format;
+        self.sink
+            .file(&name, &mut |out| vtk_xml::write(out, format, &particles))?;
+        self.frames.push((name, fluid.t));
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -185,16 +185,23 @@ fn formats_parse_by_name_only() {
 fn export_writes_each_frame_with_the_latest_walls_and_the_times() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("rec.mcap");
-    let (wall0, wall1) = (frame(0, 0.0, 2, 5.0), frame(2, 0.2, 3, 6.0));
-    let fluid: Vec<Frame> = (0..3)
-        .map(|k| frame(k, 0.1 * k as f64, 4, k as f64))
+    // As the runner records: a step's walls after its fluid frame, and walls that moved at
+    // 0.15 belong to the frames from 0.2 on.
+    let walls: Vec<Frame> = [(0, 0.0), (15, 0.15), (20, 0.2)]
+        .iter()
+        .map(|&(step, t)| frame(step, t, 2 + step as usize / 10, 5.0 + t))
+        .collect();
+    let fluid: Vec<Frame> = (0..4)
+        .map(|k| frame(10 * k, 0.1 * k as f64, 4, k as f64))
         .collect();
     let mut r = Recorder::create(&path, "{}").unwrap();
-    r.boundary(&wall0).unwrap();
     r.particles(&fluid[0]).unwrap();
+    r.boundary(&walls[0]).unwrap();
     r.particles(&fluid[1]).unwrap();
-    r.boundary(&wall1).unwrap();
+    r.boundary(&walls[1]).unwrap();
     r.particles(&fluid[2]).unwrap();
+    r.boundary(&walls[2]).unwrap();
+    r.particles(&fluid[3]).unwrap();
     r.finish().unwrap();
 
     let out = dir.path().join("out");
@@ -203,14 +210,19 @@ fn export_writes_each_frame_with_the_latest_walls_and_the_times() {
     let names: Vec<_> = exported.frames.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["frame_000000.vtp", "frame_000001.vtp", "frame_000002.vtp"]
+        [
+            "frame_000000.vtp",
+            "frame_000001.vtp",
+            "frame_000002.vtp",
+            "frame_000003.vtp"
+        ]
     );
-    for (k, walls) in [(0, &wall0), (1, &wall0), (2, &wall1)] {
+    for (k, wall) in [(0, 0), (1, 0), (2, 2), (3, 2)] {
         let bytes = std::fs::read(out.join(names[k])).unwrap();
-        assert_eq!(
-            bytes,
-            written(Format::Vtp, &fluid[k], Some(walls)),
-            "frame {k}"
+        let expected = written(Format::Vtp, &fluid[k], Some(&walls[wall]));
+        assert!(
+            bytes == expected,
+            "frame {k} is not fluid {k} with walls {wall}"
         );
     }
 
