@@ -1,4 +1,4 @@
-//! `sph`: run, submit, watch, replay and plot SPH cases.
+//! `sph`: run, submit, watch, replay, plot and export SPH cases.
 //!
 //! Each subcommand's arguments are a `#[derive(Args)]` struct beside its code in `commands/`;
 //! this file only names the subcommands and hands each its arguments.
@@ -62,6 +62,9 @@ enum Command {
     /// run against it (shock-tube profiles, hydrostatic pressure, channel-flow profiles,
     /// dam-break front, Taylor–Green decay, cavity centre line).
     Plot(commands::PlotArgs),
+    /// Write a recording as ParaView files: one VTK XML file per frame (.vtp or .vtu, fluid
+    /// and wall particles with every recorded field) and a .pvd collection with the times.
+    Export(commands::ExportArgs),
 }
 
 /// Runs `command`; only the subcommands that talk to the server build its client.
@@ -93,6 +96,7 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
             json,
         ),
         Command::Plot(a) => commands::plot(&a.recording, &a.output),
+        Command::Export(a) => commands::export(&a, json),
     }
 }
 

@@ -3,6 +3,7 @@
 
 mod bench;
 mod child;
+mod export;
 mod global;
 mod local;
 mod plot;
@@ -11,6 +12,7 @@ mod replay;
 mod study;
 
 pub use bench::{bench, BenchArgs, BenchRow};
+pub use export::{export, ExportArgs};
 pub use global::GlobalArgs;
 pub use local::{run, validate, RunArgs, ValidateArgs};
 pub use plot::{plot, PlotArgs};
