@@ -1,6 +1,7 @@
 //! `sph export` as a user drives it: the files and the `.pvd` times of a recorded run with
-//! walls, the exit codes of bad input, and a frame read back by VTK's own readers (PyPI's
-//! `vtk`, what ParaView uses) with exactly the recorded values.
+//! walls, the exit codes of bad input, a frame read back by VTK's own readers (PyPI's `vtk`,
+//! what ParaView uses) with exactly the recorded values, and sphd's zip of the same job holding
+//! the same files byte for byte.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -19,19 +20,20 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A short, coarse hydrostatic tank (fluid and wall particles) recorded into `dir`.
-fn recorded(dir: &Path) -> (PathBuf, Recording) {
-    let preset = format!(
-        "{}/../cases/hydrostatic_tank_2d.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
+/// A short, coarse hydrostatic tank: fluid and wall particles, four frames.
+fn small_tank() -> String {
     let mut case: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(preset).unwrap()).unwrap();
+        serde_json::from_str(&sph_e2e::preset("hydrostatic_tank_2d")).unwrap();
     case["particles"][0]["spacing"] = 0.1.into();
     case["time"]["end"] = 0.05.into();
     case["output"]["frame_interval"] = 0.02.into();
+    case.to_string()
+}
+
+/// [`small_tank`] recorded into `dir` by `sph run`.
+fn recorded(dir: &Path) -> (PathBuf, Recording) {
     let case_path = dir.join("case.json");
-    std::fs::write(&case_path, case.to_string()).unwrap();
+    std::fs::write(&case_path, small_tank()).unwrap();
     let path = dir.join("rec.mcap");
     let o = sph(&[
         "run",
@@ -216,5 +218,41 @@ fn vtks_own_readers_read_a_frame_back_exactly() {
             .flat_map(|&(f, kind)| std::iter::repeat_n(kind, f.x.len()))
             .collect();
         assert_eq!(f64s(&arrays["kind"]["values"]), kinds);
+    }
+}
+
+#[test]
+fn sphds_zip_holds_the_files_of_sph_export_byte_for_byte() {
+    let server = sph_e2e::Server::start();
+    let job = server.submit(&small_tank());
+    let job = server.wait(&job.id);
+    assert_eq!(job.status.as_str(), "succeeded");
+    let recording = server.download(&job.id);
+    let dir = tempfile::tempdir().unwrap();
+    for format in ["vtp", "vtu"] {
+        let url = format!("{}/v1/jobs/{}/export?format={format}", server.url, job.id);
+        let r = reqwest::blocking::get(url).unwrap();
+        assert_eq!(r.status().as_u16(), 200);
+        assert_eq!(r.headers()["content-type"], "application/zip");
+        let bytes = r.bytes().unwrap();
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes.to_vec())).unwrap();
+
+        let out = dir.path().join(format);
+        assert!(export(&recording, format, &out).status.success());
+        let mut files: Vec<_> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        files.sort();
+        let mut entries: Vec<String> = zip.file_names().map(String::from).collect();
+        entries.sort();
+        assert_eq!(entries, files);
+        assert!(files.len() >= 4, "{files:?}");
+        for name in &files {
+            let mut entry = Vec::new();
+            std::io::Read::read_to_end(&mut zip.by_name(name).unwrap(), &mut entry).unwrap();
+            let file = std::fs::read(out.join(name)).unwrap();
+            assert!(entry == file, "{format}: {name} differs from sph export's");
+        }
     }
 }

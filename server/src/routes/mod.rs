@@ -1,6 +1,7 @@
 //! The REST and WebSocket routes of docs/design.md §2.
 
 mod data;
+mod export;
 mod frames;
 mod jobs;
 mod meta;
@@ -50,6 +51,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/presets/{*name}", get(presets::get))
         .route("/v1/jobs/{id}/frames", get(frames::list))
         .route("/v1/jobs/{id}/frames/{k}", get(frames::frame))
+        .route("/v1/jobs/{id}/export", get(export::export))
         .fallback(|| async { ApiError::NotFound("no such resource".into()) })
         .layer(middleware::from_fn_with_state(
             state.clone(),
