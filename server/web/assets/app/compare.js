@@ -48,7 +48,6 @@ export async function showCompare(root, ids) {
     new TimeChart(el(id), title, fields, runs.map((r) => r.diagnostics)));
   charts.forEach((c) => c.redraw());
   drawStudy(runs);
-  state.ready = true;
 }
 
 /// The points on the Pareto front of (cost, error): none cheaper and more accurate.

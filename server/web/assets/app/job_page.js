@@ -62,6 +62,7 @@ export async function showJob(root, id) {
   const viewer = new Viewer(id, listed.dimension, {
     canvas: el('particles'), field: el('colour-field'), bar: el('colour-bar').querySelector('canvas'),
     barMin: el('colour-min'), barMax: el('colour-max'), barLabel: el('colour-label'),
+    status: el('frame-t'),
   }, (frame, figures) => {
     el('frame-t').textContent = `frame ${frame.header.index}, t = ${format(frame.header.t)}, ${frame.header.particles} particles`;
     Object.assign(state, { frameIndex: frame.header.index, lastDrawMs: figures.drawMs,
@@ -76,7 +77,6 @@ export async function showJob(root, id) {
   page.frameMessages = !TERMINAL.includes(info.status);
   follow(page, 0);
   state.page = page;
-  state.ready = true;
   window.addEventListener('resize', () => charts.forEach((c) => c.resize()), { once: true });
 }
 

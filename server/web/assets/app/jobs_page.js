@@ -57,10 +57,9 @@ export async function showJobs(root) {
     } catch (e) {
       el('jobs').querySelector('tbody').innerHTML = `<tr><td colspan="9">${escape(e.message)}</td></tr>`;
     }
-    state.ready = true;
     setTimeout(refresh, REFRESH_MS);
   };
-  refresh();
+  await refresh();
 }
 
 function seconds(a, b) {

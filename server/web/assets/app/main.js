@@ -15,8 +15,13 @@ window.addEventListener('unhandledrejection', (e) => {
   toast(message);
 });
 
+/// Counts the pages shown: a page still rendering when another is asked for finds itself
+/// replaced, and neither reports its errors nor marks the page ready.
+let shown = 0;
+
 async function route() {
   const root = el('app');
+  const generation = ++shown;
   if (state.page && state.page.ws) state.page.ws.close();
   state.ready = false;
   state.page = null;
@@ -26,13 +31,14 @@ async function route() {
     else if (page === 'compare' && arg) await showCompare(root, arg.split(',').filter(Boolean));
     else await showJobs(root);
   } catch (e) {
+    if (generation !== shown) return;
     root.innerHTML = '';
     const p = document.createElement('p');
     p.className = 'panel';
     p.textContent = e.message;
     root.appendChild(p);
-    state.ready = true;
   }
+  if (generation === shown) state.ready = true;
 }
 
 async function health() {

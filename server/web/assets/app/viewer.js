@@ -70,6 +70,10 @@ export class Viewer {
     this.lastStart = performance.now();
     try {
       await this.load(index);
+    } catch (e) {
+      // A frame that cannot be had now (the server busy, a frame not yet flushed): say so
+      // and go on with the next one asked for.
+      this.el.status.textContent = `frame ${index}: ${e.message}`;
     } finally {
       this.busy = false;
     }
