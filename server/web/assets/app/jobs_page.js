@@ -5,8 +5,8 @@ import * as api from './api.js';
 import { el, escape, state, toast } from './dom.js';
 
 const TEMPLATE = `
-<div class="row">
-  <section class="panel grow">
+<div>
+  <section class="panel">
     <h2>Jobs</h2>
     <div class="table-wrap"><table id="jobs"><thead><tr><th></th><th>name</th><th>status</th><th>progress</th>
       <th>particles</th><th>started</th><th>finished</th><th>wall</th><th></th></tr></thead>
@@ -14,13 +14,13 @@ const TEMPLATE = `
     <p><button id="compare" type="button">Compare selected</button>
       <span class="muted">(two or more: their diagnostics on the same charts, and their errors against cost)</span></p>
   </section>
-  <section class="panel" style="flex: 0 1 520px">
+  <section class="panel">
     <h2>Submit a case</h2>
     <div class="controls">
       <label>Preset <select id="preset"><option value="">—</option></select></label>
       <label>or a file <input id="case-file" type="file" accept=".json,application/json"></label>
     </div>
-    <textarea id="case-text" spellcheck="false" placeholder="case JSON"></textarea>
+    <textarea id="case-text" spellcheck="false" placeholder="case JSON" style="height: 9em"></textarea>
     <ul id="submit-errors"></ul>
     <button id="submit" type="button">Submit</button>
   </section>
