@@ -269,3 +269,47 @@ async fn the_reference_needs_the_read_token_and_a_read_slot() {
     assert!(detail.contains("max-heavy-reads"), "{detail}");
     server.stop().await;
 }
+
+/// Every frame a running job announces (`frame` messages of `?frames=true`) has its comparison
+/// at once: the newest from the hub's memory, before the recorder flushes it (the dashboard
+/// asks for it as soon as it hears of the frame).
+#[tokio::test]
+async fn an_announced_frame_of_a_running_job_is_compared_at_once() {
+    use futures_util::StreamExt;
+    let data = tempfile::tempdir().unwrap();
+    let server = Server::start(config(data.path())).await;
+    // Eight times finer than the preset: about 3600 particles, steps about 50 times slower.
+    let case = SOD_1D
+        .replace("0.00125", "0.00015625")
+        .replace("\"spacing\": 0.01", "\"spacing\": 0.00125");
+    let job = server.submit(&case).await;
+    let url = server.ws(&format!("/v1/jobs/{}/stream?frames=true", job.id));
+    let (mut ws, _) = tokio_tungstenite::connect_async(url).await.unwrap();
+    let mut compared = 0;
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while compared < 3 && std::time::Instant::now() < deadline {
+        let Some(Ok(message)) = ws.next().await else {
+            break;
+        };
+        let Ok(text) = message.into_text() else {
+            continue;
+        };
+        let value: Value = serde_json::from_str(text.as_str()).unwrap();
+        if value["type"] != "frame" {
+            continue;
+        }
+        let k = value["index"].as_u64().unwrap();
+        let r = server
+            .get(&format!("/v1/jobs/{}/reference?frame={k}", job.id))
+            .await;
+        assert_eq!(r.status(), StatusCode::OK, "frame {k}");
+        let panels: Value = r.json().await.unwrap();
+        assert_eq!(panels["frame"]["index"], k);
+        assert_eq!(panels["frame"]["t"], value["t"]);
+        compared += 1;
+    }
+    assert_eq!(compared, 3, "three frames announced and compared");
+    server.cancel(&job.id).await;
+    server.wait_finished(&job.id).await;
+    server.stop().await;
+}

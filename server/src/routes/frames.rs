@@ -23,8 +23,8 @@ use crate::state::AppState;
 
 /// How long a fetch of a running job's frame that is recorded but not yet flushed waits for
 /// the recorder's next flush.
-const FLUSH_WAIT: Duration = FLUSH_INTERVAL.saturating_add(Duration::from_secs(3));
-const FLUSH_POLL: Duration = Duration::from_millis(200);
+pub(super) const FLUSH_WAIT: Duration = FLUSH_INTERVAL.saturating_add(Duration::from_secs(3));
+pub(super) const FLUSH_POLL: Duration = Duration::from_millis(200);
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

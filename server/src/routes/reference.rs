@@ -5,7 +5,9 @@
 //!
 //! The recording is streamed up to the frame: of the frames before it only the sample each
 //! reference's panels need is kept (one value, or a few dozen slab means), so a read costs
-//! O(frame) memory. A running job's `.partial` is read leniently, as far as it is flushed.
+//! O(frame) memory. A running job's `.partial` is read leniently, as far as it is flushed; its
+//! newest frame, which the hub holds, is taken from memory, and a frame the hub counted but the
+//! file does not hold yet is waited for until the recorder's next flush (as `/frames` does).
 
 use std::ops::ControlFlow;
 use std::path::Path as FilePath;
@@ -21,9 +23,11 @@ use sph_runner::recording::{for_each_message, for_each_message_lenient, Message,
 use sph_runner::reference::panels::ReferencePanels;
 use sph_runner::reference::CaseReference;
 
+use super::frames::{FLUSH_POLL, FLUSH_WAIT};
 use super::{blocking, heavy_read, job_id};
 use crate::error::ApiError;
 use crate::state::AppState;
+use crate::stream::Newest;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -76,13 +80,33 @@ pub async fn reference(
         vec![(partial, Read::Lenient), (recording, Read::Strict)]
     };
     let ran = job.info().started.is_some();
+    // A running job: the frames its hub counted (recorded, so in the `.partial` within a
+    // flush), its newest one in memory, and `latest` as the newest counted.
+    let (counted, newest) = job.hub().map_or((None, None), |hub| {
+        let (count, newest) = hub.newest_frame();
+        (Some(count), newest)
+    });
+    let wanted = match (wanted, counted) {
+        (Wanted::Latest, Some(count)) if count > 0 => Wanted::Index(count as usize - 1),
+        _ => wanted,
+    };
+    let awaited =
+        matches!((wanted, counted), (Wanted::Index(k), Some(count)) if (k as u64) < count);
     let permit = heavy_read(&state)?;
     let id = job.id.clone();
     let panels = blocking(move || {
         let _permit = permit;
-        let found = sources
-            .iter()
-            .find_map(|(path, read)| read_up_to(&reference, path, *read, wanted).transpose());
+        let deadline = std::time::Instant::now() + FLUSH_WAIT;
+        let found = loop {
+            let found = sources.iter().find_map(|(path, read)| {
+                read_up_to(&reference, path, *read, wanted, newest.as_ref()).transpose()
+            });
+            let missing = matches!(found, None | Some(Ok(None)));
+            if !(missing && awaited && std::time::Instant::now() < deadline) {
+                break found;
+            }
+            std::thread::sleep(FLUSH_POLL);
+        };
         match found {
             Some(Ok(Some(panels))) => Ok(panels),
             Some(Ok(None)) => Err(no_frame(&id, wanted)),
@@ -138,14 +162,16 @@ enum Read {
     Lenient,
 }
 
-/// The panels of the wanted frame of the recording at `path`: `Ok(None)` when the file does
-/// not exist, `Ok(Some(None))` when it has no such frame, `Err` with the reason when it cannot
-/// be read up to it.
+/// The panels of the wanted frame of the recording at `path` (the frame itself from `newest`,
+/// a running job's newest frame in memory, when the file holds every frame before it but not
+/// it): `Ok(None)` when the file does not exist, `Ok(Some(None))` when it has no such frame,
+/// `Err` with the reason when it cannot be read up to it.
 fn read_up_to(
     reference: &CaseReference,
     path: &FilePath,
     read: Read,
     wanted: Wanted,
+    newest: Option<&Newest>,
 ) -> Result<Option<Option<ReferencePanels>>, String> {
     let mut tracker = reference.panel_tracker();
     let mut last: Option<Frame> = None;
@@ -172,6 +198,14 @@ fn read_up_to(
         Wanted::Index(k) => tracker.frames() > k,
         Wanted::Latest => true,
     };
+    let in_memory = newest.filter(|n| {
+        let index = n.record.index as usize;
+        !reached && wanted == Wanted::Index(index) && tracker.frames() == index
+    });
+    if let Some(newest) = in_memory {
+        tracker.observe(&newest.frame);
+        return Ok(Some(Some(tracker.panels(&newest.frame))));
+    }
     Ok(Some(
         last.filter(|_| reached).map(|frame| tracker.panels(&frame)),
     ))
