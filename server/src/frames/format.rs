@@ -63,21 +63,16 @@ impl Field {
         Field::M,
     ];
 
-    /// Every field a request may name.
-    pub const ALL: [Field; 12] = [
-        Field::X,
-        Field::Y,
-        Field::Z,
-        Field::Vx,
-        Field::Vy,
-        Field::Vz,
-        Field::Rho,
-        Field::P,
-        Field::U,
-        Field::H,
-        Field::M,
-        Field::Speed,
-    ];
+    /// Every field a request may name: the recorded ones, then `speed`.
+    pub const ALL: [Field; 12] = {
+        let mut all = [Field::Speed; 12];
+        let mut i = 0;
+        while i < Field::RECORDED.len() {
+            all[i] = Field::RECORDED[i];
+            i += 1;
+        }
+        all
+    };
 
     pub fn name(self) -> &'static str {
         match self {

@@ -137,23 +137,28 @@ pub fn finished(
                 false => ControlFlow::Break(()),
             }
         });
-        match read {
-            Ok(Tail::Complete) => {
-                tx.send(Event::End);
-            }
-            // The client went away or stalled.
-            Ok(Tail::Stopped) => {}
-            Ok(Tail::Truncated { reason }) => {
-                tracing::warn!(reason, "recording unreadable");
-                tx.send(Event::Unreadable(reason));
-            }
-            Err(e) => {
-                tracing::warn!(error = %e, "recording unreadable");
-                tx.send(Event::Unreadable(e.to_string()));
-            }
-        }
+        send_end(&tx, read);
     });
     rx
+}
+
+/// Tells the watcher how a whole read of a finished recording ended: its end, or why the rest
+/// is unreadable (nothing when the watcher went away or stalled).
+fn send_end(tx: &Out, read: Result<Tail, RecordError>) {
+    match read {
+        Ok(Tail::Complete) => {
+            tx.send(Event::End);
+        }
+        Ok(Tail::Stopped) => {}
+        Ok(Tail::Truncated { reason }) => {
+            tracing::warn!(reason, "recording unreadable");
+            tx.send(Event::Unreadable(reason));
+        }
+        Err(e) => {
+            tracing::warn!(error = %e, "recording unreadable");
+            tx.send(Event::Unreadable(e.to_string()));
+        }
+    }
 }
 
 /// [`finished`] for a watcher that asked for frames: the recording at `path`, its `/status`
@@ -167,20 +172,7 @@ pub fn finished_with_frames(path: PathBuf, permit: OwnedSemaphorePermit) -> mpsc
             true => ControlFlow::Continue(()),
             false => ControlFlow::Break(()),
         });
-        match read {
-            Ok(Tail::Complete) => {
-                tx.send(Event::End);
-            }
-            Ok(Tail::Stopped) => {}
-            Ok(Tail::Truncated { reason }) => {
-                tracing::warn!(reason, "recording unreadable");
-                tx.send(Event::Unreadable(reason));
-            }
-            Err(e) => {
-                tracing::warn!(error = %e, "recording unreadable");
-                tx.send(Event::Unreadable(e.to_string()));
-            }
-        }
+        send_end(&tx, read);
     });
     rx
 }

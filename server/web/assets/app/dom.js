@@ -21,3 +21,37 @@ export function toast(message) {
   clearTimeout(toast.timer);
   toast.timer = setTimeout(() => { t.hidden = true; }, 5000);
 }
+
+/// Runs `task(request)` for the newest request only: one at a time, their starts at least `ms`
+/// apart; a request made while one runs replaces any other waiting. `task` handles its errors.
+export class Pacer {
+  constructor(ms, task) {
+    Object.assign(this, { ms, task, pending: null, busy: false, last: 0 });
+  }
+
+  /// Asks for `request`; `now` lets it start without waiting out the interval.
+  ask(request, now = false) {
+    this.pending = request;
+    if (now) this.last = 0;
+    this.pump();
+  }
+
+  async pump() {
+    if (this.busy || this.pending === null) return;
+    const wait = this.last + this.ms - performance.now();
+    if (wait > 0) {
+      setTimeout(() => this.pump(), wait);
+      return;
+    }
+    const request = this.pending;
+    this.pending = null;
+    this.busy = true;
+    this.last = performance.now();
+    try {
+      await this.task(request);
+    } finally {
+      this.busy = false;
+    }
+    this.pump();
+  }
+}

@@ -3,6 +3,7 @@
 
 import { ApiError, reference } from './api.js';
 import { format } from './colour.js';
+import { Pacer } from './dom.js';
 import { drawXY } from './xychart.js';
 
 const MIN_INTERVAL_MS = 1000;
@@ -14,30 +15,16 @@ export class ReferenceView {
     this.panels = section.querySelector('#reference-panels');
     this.norms = section.querySelector('#reference-norms');
     this.absent = false;
-    this.busy = false;
-    this.pending = null;
-    this.last = 0;
+    this.pacer = new Pacer(MIN_INTERVAL_MS, (index) => this.fetchAndDraw(index));
   }
 
-  /// Asks for the comparison at frame `index`; live updates at most once a second.
+  /// Asks for the comparison at frame `index`; live updates at most once a second, `now`
+  /// (a replayed frame) at once.
   show(index, now = false) {
-    if (this.absent) return;
-    this.pending = index;
-    if (now) this.last = 0;
-    this.pump();
+    if (!this.absent) this.pacer.ask(index, now);
   }
 
-  async pump() {
-    if (this.busy || this.pending === null) return;
-    const wait = this.last + MIN_INTERVAL_MS - performance.now();
-    if (wait > 0) {
-      setTimeout(() => this.pump(), wait);
-      return;
-    }
-    const index = this.pending;
-    this.pending = null;
-    this.busy = true;
-    this.last = performance.now();
+  async fetchAndDraw(index) {
     try {
       this.draw(await reference(this.id, index));
     } catch (e) {
@@ -47,10 +34,7 @@ export class ReferenceView {
       } else {
         this.norms.textContent = `comparison unavailable: ${e.message}`;
       }
-    } finally {
-      this.busy = false;
     }
-    this.pump();
   }
 
   draw(answer) {

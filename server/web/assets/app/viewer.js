@@ -4,6 +4,7 @@
 
 import { frames as listFrames } from './api.js';
 import { drawBar } from './colour.js';
+import { Pacer } from './dom.js';
 import { fetchFrame } from './frames.js';
 import { View1D, View2D } from './view2d.js';
 
@@ -31,10 +32,9 @@ export class Viewer {
     this.dimension = dimension;
     this.el = elements;
     this.onDrawn = onDrawn;
-    this.pending = null;
-    this.busy = false;
-    this.lastStart = 0;
+    this.pacer = new Pacer(MIN_INTERVAL_MS, (request) => this.fetchAndDraw(request));
     this.frame = null;
+    this.forced = false;
     this.walls = undefined;
     this.view = null;
     this.el.field.onchange = () => this.frame && this.show(this.frame.header.index, true);
@@ -48,36 +48,28 @@ export class Viewer {
     return this.dimension === 2 ? new View2D(this.el.canvas) : new View1D(this.el.canvas);
   }
 
-  /// Asks for frame `index` (a number or 'latest'); only the newest request is kept.
+  /// Asks for frame `index` (a number or 'latest'); only the newest request is kept, and one
+  /// for the frame already shown is skipped unless `force`.
   show(index, force = false) {
-    this.pending = index;
-    this.force = this.force || force;
-    this.pump();
+    // A forced redraw (a new colour field) stands even when a newer request replaces it.
+    if (force) this.forced = true;
+    this.pacer.ask(index);
   }
 
-  async pump() {
-    if (this.busy || this.pending === null) return;
-    const wait = this.lastStart + MIN_INTERVAL_MS - performance.now();
-    if (wait > 0) {
-      setTimeout(() => this.pump(), wait);
-      return;
-    }
-    const index = this.pending;
-    this.pending = null;
-    if (!this.force && this.frame && this.frame.header.index === index) return;
-    this.force = false;
-    this.busy = true;
-    this.lastStart = performance.now();
+  get busy() {
+    return this.pacer.busy;
+  }
+
+  async fetchAndDraw(index) {
+    if (!this.forced && this.frame && this.frame.header.index === index) return;
+    this.forced = false;
     try {
       await this.load(index);
     } catch (e) {
       // A frame that cannot be had now (the server busy, a frame not yet flushed): say so
       // and go on with the next one asked for.
       this.el.status.textContent = `frame ${index}: ${e.message}`;
-    } finally {
-      this.busy = false;
     }
-    this.pump();
   }
 
   fields() {
