@@ -53,6 +53,7 @@ mod case_spec;
 mod error;
 mod job;
 pub mod mcap_layout;
+mod node;
 mod numbers;
 mod probe_record;
 mod region;
@@ -79,6 +80,7 @@ pub use case_spec::{
 pub use case_spec::{ForceProbeSpec, LineProbeSpec, PointProbeSpec, ProbeSpec, WaveGaugeSpec};
 pub use error::{CaseError, FieldError, ValidationErrors};
 pub use job::{CheckpointInfo, JobInfo, JobList, JobStatus, Resumed};
+pub use node::{NodeInfo, NodeList};
 pub use probe_record::{PointReading, ProbeReading, ProbeSample, ProbesRecord};
 pub use region::{Mesh, Region};
 pub use schema::{case_schema, case_schema_text};

@@ -137,6 +137,41 @@ pub struct Config {
     pub checkpoint_every: u64,
 
     /// Rolling (wall-clock) checkpoints kept per job, newest first.
+    /// Be a node of a cluster on this NATS JetStream server (`nats://HOST:PORT`, comma-separated
+    /// for several), sharing jobs, records, streams and files with every other node
+    /// (docs/cluster.md). Without it, sphd is standalone.
+    #[arg(long, env = "SPHD_CLUSTER")]
+    pub cluster: Option<String>,
+
+    /// This node's name in the cluster (default: made up at start).
+    #[arg(long, env = "SPHD_NODE_NAME", requires = "cluster")]
+    pub node_name: Option<String>,
+
+    /// A file holding the token NATS asks for.
+    #[arg(
+        long,
+        env = "SPHD_CLUSTER_TOKEN_FILE",
+        requires = "cluster",
+        conflicts_with = "cluster_creds"
+    )]
+    pub cluster_token_file: Option<PathBuf>,
+
+    /// A NATS credentials file (`.creds`: a JWT and its NKey seed).
+    #[arg(long, env = "SPHD_CLUSTER_CREDS", requires = "cluster")]
+    pub cluster_creds: Option<PathBuf>,
+
+    /// Seconds a node holds a job without renewing its claim; past it, the job is handed to
+    /// another node, which resumes it from its last checkpoint.
+    #[arg(long, env = "SPHD_CLUSTER_LEASE_SECONDS", default_value_t = 15,
+          value_parser = clap::value_parser!(u64).range(2..=3600))]
+    pub cluster_lease_seconds: u64,
+
+    /// Replicas of each stream, bucket and store (1 for one NATS server, 3 for a 3-node
+    /// NATS cluster).
+    #[arg(long, env = "SPHD_CLUSTER_REPLICAS", default_value_t = 1,
+          value_parser = clap::value_parser!(u64).range(1..=5))]
+    pub cluster_replicas: u64,
+
     #[arg(long, env = "SPHD_CHECKPOINT_KEEP", default_value_t = 2,
           value_parser = clap::value_parser!(u64).range(1..=100))]
     pub checkpoint_keep: u64,

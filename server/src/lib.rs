@@ -39,6 +39,7 @@
 //! their recordings closed ([`serve_until`]).
 
 pub mod auth;
+pub mod cluster;
 pub mod config;
 mod connections;
 pub mod error;
@@ -82,6 +83,15 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         .thread_name(|i| format!("sph-rayon-{i}"))
         .build()
         .context("building the rayon pool")?;
+    if config.cluster.is_some() {
+        // A node's data directory is a working copy: what it held is the cluster's, and the
+        // jobs it ran are handed to another node by their leases.
+        let jobs = config.data.join("jobs");
+        if jobs.exists() {
+            std::fs::remove_dir_all(&jobs)
+                .with_context(|| format!("clearing the working copy {}", jobs.display()))?;
+        }
+    }
     let store = Store::open(&config.data)?;
     let settings = Settings {
         limits: config.limits(),
@@ -105,6 +115,9 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         )),
         body_timeout: Duration::from_secs(config.body_timeout_seconds),
         max_geometry_bytes: config.max_geometry_bytes,
+        cluster: None,
+        address: String::new(),
+        started: ids::now_rfc3339(),
     })
 }
 
@@ -152,18 +165,33 @@ pub async fn serve_until(
         max_connections: config.max_connections,
         header_timeout: Duration::from_secs(config.header_timeout_seconds),
     };
-    let state = tokio::task::spawn_blocking(move || state(&config))
+    let address = listener.local_addr().context("reading the bound address")?;
+    let cluster_config = config.cluster.is_some().then(|| config.clone());
+    let mut state = tokio::task::spawn_blocking(move || state(&config))
         .await
         .context("loading the jobs")??;
-    let address = listener.local_addr().context("reading the bound address")?;
+    state.address = address.to_string();
+    if let Some(config) = cluster_config {
+        let cluster =
+            cluster::Cluster::join(&config, Arc::clone(&state.jobs), state.address.clone()).await?;
+        state.cluster = Some(cluster);
+    }
     tracing::info!(%address, "sphd serving");
     let jobs = Arc::clone(&state.jobs);
+    let cluster = state.cluster.clone();
     let connections = connections::serve(listener, app(state), limits, shutdown).await;
     let started = Instant::now();
     jobs.shut_down();
+    if let Some(cluster) = &cluster {
+        cluster.leave();
+    }
     connections.stop();
     let jobs_done = tokio::task::spawn_blocking(move || jobs.wait_idle(grace));
     let jobs_done = jobs_done.await.unwrap_or(false);
+    if let Some(cluster) = &cluster {
+        // The stopped jobs' mirrors hand them back at their checkpoints.
+        cluster.drain(grace.saturating_sub(started.elapsed())).await;
+    }
     let left = grace.saturating_sub(started.elapsed());
     let drained = connections.drained(left).await;
     if !(jobs_done && drained) {

@@ -6,7 +6,9 @@ use std::time::Duration;
 use tokio::sync::Semaphore;
 
 use crate::auth::Auth;
-use crate::jobs::Manager;
+use crate::cluster::Cluster;
+use crate::error::ApiError;
+use crate::jobs::{Job, Manager};
 
 #[derive(Debug, Clone)]
 pub struct AppState {
@@ -21,4 +23,21 @@ pub struct AppState {
     pub body_timeout: Duration,
     /// Largest geometry file (and total) a case may carry, in bytes.
     pub max_geometry_bytes: u64,
+    /// The cluster this server is a node of (`--cluster`); none when standalone.
+    pub cluster: Option<Arc<Cluster>>,
+    /// The address the API listens on.
+    pub address: String,
+    /// RFC 3339 time the server started.
+    pub started: String,
+}
+
+impl AppState {
+    /// A job whose files are read here: a local one, or in cluster mode a finished job of any
+    /// node, fetched.
+    pub async fn job(&self, id: &str) -> Result<Arc<Job>, ApiError> {
+        match &self.cluster {
+            Some(cluster) => cluster.local_job(id).await,
+            None => self.jobs.get(id),
+        }
+    }
 }

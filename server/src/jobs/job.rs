@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use sph_proto::{JobInfo, JobStatus, StatusRecord};
 
+use super::Forward;
 use crate::ids::now_rfc3339;
 use crate::stream::Hub;
 
@@ -18,6 +19,8 @@ pub struct Job {
     /// When the cancel was asked for.
     cancel_at: Mutex<Option<Instant>>,
     hub: Mutex<Option<Arc<Hub>>>,
+    /// A cluster node's mirror of the run ([`Forward`]); none on a standalone server.
+    forward: Option<Arc<dyn Forward>>,
 }
 
 impl Job {
@@ -28,7 +31,18 @@ impl Job {
             cancel: AtomicBool::new(false),
             cancel_at: Mutex::new(None),
             hub: Mutex::new(hub),
+            forward: None,
         }
+    }
+
+    /// The job with `forward` told of its run.
+    pub fn forwarded_to(mut self, forward: Arc<dyn Forward>) -> Job {
+        self.forward = Some(forward);
+        self
+    }
+
+    pub fn forward(&self) -> Option<&Arc<dyn Forward>> {
+        self.forward.as_ref()
     }
 
     /// A snapshot of the job's info.

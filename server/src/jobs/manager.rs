@@ -187,6 +187,10 @@ impl Manager {
         &self.store
     }
 
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
     /// Validates `case_json`, stores the job and queues it.
     pub fn submit(self: &Arc<Self>, case_json: String) -> Result<JobInfo, ApiError> {
         if self.stopping.load(Ordering::Relaxed) {
@@ -198,21 +202,7 @@ impl Manager {
             None => sph_runner::Start::Fresh,
         };
         self.check_free_space()?;
-        let info = JobInfo {
-            id: new_id(),
-            name: case.name.clone(),
-            status: JobStatus::Queued,
-            step: 0,
-            t: 0.0,
-            t_end: case.time.end,
-            particles: case.particle_count(),
-            created: now_rfc3339(),
-            started: None,
-            finished: None,
-            error: None,
-            resumed: Vec::new(),
-            checkpoint: None,
-        };
+        let info = queued_info(new_id(), &case);
         let hub = Arc::new(Hub::with_tail(
             self.settings.stream_buffer,
             self.settings.stream_tail,
@@ -340,6 +330,43 @@ impl Manager {
         }
     }
 
+    /// Runs a job a cluster node has claimed (its files already in the store): it starts at
+    /// once when a slot is free, the node claiming only then.
+    pub fn adopt(self: &Arc<Self>, pending: Pending) {
+        let id = pending.job.id.clone();
+        self.write_jobs().insert(id, Arc::clone(&pending.job));
+        self.lock_queue().requeue(pending);
+        self.dispatch();
+    }
+
+    /// A job known here no more (a cluster's job deleted, or lost to another node): its entry
+    /// and files go, a queued one leaves the queue.
+    pub fn forget(&self, id: &str) {
+        self.lock_queue().remove(id);
+        self.write_jobs().remove(id);
+        if let Err(e) = self.store.remove(id) {
+            tracing::warn!(job = id, error = format!("{e:#}"), "job files not removed");
+        }
+    }
+
+    /// The jobs that are queued or running here.
+    pub fn active(&self) -> Vec<Arc<Job>> {
+        self.read_jobs()
+            .values()
+            .filter(|j| !j.status().is_terminal())
+            .cloned()
+            .collect()
+    }
+
+    /// A finished job read from elsewhere (a cluster's), for the reads of its files.
+    pub fn insert_finished(&self, info: JobInfo) -> Arc<Job> {
+        let job = Arc::new(Job::new(info, None));
+        self.write_jobs()
+            .entry(job.id.clone())
+            .or_insert(job)
+            .clone()
+    }
+
     /// `(running, waiting)` job counts.
     pub fn load(&self) -> (usize, usize) {
         let queue = self.lock_queue();
@@ -380,8 +407,27 @@ impl Manager {
     }
 }
 
+/// A new job's info: queued, at step 0.
+pub fn queued_info(id: String, case: &sph_proto::Case) -> JobInfo {
+    JobInfo {
+        id,
+        name: case.name.clone(),
+        status: JobStatus::Queued,
+        step: 0,
+        t: 0.0,
+        t_end: case.time.end,
+        particles: case.particle_count(),
+        created: now_rfc3339(),
+        started: None,
+        finished: None,
+        error: None,
+        resumed: Vec::new(),
+        checkpoint: None,
+    }
+}
+
 /// The first message of a queued job's stream.
-pub(super) fn queued_status() -> StatusRecord {
+pub fn queued_status() -> StatusRecord {
     StatusRecord {
         status: JobStatus::Queued,
         step: 0,

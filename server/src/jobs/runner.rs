@@ -39,6 +39,9 @@ pub(super) fn spawn(manager: Arc<Manager>, pending: Pending) {
         let mut observer = JobObserver::new(&manager, &job);
         let _ = observer.on_status(&status);
         job.drop_hub_of(observer.hub.as_ref());
+        if let Some(forward) = job.forward() {
+            forward.ended(&job.info());
+        }
         manager.job_ended();
     }
 }
@@ -103,6 +106,9 @@ fn drive(manager: &Manager, pending: Pending) {
         }
     }
     job.drop_hub_of(observer.hub.as_ref());
+    if let Some(forward) = job.forward() {
+        forward.ended(&job.info());
+    }
 }
 
 fn failed(step: u64, t: f64, error: String) -> StatusRecord {
@@ -139,6 +145,9 @@ impl JobObserver {
     }
 
     fn publish(&self, message: StreamMessage) {
+        if let Some(forward) = self.job.forward() {
+            forward.message(&message);
+        }
         if let Some(hub) = &self.hub {
             hub.publish(&message);
         }
@@ -225,6 +234,9 @@ impl Observer for JobObserver {
         });
         if let Err(e) = self.store.write_status(&info) {
             tracing::error!(error = format!("{e:#}"), "cannot write the job status");
+        }
+        if let Some(forward) = self.job.forward() {
+            forward.checkpoint(written, t);
         }
     }
 

@@ -35,7 +35,7 @@ pub async fn diagnostics(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let store = state.jobs.store();
     let mut events = match job.hub().map(|hub| (hub.subscribe(), hub)) {
         Some((Start::Memory(subscription), _)) => {
@@ -203,7 +203,7 @@ pub async fn recording(
     Path(id): Path<String>,
     request: Request,
 ) -> Result<Response, ApiError> {
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let status = job.status();
     if !status.is_terminal() {
         return Err(ApiError::Conflict(format!(

@@ -69,7 +69,7 @@ pub async fn export(
     let format: Format = name
         .parse()
         .map_err(|e| ApiError::BadRequest(format!("format: {e}")))?;
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let status = job.status();
     if !status.is_terminal() {
         return Err(ApiError::Conflict(format!(

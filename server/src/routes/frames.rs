@@ -158,7 +158,7 @@ pub async fn list(
     params: Result<Query<ListParams>, QueryRejection>,
 ) -> Result<Json<FrameList>, ApiError> {
     let kind = kind(query(params)?.kind.as_deref())?;
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let dimension = dimension(&state, &job).await?;
     let hub = job.hub();
     // Every frame is published before the terminal status, which the info has first.
@@ -198,7 +198,7 @@ pub async fn frame(
     let fields = fields(params.fields.as_deref())?;
     let precision = precision(params.precision.as_deref())?;
     let wanted = wanted(&k)?;
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let dimension = dimension(&state, &job).await?;
     let hub = job.hub();
     let permit = heavy_read(&state)?;

@@ -36,8 +36,13 @@ pub async fn submit(
     let text =
         super::case_upload::case_text(&headers, body, state.max_body, state.max_geometry_bytes)
             .await?;
-    let jobs = state.jobs.clone();
-    let info = blocking(move || jobs.submit(text)).await?;
+    let info = match &state.cluster {
+        Some(cluster) => cluster.submit(text).await?,
+        None => {
+            let jobs = state.jobs.clone();
+            blocking(move || jobs.submit(text)).await?
+        }
+    };
     let location = format!("/v1/jobs/{}", info.id);
     Ok((
         StatusCode::ACCEPTED,
@@ -114,7 +119,10 @@ pub async fn list(
     if let Some(cursor) = params.cursor.as_deref().filter(|c| !ids::is_valid(c)) {
         return Err(ApiError::BadRequest(format!("{cursor:?} is not a cursor")));
     }
-    Ok(Json(state.jobs.list(limit, params.cursor.as_deref())))
+    match &state.cluster {
+        Some(cluster) => Ok(Json(cluster.list(limit, params.cursor.as_deref()).await?)),
+        None => Ok(Json(state.jobs.list(limit, params.cursor.as_deref()))),
+    }
 }
 
 /// `GET /v1/jobs/{id}`.
@@ -122,7 +130,11 @@ pub async fn get(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<JobInfo>, ApiError> {
-    Ok(Json(state.jobs.get(&job_id(id)?)?.info()))
+    let id = job_id(id)?;
+    match &state.cluster {
+        Some(cluster) => Ok(Json(cluster.info(&id).await?)),
+        None => Ok(Json(state.jobs.get(&id)?.info())),
+    }
 }
 
 /// `POST /v1/jobs/{id}/cancel`: 202; 409 when the job has already finished.
@@ -131,7 +143,10 @@ pub async fn cancel(
     Path(id): Path<String>,
 ) -> Result<(StatusCode, Json<JobInfo>), ApiError> {
     let id = job_id(id)?;
-    let info = blocking(move || state.jobs.cancel(&id)).await?;
+    let info = match &state.cluster {
+        Some(cluster) => cluster.cancel(&id).await?,
+        None => blocking(move || state.jobs.cancel(&id)).await?,
+    };
     Ok((StatusCode::ACCEPTED, Json(info)))
 }
 
@@ -144,6 +159,14 @@ pub async fn continue_job(
     body: Body,
 ) -> Result<(StatusCode, Json<JobInfo>), ApiError> {
     let id = job_id(id)?;
+    if state.cluster.is_some() {
+        return Err(ApiError::Status {
+            status: StatusCode::NOT_IMPLEMENTED,
+            detail: "continuing a finished job runs on a standalone server only, not yet in \
+                     cluster mode"
+                .into(),
+        });
+    }
     let body = read_body(&headers, body, state.max_body, state.body_timeout).await?;
     #[derive(serde::Deserialize)]
     #[serde(deny_unknown_fields)]
@@ -167,6 +190,9 @@ pub async fn delete(
     Path(id): Path<String>,
 ) -> Result<StatusCode, ApiError> {
     let id = job_id(id)?;
-    blocking(move || state.jobs.delete(&id)).await?;
+    match &state.cluster {
+        Some(cluster) => cluster.delete(&id).await?,
+        None => blocking(move || state.jobs.delete(&id)).await?,
+    }
     Ok(StatusCode::NO_CONTENT)
 }

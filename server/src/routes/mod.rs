@@ -6,6 +6,7 @@ mod export;
 mod frames;
 mod jobs;
 mod meta;
+mod nodes;
 mod presets;
 mod reference;
 mod watch;
@@ -37,6 +38,7 @@ pub fn router(state: AppState) -> Router {
     Router::new()
         .route("/v1/health", get(meta::health))
         .route("/v1/schema/case", get(meta::case_schema))
+        .route("/v1/nodes", get(nodes::list))
         .route("/v1/jobs", post(jobs::submit).get(jobs::list))
         .route("/v1/jobs/{id}", get(jobs::get).delete(jobs::delete))
         .route("/v1/jobs/{id}/cancel", post(jobs::cancel))

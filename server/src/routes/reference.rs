@@ -67,7 +67,7 @@ pub async fn reference(
 ) -> Result<Json<ReferencePanels>, ApiError> {
     let Query(params) = params.map_err(|e| ApiError::BadRequest(e.body_text()))?;
     let wanted = Wanted::parse(params.frame.as_deref())?;
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let store = state.jobs.store().clone();
     let (id, case_path) = (job.id.clone(), store.case(&job.id));
     let reference = blocking(move || case_reference(&id, &case_path)).await?;

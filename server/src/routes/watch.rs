@@ -12,7 +12,9 @@ use super::data::open_recording;
 use super::{heavy_read, job_id};
 use crate::error::ApiError;
 use crate::state::AppState;
-use crate::stream::{reader, send_live, send_recorded, Decimator, Event, Item, Live, Start, Timed};
+use crate::stream::{
+    reader, send_followed, send_live, send_recorded, Decimator, Event, Item, Live, Start, Timed,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -65,7 +67,15 @@ pub async fn stream(
     let from_step = params.from_step.unwrap_or(0);
     let frames = params.frames.unwrap_or(false);
     let decimator = Decimator::new(every, from_step).with_frames(frames);
-    let job = state.jobs.get(&job_id(id)?)?;
+    if let Some(cluster) = &state.cluster {
+        // Any node's job, from the cluster's events (frame messages are the owner's only).
+        let id = job_id(id)?;
+        cluster.info(&id).await?;
+        let ws = upgrade(ws)?;
+        let events = cluster.events(&id).await.map_err(ApiError::Internal)?;
+        return Ok(ws.on_upgrade(move |socket| send_followed(socket, events, decimator)));
+    }
+    let job = state.job(&job_id(id)?).await?;
     let ws = upgrade(ws)?;
     if let Some(hub) = job.hub() {
         let start = match hub.subscribe() {
@@ -115,7 +125,7 @@ pub async fn replay(
             "speed must be finite and ≥ 0, not {speed}"
         )));
     }
-    let job = state.jobs.get(&job_id(id)?)?;
+    let job = state.job(&job_id(id)?).await?;
     let ws = upgrade(ws)?;
     let status = job.status();
     if !status.is_terminal() {

@@ -20,4 +20,4 @@ pub use decimate::Decimator;
 pub use frames::Newest;
 pub use hub::{Hub, Item, Kind, Start, Subscription};
 pub use reader::{Event, Timed};
-pub use socket::{send_live, send_recorded, Live};
+pub use socket::{send_followed, send_live, send_recorded, Live};

@@ -244,3 +244,37 @@ pub async fn send_recorded(
         None => out.close().await,
     }
 }
+
+/// Streams events followed from elsewhere (a cluster's JetStream) until the terminal status,
+/// then a normal close; events that stop before it close with code 1011.
+pub async fn send_followed(
+    socket: WebSocket,
+    mut events: mpsc::Receiver<Event>,
+    decimator: Decimator,
+) {
+    let mut out = Outlet::new(socket, decimator);
+    while !out.ended {
+        let event = tokio::select! {
+            event = events.recv() => event,
+            () = closed(&mut out.inbox) => return,
+        };
+        match event {
+            Some(Event::Item(timed)) => {
+                if out.push(timed.item).await.is_err() {
+                    return;
+                }
+            }
+            Some(Event::End) => break,
+            Some(Event::Unreadable(_) | Event::Resume { .. }) => {}
+            None => {
+                out.close_with(
+                    close_code::ERROR,
+                    "the cluster's stream of this job stopped",
+                )
+                .await;
+                return;
+            }
+        }
+    }
+    out.close().await;
+}
