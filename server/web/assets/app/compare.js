@@ -34,11 +34,12 @@ async function load(id) {
   return { id, info, diagnostics, wall, error, dimension };
 }
 
-export async function showCompare(root, ids) {
+export async function showCompare(root, ids, life) {
   root.innerHTML = TEMPLATE;
   const page = {};
   state.page = page;
   const runs = await Promise.all(ids.map(load));
+  if (life.ended) return;
   el('compare-table').querySelector('tbody').innerHTML = runs.map((r) => `<tr>
     <td><a href="#/job/${escape(r.id)}">${escape(r.id)}</a></td><td>${escape(r.info.name)}</td>
     <td>${escape(r.info.status)}</td><td>${r.info.particles}</td>

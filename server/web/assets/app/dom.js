@@ -24,9 +24,10 @@ export function toast(message) {
 
 /// Runs `task(request)` for the newest request only: one at a time, their starts at least `ms`
 /// apart; a request made while one runs replaces any other waiting. `task` handles its errors.
+/// Nothing more starts once the page's `life` (lifetime.js) has ended.
 export class Pacer {
-  constructor(ms, task) {
-    Object.assign(this, { ms, task, pending: null, busy: false, last: 0 });
+  constructor(ms, task, life) {
+    Object.assign(this, { ms, task, life, pending: null, busy: false, last: 0 });
   }
 
   /// Asks for `request`; `now` lets it start without waiting out the interval.
@@ -37,10 +38,10 @@ export class Pacer {
   }
 
   async pump() {
-    if (this.busy || this.pending === null) return;
+    if (this.busy || this.pending === null || this.life.ended) return;
     const wait = this.last + this.ms - performance.now();
     if (wait > 0) {
-      setTimeout(() => this.pump(), wait);
+      this.life.timeout(() => this.pump(), wait);
       return;
     }
     const request = this.pending;

@@ -47,18 +47,21 @@ const TERMINAL = ['succeeded', 'failed', 'cancelled', 'paused'];
 /// How many times a lost stream is opened again before the page gives up.
 const MAX_RECONNECTS = 30;
 
-export async function showJob(root, id) {
+export async function showJob(root, id, life) {
   root.innerHTML = TEMPLATE;
   const info = await api.job(id);
+  if (life.ended) return;
   el('job-title').textContent = `${info.name}  (${id})`;
   const diagnostics = new Diagnostics();
   diagnostics.label = info.name;
   const charts = CHARTS.map(([elId, title, fields]) => new TimeChart(el(elId), title, fields, [diagnostics]));
   const redraw = throttle(() => {
+    if (life.ended) return;
     charts.forEach((c) => c.redraw());
     state.steps = diagnostics.length;
   }, 250);
   const listed = await api.frames(id);
+  if (life.ended) return;
   const viewer = new Viewer(id, listed.dimension, {
     canvas: el('particles'), field: el('colour-field'), bar: el('colour-bar').querySelector('canvas'),
     barMin: el('colour-min'), barMax: el('colour-max'), barLabel: el('colour-label'),
@@ -68,16 +71,17 @@ export async function showJob(root, id) {
     Object.assign(state, { frameIndex: frame.header.index, lastDrawMs: figures.drawMs,
       lastFetchMs: figures.fetchMs, lastFrameBytes: figures.bytes });
     referenceView.show(frame.header.index);
-  });
-  const referenceView = new ReferenceView(id, el('reference'));
-  const page = { id, info, diagnostics, charts, viewer, referenceView, redraw, finished: false };
+  }, life);
+  const referenceView = new ReferenceView(id, el('reference'), life);
+  const page = { id, life, info, diagnostics, charts, viewer, referenceView, redraw, finished: false };
+  life.onEnd(() => page.ws && page.ws.close());
   showStatus(page, info);
   if (listed.frames.length) viewer.show(listed.complete ? listed.frames.length - 1 : 'latest');
   // A job that has already ended needs no frame messages: its frames are listed.
   page.frameMessages = !TERMINAL.includes(info.status);
   follow(page, 0);
   state.page = page;
-  window.addEventListener('resize', () => charts.forEach((c) => c.resize()), { once: true });
+  window.addEventListener('resize', () => charts.forEach((c) => c.resize()), { signal: life.signal });
 }
 
 function showStatus(page, info) {
@@ -106,10 +110,13 @@ function follow(page, attempt) {
   const from = page.diagnostics.lastStep + 1;
   const query = [page.frameMessages ? 'frames=true' : '', from > 0 ? `from_step=${from}` : '']
     .filter(Boolean).join('&');
-  page.ws = api.stream(page.id, query, (m) => onMessage(page, m), () => {
+  page.ws = api.stream(page.id, query, (m) => {
+    if (!page.life.ended) onMessage(page, m);
+  }, () => {
+    if (page.life.ended) return;
     page.redraw();
-    if (page.finished || state.page !== page) return;
-    if (attempt < MAX_RECONNECTS) setTimeout(() => follow(page, attempt + 1), 1000);
+    if (page.finished) return;
+    if (attempt < MAX_RECONNECTS) page.life.timeout(() => follow(page, attempt + 1), 1000);
   });
 }
 
@@ -138,7 +145,7 @@ async function finish(page) {
   el('eta').textContent = '–';
   page.redraw();
   const listed = await api.frames(page.id);
-  if (!listed.frames.length) return;
+  if (page.life.ended || !listed.frames.length) return;
   const slider = el('replay-slider');
   const last = listed.frames.length - 1;
   slider.max = String(last);
@@ -154,18 +161,18 @@ async function finish(page) {
   let timer = null;
   el('play').onclick = () => {
     if (timer) {
-      clearInterval(timer);
+      page.life.clear(timer);
       timer = null;
       el('play').textContent = 'Play';
       return;
     }
     el('play').textContent = 'Pause';
     if (Number(slider.value) >= last) go(0);
-    timer = setInterval(() => {
+    timer = page.life.interval(() => {
       if (page.viewer.busy) return;
       const k = Number(slider.value) + 1;
-      if (k > last || state.page !== page) {
-        clearInterval(timer);
+      if (k > last) {
+        page.life.clear(timer);
         timer = null;
         el('play').textContent = 'Play';
         return;

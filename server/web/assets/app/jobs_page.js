@@ -28,19 +28,23 @@ const TEMPLATE = `
 
 const REFRESH_MS = 1000;
 
-export async function showJobs(root) {
+export async function showJobs(root, life) {
   root.innerHTML = TEMPLATE;
   const selected = new Set();
   const page = { selected };
   state.page = page;
-  el('submit').onclick = () => submit();
+  el('submit').onclick = () => submit(life);
   el('preset').onchange = async () => {
     const name = el('preset').value;
-    if (name) el('case-text').value = await api.preset(name);
+    if (!name) return;
+    const text = await api.preset(name);
+    if (!life.ended) el('case-text').value = text;
   };
   el('case-file').onchange = async () => {
     const file = el('case-file').files[0];
-    if (file) el('case-text').value = await file.text();
+    if (!file) return;
+    const text = await file.text();
+    if (!life.ended) el('case-text').value = text;
   };
   el('compare').onclick = () => {
     if (selected.size < 2) return toast('select two or more jobs to compare');
@@ -48,16 +52,20 @@ export async function showJobs(root) {
   };
   el('jobs').addEventListener('click', (e) => action(e, selected));
   const presets = await api.presets().catch((e) => (toast(`presets: ${e.message}`), []));
+  if (life.ended) return;
   el('preset').insertAdjacentHTML('beforeend', presets.map((p) =>
     `<option value="${escape(p.name)}">${escape(p.name)}</option>`).join(''));
+  // The list answered after the user left for another page is dropped with the page.
   const refresh = async () => {
-    if (state.page !== page) return;
     try {
-      renderRows((await api.listJobs()).jobs, selected);
+      const { jobs } = await api.listJobs();
+      if (life.ended) return;
+      renderRows(jobs, selected);
     } catch (e) {
+      if (life.ended) return;
       el('jobs').querySelector('tbody').innerHTML = `<tr><td colspan="9">${escape(e.message)}</td></tr>`;
     }
-    setTimeout(refresh, REFRESH_MS);
+    life.timeout(refresh, REFRESH_MS);
   };
   await refresh();
 }
@@ -125,13 +133,16 @@ async function action(e, selected) {
   }
 }
 
-async function submit() {
+async function submit(life) {
   const list = el('submit-errors');
   list.replaceChildren();
   try {
     const job = await api.submit(el('case-text').value);
-    location.hash = `#/job/${job.id}`;
+    // A user who has gone to another page meanwhile stays there.
+    if (life.ended) toast(`submitted ${job.id}`);
+    else location.hash = `#/job/${job.id}`;
   } catch (e) {
+    if (life.ended) return toast(`submit: ${e.message}`);
     const errors = (e.problem && e.problem.errors) || [];
     const items = errors.length ? errors : [{ pointer: '', detail: e.message }];
     for (const { pointer, detail } of items) {

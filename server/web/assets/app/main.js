@@ -6,6 +6,7 @@ import { showCompare } from './compare.js';
 import { el, state, toast } from './dom.js';
 import { showJob } from './job_page.js';
 import { showJobs } from './jobs_page.js';
+import { Lifetime } from './lifetime.js';
 
 window.sphDashboard = state;
 window.addEventListener('error', (e) => state.errors.push(String(e.message)));
@@ -15,30 +16,32 @@ window.addEventListener('unhandledrejection', (e) => {
   toast(message);
 });
 
-/// Counts the pages shown: a page still rendering when another is asked for finds itself
-/// replaced, and neither reports its errors nor marks the page ready.
-let shown = 0;
+/// The lifetime of the page on view. Each route ends the previous page's (its timers, its
+/// stream) before it shows the next; a page still rendering when another is asked for finds
+/// itself ended, and neither reports its errors nor marks the page ready.
+let current = null;
 
 async function route() {
   const root = el('app');
-  const generation = ++shown;
-  if (state.page && state.page.ws) state.page.ws.close();
+  if (current) current.end();
+  const life = new Lifetime();
+  current = life;
   state.ready = false;
   state.page = null;
   const [, page, arg] = location.hash.split('/');
   try {
-    if (page === 'job' && arg) await showJob(root, arg);
-    else if (page === 'compare' && arg) await showCompare(root, arg.split(',').filter(Boolean));
-    else await showJobs(root);
+    if (page === 'job' && arg) await showJob(root, arg, life);
+    else if (page === 'compare' && arg) await showCompare(root, arg.split(',').filter(Boolean), life);
+    else await showJobs(root, life);
   } catch (e) {
-    if (generation !== shown) return;
+    if (life.ended) return;
     root.innerHTML = '';
     const p = document.createElement('p');
     p.className = 'panel';
     p.textContent = e.message;
     root.appendChild(p);
   }
-  if (generation === shown) state.ready = true;
+  if (!life.ended) state.ready = true;
 }
 
 async function health() {

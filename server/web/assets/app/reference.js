@@ -9,13 +9,15 @@ import { drawXY } from './xychart.js';
 const MIN_INTERVAL_MS = 1000;
 
 export class ReferenceView {
-  constructor(id, section) {
+  /// `life` is the job page's: an answer that arrives after it ended is not drawn.
+  constructor(id, section, life) {
     this.id = id;
+    this.life = life;
     this.section = section;
     this.panels = section.querySelector('#reference-panels');
     this.norms = section.querySelector('#reference-norms');
     this.absent = false;
-    this.pacer = new Pacer(MIN_INTERVAL_MS, (index) => this.fetchAndDraw(index));
+    this.pacer = new Pacer(MIN_INTERVAL_MS, (index) => this.fetchAndDraw(index), life);
   }
 
   /// Asks for the comparison at frame `index`; live updates at most once a second, `now`
@@ -26,8 +28,11 @@ export class ReferenceView {
 
   async fetchAndDraw(index) {
     try {
-      this.draw(await reference(this.id, index));
+      const answer = await reference(this.id, index);
+      if (this.life.ended) return;
+      this.draw(answer);
     } catch (e) {
+      if (this.life.ended) return;
       if (e instanceof ApiError && e.status === 404 && /reference/.test(e.message)) {
         this.absent = true;
         this.section.hidden = true;

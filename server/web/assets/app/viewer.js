@@ -27,12 +27,14 @@ export function robustRange(values) {
 const MIN_INTERVAL_MS = 100;
 
 export class Viewer {
-  constructor(id, dimension, elements, onDrawn) {
+  /// `life` is the job page's: a frame that arrives after it ended is not drawn.
+  constructor(id, dimension, elements, onDrawn, life) {
     this.id = id;
     this.dimension = dimension;
     this.el = elements;
     this.onDrawn = onDrawn;
-    this.pacer = new Pacer(MIN_INTERVAL_MS, (request) => this.fetchAndDraw(request));
+    this.life = life;
+    this.pacer = new Pacer(MIN_INTERVAL_MS, (request) => this.fetchAndDraw(request), life);
     this.frame = null;
     this.forced = false;
     this.walls = undefined;
@@ -66,6 +68,7 @@ export class Viewer {
     try {
       await this.load(index);
     } catch (e) {
+      if (this.life.ended) return;
       // A frame that cannot be had now (the server busy, a frame not yet flushed): say so
       // and go on with the next one asked for.
       this.el.status.textContent = `frame ${index}: ${e.message}`;
@@ -81,6 +84,7 @@ export class Viewer {
     if (!this.view) this.view = await this.makeView();
     if (this.walls === undefined && this.dimension > 1) this.walls = await this.loadWalls();
     const frame = await fetchFrame(this.id, index, this.fields());
+    if (this.life.ended) return;
     const field = this.el.field.value;
     const range = robustRange(frame.columns[field]);
     const label = this.el.field.selectedOptions[0].textContent;
