@@ -15,6 +15,8 @@ mod figures;
 mod pixels;
 #[path = "browser/screenshots.rs"]
 mod screenshots;
+#[path = "browser/stale_pages.rs"]
+mod stale_pages;
 #[path = "browser/webdriver.rs"]
 mod webdriver;
 
@@ -144,7 +146,9 @@ async fn check_late_and_after(
             .await
             .with_context(|| format!("the {who} browser"))?;
     }
-    Ok(())
+    stale_pages::stale_pages_stay_quiet(first, id)
+        .await
+        .context("the first browser")
 }
 
 /// Pastes an invalid case: its 422's pointer appears as `#submit-errors li[data-pointer]`.

@@ -57,6 +57,29 @@ impl Dashboard {
         Ok(())
     }
 
+    /// Moves the page to `#/…` `route` as a link does (a hash change, no reload), and
+    /// returns once the dashboard has begun showing it (its `hashchange` handler ran), not
+    /// waiting for the new page to be ready.
+    pub async fn set_route(&self, route: &str) -> anyhow::Result<()> {
+        // A listener added now runs after the dashboard's, which clears `ready` at once.
+        let script = "const done = arguments[arguments.length - 1]; \
+                      if (location.hash === arguments[0]) return done(false); \
+                      window.addEventListener('hashchange', () => done(true), {once: true}); \
+                      location.hash = arguments[0];";
+        let changed = self
+            .session
+            .execute_async(script, vec![route.into()])
+            .await?;
+        anyhow::ensure!(changed == true, "the page was on {route} already");
+        Ok(())
+    }
+
+    /// Moves the page to `route` (a hash change) and waits until that page is ready.
+    pub async fn navigate(&self, route: &str) -> anyhow::Result<()> {
+        self.set_route(route).await?;
+        self.wait_ready(&format!("navigating to {route}")).await
+    }
+
     /// Types the token into `#token`, saves it and waits for the page shown again with it.
     pub async fn use_token(&self, token: &str) -> anyhow::Result<()> {
         let field = self.element("#token").await?;
