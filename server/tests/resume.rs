@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use common::{spawn_sphd_with, Server};
+use common::{assert_same_recording, spawn_sphd_with, uninterrupted, Server};
 use reqwest::StatusCode;
 use sph_proto::{JobInfo, JobStatus};
 use sph_runner::recording::{self, Recording};
@@ -20,25 +20,6 @@ fn dam_break() -> String {
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     case["output"]["checkpoint_interval"] = serde_json::json!(0.02);
     case.to_string()
-}
-
-/// The same case run in-process without interruption nor checkpoints.
-fn uninterrupted(case_json: &str, dir: &Path) -> Recording {
-    let case = sph_proto::parse_case(case_json, &Default::default()).unwrap();
-    let path = dir.join("reference.mcap");
-    let outcome = sph_runner::run_job(
-        sph_runner::JobSpec {
-            case: &case,
-            case_json,
-            recording: Some(&path),
-            stop_after_steps: None,
-            start: sph_runner::Start::Fresh,
-            checkpoints: None,
-        },
-        &mut sph_runner::Quiet,
-    );
-    assert_eq!(outcome.status.status, JobStatus::Succeeded);
-    recording::read(&path).unwrap()
 }
 
 /// A small deterministic generator (the seed is printed, so a failure can be replayed).
@@ -60,26 +41,6 @@ async fn info(http: &reqwest::Client, address: &str, id: &str) -> Option<JobInfo
         .await
         .ok()?;
     r.json().await.ok()
-}
-
-fn assert_same_recording(got: &Recording, want: &Recording) {
-    let steps: Vec<u64> = got.diagnostics.iter().map(|d| d.step).collect();
-    assert_eq!(
-        steps,
-        (0..want.diagnostics.len() as u64).collect::<Vec<_>>(),
-        "every step once, in order"
-    );
-    for (a, b) in got.diagnostics.iter().zip(&want.diagnostics) {
-        assert_eq!(format!("{a:?}"), format!("{b:?}"), "step {}", b.step);
-    }
-    assert_eq!(got.frames.len(), want.frames.len(), "frames");
-    for (a, b) in got.frames.iter().zip(&want.frames) {
-        assert_eq!(a, b, "the frame of step {}", b.step);
-    }
-    assert_eq!(got.boundary, want.boundary);
-    let statuses: Vec<_> = got.statuses.iter().map(|s| s.status).collect();
-    assert_eq!(statuses, vec![JobStatus::Running, JobStatus::Succeeded]);
-    assert_eq!(got.statuses, want.statuses);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

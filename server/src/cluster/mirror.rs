@@ -114,7 +114,11 @@ impl Writer {
         let mut terminal = None;
         let mut pending = None;
         let outcome: Result<JobInfo, Fenced> = loop {
-            let Some(note) = pending.take().or(rx.recv().await) else {
+            let next = match pending.take() {
+                Some(note) => Some(note),
+                None => rx.recv().await,
+            };
+            let Some(note) = next else {
                 break Err(Fenced);
             };
             let result = match note {
@@ -147,7 +151,10 @@ impl Writer {
                     }
                 }
                 Note::Checkpoint { path, step, t } => self.checkpoint(&path, step, t).await,
-                Note::Ended(info) => break Ok(info),
+                Note::Ended(info) => {
+                    tracing::debug!(job = self.id, "run ended");
+                    break Ok(info);
+                }
             };
             if result.is_err() {
                 break Err(Fenced);
@@ -181,12 +188,17 @@ impl Writer {
 
     /// Waits until the lease allows writing.
     async fn writable(&self) -> Result<(), Fenced> {
+        let mut waited = false;
         loop {
             if self.lease.is_fenced() {
                 return Err(Fenced);
             }
             if self.lease.valid() {
                 return Ok(());
+            }
+            if !waited {
+                tracing::debug!(job = self.id, "waiting for the lease to be renewed");
+                waited = true;
             }
             tokio::time::sleep(Duration::from_millis(50)).await;
         }
@@ -323,6 +335,7 @@ impl Writer {
                 tokio::time::sleep(RETRY).await;
             }
         }
+        tracing::debug!(job = self.id, "recording stored");
         self.lease.end();
         let done = Owner {
             done: Some(info.clone()),

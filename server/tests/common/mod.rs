@@ -9,6 +9,7 @@ use std::time::Duration;
 use futures_util::StreamExt;
 use reqwest::StatusCode;
 use sph_proto::{JobInfo, JobList, JobStatus, StreamMessage};
+use sph_runner::recording::{self, Recording};
 use sph_server::Config;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
@@ -275,4 +276,45 @@ pub fn spawn_sphd_with(data: &Path, flags: &[&str]) -> (std::process::Child, Str
     // Keep draining its log so that it never blocks on a full pipe.
     std::thread::spawn(move || lines.for_each(drop));
     (child, address)
+}
+
+/// The same case run in-process without interruption nor checkpoints.
+pub fn uninterrupted(case_json: &str, dir: &Path) -> Recording {
+    let case = sph_proto::parse_case(case_json, &Default::default()).unwrap();
+    let path = dir.join("reference.mcap");
+    let outcome = sph_runner::run_job(
+        sph_runner::JobSpec {
+            case: &case,
+            case_json,
+            recording: Some(&path),
+            stop_after_steps: None,
+            start: sph_runner::Start::Fresh,
+            checkpoints: None,
+        },
+        &mut sph_runner::Quiet,
+    );
+    assert_eq!(outcome.status.status, JobStatus::Succeeded);
+    recording::read(&path).unwrap()
+}
+
+/// Every step's diagnostics once, in order, every frame, the walls and the statuses of `got`
+/// equal `want`'s.
+pub fn assert_same_recording(got: &Recording, want: &Recording) {
+    let steps: Vec<u64> = got.diagnostics.iter().map(|d| d.step).collect();
+    assert_eq!(
+        steps,
+        (0..want.diagnostics.len() as u64).collect::<Vec<_>>(),
+        "every step once, in order"
+    );
+    for (a, b) in got.diagnostics.iter().zip(&want.diagnostics) {
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "step {}", b.step);
+    }
+    assert_eq!(got.frames.len(), want.frames.len(), "frames");
+    for (a, b) in got.frames.iter().zip(&want.frames) {
+        assert_eq!(a, b, "the frame of step {}", b.step);
+    }
+    assert_eq!(got.boundary, want.boundary);
+    let statuses: Vec<_> = got.statuses.iter().map(|s| s.status).collect();
+    assert_eq!(statuses, vec![JobStatus::Running, JobStatus::Succeeded]);
+    assert_eq!(got.statuses, want.statuses);
 }
