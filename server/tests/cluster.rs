@@ -409,3 +409,40 @@ async fn cancel_delete_download_and_replay_from_a_node_that_is_not_the_owner() {
     assert_eq!(r.status(), reqwest::StatusCode::ACCEPTED);
     wait_finished(&http, &nodes[0], &other, Duration::from_secs(30)).await;
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_node_that_leaves_hands_its_job_back_at_a_checkpoint_without_waiting_for_the_lease() {
+    let Some(binary) = nats_binary() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let nats = Nats::start(binary, &dir.path().join("nats"));
+    // A lease far longer than the test: only a hand-back moves the job in time.
+    let flags = ["--cluster-lease-seconds", "600"];
+    let mut nodes: Vec<Node> = ["a", "b"]
+        .iter()
+        .map(|n| Node::start(&nats, n, dir.path(), &flags))
+        .collect();
+    let case = dam_break(0.6);
+    let want = uninterrupted(&case, dir.path());
+    let http = reqwest::Client::new();
+    let id = submit(&http, &nodes[0], &case).await.id;
+    let first = running_with_checkpoint(&http, &nodes, &id, 200).await;
+    let leaving = node_named(&mut nodes, &first);
+    leaving.terminate();
+    assert_eq!(leaving.log_lines(&["handed back", &id]).len(), 1);
+    let left = nodes.iter().find(|n| n.name != first).unwrap();
+    let info = wait_finished(&http, left, &id, Duration::from_secs(60)).await;
+    assert!(succeeded(&info), "{info:?}");
+    assert!(info.resumed.iter().any(|r| r.why == "moved"), "{info:?}");
+    let path = download(&http, left, &id, dir.path()).await;
+    assert_same_recording(&recording::read(&path).unwrap(), &want);
+    let listed = harness::nodes(&http, left).await;
+    assert_eq!(
+        listed
+            .nodes
+            .iter()
+            .map(|n| n.id.as_str())
+            .collect::<Vec<_>>(),
+        [left.name.as_str()],
+        "the node that left is no longer listed"
+    );
+}

@@ -124,13 +124,19 @@ pub struct Node {
 }
 
 impl Node {
-    /// Starts node `name` with one thread, one slot, a 3 s lease and a checkpoint every
-    /// second, plus `flags`.
+    /// Starts node `name` with one thread, one slot, a 3 s lease (unless `flags` give
+    /// one) and a checkpoint every second, plus `flags`.
     pub fn start(nats: &Nats, name: &str, data: &Path, flags: &[&str]) -> Node {
+        let lease: &[&str] = if flags.contains(&"--cluster-lease-seconds") {
+            &[]
+        } else {
+            &["--cluster-lease-seconds", "3"]
+        };
         let mut child = Command::new(env!("CARGO_BIN_EXE_sphd"))
             .args(["--bind", "127.0.0.1:0", "--threads", "1", "--max-jobs", "1"])
             .args(["--cluster", &nats.url(), "--node-name", name])
-            .args(["--cluster-lease-seconds", "3", "--checkpoint-every", "1"])
+            .args(["--checkpoint-every", "1"])
+            .args(lease)
             .args(flags)
             .arg("--data")
             .arg(data.join(name))
