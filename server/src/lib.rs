@@ -83,16 +83,21 @@ pub fn state(config: &Config) -> anyhow::Result<AppState> {
         .thread_name(|i| format!("sph-rayon-{i}"))
         .build()
         .context("building the rayon pool")?;
-    if config.cluster.is_some() {
-        // A node's data directory is a working copy: what it held is the cluster's, and the
-        // jobs it ran are handed to another node by their leases.
-        let jobs = config.data.join("jobs");
-        if jobs.exists() {
-            std::fs::remove_dir_all(&jobs)
-                .with_context(|| format!("clearing the working copy {}", jobs.display()))?;
+    let store = match config.cluster {
+        Some(_) => {
+            // A node's jobs live in the cluster; `DATA/cluster/` is only its working copy,
+            // cleared at start (the jobs it ran are handed to other nodes by their leases).
+            // A standalone server's `DATA/jobs/` beside it is left alone.
+            let working = config.data.join("cluster");
+            let jobs = working.join("jobs");
+            if jobs.exists() {
+                std::fs::remove_dir_all(&jobs)
+                    .with_context(|| format!("clearing the working copy {}", jobs.display()))?;
+            }
+            Store::open(&working)?
         }
-    }
-    let store = Store::open(&config.data)?;
+        None => Store::open(&config.data)?,
+    };
     let settings = Settings {
         limits: config.limits(),
         max_jobs: config.max_jobs as usize,
