@@ -97,6 +97,8 @@ pub struct BenchRow {
     pub bytes_per_particle: Option<f64>,
     /// Seconds per phase over the steps, recording included.
     pub phase_seconds: Vec<(String, f64)>,
+    /// The machine that made the figures.
+    pub cpu: super::cpu::Cpu,
 }
 
 fn preset(name: &str) -> Option<&'static str> {
@@ -269,6 +271,7 @@ fn row_from(name: &str, dimension: usize, threads: usize, s: &Value) -> Result<B
         peak_rss_bytes: peak,
         bytes_per_particle: peak.map(|b| b as f64 / (fluid + boundary).max(1.0)),
         phase_seconds,
+        cpu: super::cpu::Cpu::detect(),
     })
 }
 
@@ -310,7 +313,9 @@ pub fn bench(opts: &BenchArgs, json: bool) -> Result<(), Failure> {
     };
     std::fs::create_dir_all(&opts.dir)
         .map_err(|e| Failure::failed(format!("{}: {e}", opts.dir.display())))?;
+    let cpu = super::cpu::Cpu::detect();
     if !json {
+        println!("{}", cpu.line());
         print_header();
     }
     for (name, text, sizes) in &plan {

@@ -3,6 +3,7 @@
 
 mod bench;
 mod child;
+mod cpu;
 mod export;
 mod global;
 mod local;
