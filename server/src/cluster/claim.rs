@@ -190,12 +190,30 @@ async fn try_claim(
     let prepared = prepare(cluster, &mut info, epoch).await;
     let (case, case_json, start) = match prepared {
         Ok(p) => p,
-        Err(e) => {
-            // Not runnable here (a case the limits of this node refuse, a damaged file):
-            // the job fails once, for every node.
-            let reason = format!("{e:#}");
+        Err(Unready::Refused(reason)) => {
+            // Not runnable (a case this node's limits refuse, a damaged checkpoint): the job
+            // fails once, for every node.
             tracing::warn!(job = id, error = reason, "claimed job cannot run");
             failed_before_running(cluster, &lease, &mut info, reason, &message).await;
+            return Ok(());
+        }
+        Err(Unready::Unreachable(e)) => {
+            // NATS or the disk failed on the way: the claim is given up and the job handed on.
+            tracing::warn!(
+                job = id,
+                error = format!("{e:#}"),
+                "claimed job not fetched"
+            );
+            lease.end();
+            let _ = lease
+                .write(&Owner {
+                    node: None,
+                    ..lease.held()
+                })
+                .await;
+            let _ = message
+                .ack_with(AckKind::Nak(Some(Duration::from_secs(1))))
+                .await;
             return Ok(());
         }
     };
@@ -224,19 +242,47 @@ async fn try_claim(
     Ok(())
 }
 
+/// Why a claimed job does not start.
+enum Unready {
+    /// It cannot run, on any node.
+    Refused(String),
+    /// Its files could not be fetched now.
+    Unreachable(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Unready {
+    fn from(e: anyhow::Error) -> Unready {
+        Unready::Unreachable(e)
+    }
+}
+
+impl From<std::io::Error> for Unready {
+    fn from(e: std::io::Error) -> Unready {
+        Unready::Unreachable(e.into())
+    }
+}
+
+impl From<tokio::task::JoinError> for Unready {
+    fn from(e: tokio::task::JoinError) -> Unready {
+        Unready::Unreachable(e.into())
+    }
+}
+
 /// Fetches the case, and the checkpoint and recording so far of an earlier claim, into the
 /// local store: the run's start.
 async fn prepare(
     cluster: &Cluster,
     info: &mut JobInfo,
     epoch: u64,
-) -> anyhow::Result<(sph_proto::Case, String, sph_runner::Start)> {
+) -> Result<(sph_proto::Case, String, sph_runner::Start), Unready> {
     let id = info.id.clone();
     let case_json = files::get_text(&cluster.files, &names::case_file(&id))
         .await?
-        .ok_or_else(|| anyhow::anyhow!("the job's case is missing from the cluster's files"))?;
+        .ok_or_else(|| {
+            Unready::Refused("the job's case is missing from the cluster's files".into())
+        })?;
     let case = sph_proto::parse_case(&case_json, &cluster.manager.settings().limits)
-        .map_err(|e| anyhow::anyhow!("the case is refused here: {e}"))?;
+        .map_err(|e| Unready::Refused(format!("the case is refused here: {e}")))?;
     let store = cluster.manager.store().clone();
     // A copy left from an earlier claim of this node is stale.
     let stale = store.clone();
@@ -249,7 +295,7 @@ async fn prepare(
     let download = store.dir(&id).join("checkpoint.download-whole");
     if epoch > 1 && files::get(&cluster.files, &names::checkpoint_file(&id), &download).await? {
         let checkpoint = sph_runner::checkpoint::Checkpoint::read(&download)
-            .map_err(|e| anyhow::anyhow!("the stored checkpoint: {e}"))?;
+            .map_err(|e| Unready::Refused(format!("the stored checkpoint: {e}")))?;
         let dir = store.checkpoints(&id, cluster.manager.settings().checkpoint_keep);
         let path = dir.file(checkpoint.step(), sph_runner::checkpoint::Kind::Rolling);
         if let Some(parent) = path.parent() {

@@ -93,7 +93,13 @@ impl Cluster {
                 .await
                 .with_context(|| format!("reading --cluster-creds {}", path.display()))?;
         }
-        let client = tokio::time::timeout(Duration::from_secs(30), options.connect(&url))
+        // One or more servers of one NATS cluster, comma-separated.
+        let servers = url
+            .split(',')
+            .map(|s| s.trim().parse::<async_nats::ServerAddr>())
+            .collect::<Result<Vec<_>, _>>()
+            .with_context(|| format!("--cluster {url}: not a list of nats://HOST:PORT"))?;
+        let client = tokio::time::timeout(Duration::from_secs(30), options.connect(servers))
             .await
             .with_context(|| format!("no NATS server answered at {url} within 30 s"))?
             .with_context(|| format!("connecting to NATS at {url}"))?;
@@ -157,7 +163,12 @@ impl Cluster {
         while self.mirrors.load(Ordering::Relaxed) > 0 && tokio::time::Instant::now() < deadline {
             tokio::time::sleep(Duration::from_millis(50)).await;
         }
-        let _ = self.nodes.purge(&self.node).await;
-        let _ = self.client.flush().await;
+        // NATS may be down: leaving must not wait for it past the grace period.
+        let left = deadline.saturating_duration_since(tokio::time::Instant::now());
+        let bye = async {
+            let _ = self.nodes.purge(&self.node).await;
+            let _ = self.client.flush().await;
+        };
+        let _ = tokio::time::timeout(left.max(Duration::from_millis(500)), bye).await;
     }
 }
