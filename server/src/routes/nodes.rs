@@ -3,7 +3,7 @@
 
 use axum::extract::State;
 use axum::Json;
-use sph_proto::{NodeInfo, NodeList};
+use sph_proto::{JobStatus, NodeInfo, NodeList};
 
 use crate::error::ApiError;
 use crate::state::AppState;
@@ -13,7 +13,14 @@ pub async fn list(State(state): State<AppState>) -> Result<Json<NodeList>, ApiEr
         return Ok(Json(cluster.node_list().await?));
     }
     let now = crate::ids::now_rfc3339();
-    let mut running: Vec<String> = state.jobs.active().iter().map(|j| j.id.clone()).collect();
+    // Running, not merely unfinished: a job waiting for a slot holds none.
+    let mut running: Vec<String> = state
+        .jobs
+        .active()
+        .iter()
+        .filter(|j| j.status() == JobStatus::Running)
+        .map(|j| j.id.clone())
+        .collect();
     running.sort();
     Ok(Json(NodeList {
         cluster: false,
