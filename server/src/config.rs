@@ -136,7 +136,6 @@ pub struct Config {
           value_parser = clap::value_parser!(u64).range(1..))]
     pub checkpoint_every: u64,
 
-    /// Rolling (wall-clock) checkpoints kept per job, newest first.
     /// Be a node of a cluster on this NATS JetStream server (`nats://HOST:PORT`, comma-separated
     /// for several), sharing jobs, records, streams and files with every other node
     /// (docs/cluster.md). Without it, sphd is standalone.
@@ -172,6 +171,7 @@ pub struct Config {
           value_parser = clap::value_parser!(u64).range(1..=5))]
     pub cluster_replicas: u64,
 
+    /// Rolling (wall-clock) checkpoints kept per job, newest first.
     #[arg(long, env = "SPHD_CHECKPOINT_KEEP", default_value_t = 2,
           value_parser = clap::value_parser!(u64).range(1..=100))]
     pub checkpoint_keep: u64,
