@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use sph_proto::{JobInfo, JobList};
+use sph_proto::{JobInfo, JobList, NodeList};
 
 /// Why a request failed.
 #[derive(Debug, thiserror::Error)]
@@ -134,6 +134,12 @@ impl Api {
     pub fn delete(&self, id: &str) -> Result<(), ApiError> {
         self.send(self.http.delete(self.url(&format!("/v1/jobs/{id}"))))?;
         Ok(())
+    }
+
+    /// `GET /v1/nodes`: the cluster's live nodes, or a standalone server itself.
+    pub fn nodes(&self) -> Result<NodeList, ApiError> {
+        let resp = self.send(self.http.get(self.url("/v1/nodes")))?;
+        self.json(resp)
     }
 
     /// Downloads the job's MCAP recording to `out`; returns the bytes written.

@@ -49,6 +49,9 @@ enum Command {
     Delete(commands::JobArgs),
     /// Download a job's MCAP recording.
     Download(commands::DownloadArgs),
+    /// List the server's nodes: a cluster's live ones (their address, run slots, running jobs
+    /// and the age of their latest heartbeat), or a standalone server itself.
+    Nodes,
     /// Replay a recording (a local .mcap file, or a job on the server) as a diagnostics timeline.
     Replay(commands::ReplayArgs),
     /// Measure whole-case throughput: particle-steps/s (fluid, and fluid + boundary), pair
@@ -88,6 +91,7 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
         Command::Cancel(a) => commands::cancel(&global.api()?, &a.id, json),
         Command::Delete(a) => commands::delete(&global.api()?, &a.id, json),
         Command::Download(a) => commands::download(&global.api()?, &a.id, &a.output_path(), json),
+        Command::Nodes => commands::nodes(&global.api()?, json),
         Command::Replay(a) => commands::replay(&a, global),
         Command::Bench(a) => commands::bench(&a, json),
         Command::Study(a) => commands::study(

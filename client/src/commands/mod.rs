@@ -6,6 +6,7 @@ mod child;
 mod export;
 mod global;
 mod local;
+mod nodes;
 mod plot;
 pub mod probes_csv;
 mod remote;
@@ -16,6 +17,7 @@ pub use bench::{bench, BenchArgs, BenchRow};
 pub use export::{export, ExportArgs};
 pub use global::GlobalArgs;
 pub use local::{run, validate, RunArgs, ValidateArgs};
+pub use nodes::nodes;
 pub use plot::{plot, PlotArgs};
 pub use probes_csv::{probes, ProbesArgs};
 pub use remote::{
