@@ -3,7 +3,6 @@
 
 use std::sync::Arc;
 
-use futures_util::StreamExt;
 use sph_proto::{parse_case, JobInfo, JobList, JobStatus, StatusRecord, StreamMessage};
 
 use super::mirror::publish_all;
@@ -73,11 +72,7 @@ impl Cluster {
 
     /// Up to `limit` jobs, newest first, older than `cursor` if given.
     pub async fn list(&self, limit: usize, cursor: Option<&str>) -> Result<JobList, ApiError> {
-        let mut ids: Vec<String> = match self.jobs.keys().await {
-            Ok(keys) => keys.filter_map(|k| async { k.ok() }).collect().await,
-            // An empty bucket has no keys to list.
-            Err(_) => Vec::new(),
-        };
+        let mut ids = names::keys(&self.jobs).await.map_err(unavailable)?;
         ids.retain(|id| is_valid(id) && cursor.is_none_or(|c| id.as_str() < c));
         ids.sort_unstable_by(|a, b| b.cmp(a));
         let mut page = Vec::with_capacity(limit + 1);

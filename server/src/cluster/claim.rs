@@ -332,7 +332,7 @@ async fn published(cluster: &Cluster, id: &str) -> Published {
             .get_last_raw_message_by_subject(&names::events(id, kind))
             .await
             .ok()?;
-        match serde_json::from_slice::<StreamMessage>(&message.payload).ok()? {
+        match super::messages(&message.payload).pop()? {
             StreamMessage::Diagnostics(d) => Some(d.step),
             StreamMessage::Probes(p) => Some(p.step),
             _ => None,

@@ -1,9 +1,10 @@
 //! `Mirror`: a claimed job's run as the cluster sees it. The driver thread tells it each stream
 //! message, checkpoint and the run's end ([`Forward`]); one task per job writes them to
 //! JetStream in that order, each write only while the [`Lease`] is valid:
-//! - messages to `sph.events.{id}.{kind}`, with a message id per step (a retry is stored once)
-//!   and without the steps an earlier claim already published (a resumed run computes them
-//!   again, bit for bit);
+//! - messages to `sph.events.{id}.{kind}`, the diagnostics of up to 50 ms in one message (a
+//!   JSON array), each with a message id naming its steps (a retry is stored once), without
+//!   the steps an earlier claim already published (a resumed run computes them again, bit
+//!   for bit);
 //! - the job's record to `sph_jobs`, at each status and at most once a second in between;
 //! - at each checkpoint, the recording so far and then the checkpoint to the object store
 //!   (in that order, so that a stored checkpoint always has its recording);
@@ -27,6 +28,8 @@ use crate::jobs::{Forward, Job};
 
 /// Most messages published before their acknowledgements are awaited.
 const BATCH: usize = 256;
+/// Longest a message waits for others to go out with it (a live watcher's added latency).
+const LINGER: Duration = Duration::from_millis(50);
 /// Longest wait between two updates of a running job's record.
 const RECORD_EVERY: Duration = Duration::from_secs(1);
 /// Pause before a write that failed is tried again.
@@ -123,15 +126,18 @@ impl Writer {
             };
             let result = match note {
                 Note::Message(first) => {
+                    // The steps of the next LINGER go out together: one stored message per
+                    // batch of diagnostics, not per step.
+                    let deadline = tokio::time::Instant::now() + LINGER;
                     let mut batch = vec![first];
-                    while batch.len() < BATCH {
-                        match rx.try_recv() {
-                            Ok(Note::Message(m)) => batch.push(m),
-                            Ok(other) => {
+                    while batch.len() < BATCH && !is_terminal(&batch[batch.len() - 1]) {
+                        match tokio::time::timeout_at(deadline, rx.recv()).await {
+                            Ok(Some(Note::Message(m))) => batch.push(m),
+                            Ok(Some(other)) => {
                                 pending = Some(other);
                                 break;
                             }
-                            Err(_) => break,
+                            Ok(None) | Err(_) => break,
                         }
                     }
                     // The terminal status waits for the claim's completion.
@@ -204,10 +210,28 @@ impl Writer {
         }
     }
 
-    /// Publishes `batch` in order, again until JetStream has stored all of it.
+    /// Publishes `batch` in order, again until JetStream has stored all of it: each run of
+    /// consecutive diagnostics as one message (a JSON array), every other message alone.
     async fn publish(&mut self, batch: &[StreamMessage]) -> Result<(), Fenced> {
-        let fresh: Vec<(String, String, Vec<u8>)> =
-            batch.iter().filter_map(|m| self.event(m)).collect();
+        let mut fresh = Vec::new();
+        let mut run: Vec<&StreamMessage> = Vec::new();
+        for m in batch {
+            match m {
+                StreamMessage::Diagnostics(d) => {
+                    if self.published.diagnostics.is_some_and(|s| d.step <= s) {
+                        continue;
+                    }
+                    self.published.diagnostics = Some(d.step);
+                    run.push(m);
+                }
+                other => {
+                    fresh.extend(self.diagnostics_event(&run));
+                    run.clear();
+                    fresh.extend(self.event(other));
+                }
+            }
+        }
+        fresh.extend(self.diagnostics_event(&run));
         if fresh.is_empty() {
             return Ok(());
         }
@@ -220,17 +244,24 @@ impl Writer {
         }
     }
 
-    /// A message's subject, id and bytes; none for a step an earlier claim published.
+    /// A run of diagnostics as one event, its id naming its first and last step.
+    fn diagnostics_event(&self, run: &[&StreamMessage]) -> Option<(String, String, Vec<u8>)> {
+        let step = |m: &StreamMessage| match m {
+            StreamMessage::Diagnostics(d) => d.step,
+            _ => 0,
+        };
+        let (first, last) = (run.first()?, run.last()?);
+        let id = &self.id;
+        let msg_id = format!("{id}.d.{}-{}", step(first), step(last));
+        let bytes = serde_json::to_vec(run).ok()?;
+        Some((names::events(id, "diagnostics"), msg_id, bytes))
+    }
+
+    /// A probes or status message's subject, id and bytes; none for a step an earlier claim
+    /// published.
     fn event(&mut self, m: &StreamMessage) -> Option<(String, String, Vec<u8>)> {
         let id = &self.id;
         let (kind, msg_id) = match m {
-            StreamMessage::Diagnostics(d) => {
-                if self.published.diagnostics.is_some_and(|s| d.step <= s) {
-                    return None;
-                }
-                self.published.diagnostics = Some(d.step);
-                ("diagnostics", format!("{id}.d.{}", d.step))
-            }
             StreamMessage::Probes(p) => {
                 if self.published.probes.is_some_and(|s| p.step <= s) {
                     return None;
@@ -250,7 +281,9 @@ impl Writer {
                     ),
                 },
             ),
-            StreamMessage::Frame(_) | StreamMessage::Lagged { .. } => return None,
+            StreamMessage::Diagnostics(_)
+            | StreamMessage::Frame(_)
+            | StreamMessage::Lagged { .. } => return None,
         };
         let bytes = serde_json::to_vec(m).ok()?;
         Some((names::events(id, kind), msg_id, bytes))

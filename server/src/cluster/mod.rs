@@ -8,7 +8,7 @@
 //! | claims | KV `sph_owners`, key = job id, value = [`Owner`] | compare-and-set on the revision fences a node that lost its claim |
 //! | cancels | KV `sph_cancels` and core subject `sph.control.cancel.{id}` | the owner hears within milliseconds; a job moved later still sees it |
 //! | deletes | core subject `sph.control.delete.{id}` | nodes drop their local copies |
-//! | live stream | stream `SPH_EVENTS`, subjects `sph.events.{id}.{status,diagnostics,probes}` | a watcher on any node reads the history, then live, with an ordered consumer |
+//! | live stream | stream `SPH_EVENTS`, subjects `sph.events.{id}.{status,diagnostics,probes}` (diagnostics in batches: a JSON array per message) | a watcher on any node reads the history, then live, with an ordered consumer |
 //! | files | object store `sph_files`: `{id}/case.json`, `{id}/checkpoint`, `{id}/partial`, `{id}/recording.{epoch}` | a node resuming a job, or serving a finished one, fetches them |
 //! | nodes | KV `sph_nodes` (entries expire after the lease) | `GET /v1/nodes` |
 //!
@@ -40,6 +40,17 @@ use crate::ids::now_rfc3339;
 use crate::jobs::Manager;
 
 pub use owner::Owner;
+
+/// The stream messages of one event: a JSON array (a batch of diagnostics) or one object.
+fn messages(payload: &[u8]) -> Vec<sph_proto::StreamMessage> {
+    if payload.first() == Some(&b'[') {
+        serde_json::from_slice(payload).unwrap_or_default()
+    } else {
+        serde_json::from_slice(payload)
+            .map(|m| vec![m])
+            .unwrap_or_default()
+    }
+}
 
 /// One node's handle on the cluster.
 #[derive(Debug)]

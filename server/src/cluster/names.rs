@@ -166,3 +166,25 @@ async fn key_value(js: &jetstream::Context, config: kv::Config) -> anyhow::Resul
         .await
         .map_err(|e| anyhow::anyhow!("opening the key-value bucket {name}: {e}"))
 }
+
+/// The keys of a bucket, from its stream's subjects: one request, which ends however often
+/// the bucket is written (the client's `keys()` follows the bucket with a consumer until it
+/// has caught up, which it never does while a key is put every second). Deleted keys are
+/// listed too; their values read as none.
+pub async fn keys(store: &kv::Store) -> anyhow::Result<Vec<String>> {
+    use futures_util::StreamExt;
+    let prefix = format!("$KV.{}.", store.name);
+    let mut subjects = store
+        .stream
+        .info_with_subjects(format!("{prefix}>"))
+        .await
+        .with_context(|| format!("listing the bucket {}", store.name))?;
+    let mut keys = Vec::new();
+    while let Some(next) = subjects.next().await {
+        let (subject, _) = next.with_context(|| format!("listing the bucket {}", store.name))?;
+        if let Some(key) = subject.strip_prefix(&prefix) {
+            keys.push(key.to_string());
+        }
+    }
+    Ok(keys)
+}

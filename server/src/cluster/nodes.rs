@@ -4,7 +4,6 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use futures_util::StreamExt;
 use sph_proto::{NodeInfo, NodeList};
 
 use super::Cluster;
@@ -53,10 +52,9 @@ impl Cluster {
 
     /// `GET /v1/nodes`: every node whose heartbeat is younger than the lease.
     pub async fn node_list(&self) -> Result<NodeList, ApiError> {
-        let keys: Vec<String> = match self.nodes.keys().await {
-            Ok(keys) => keys.filter_map(|k| async { k.ok() }).collect().await,
-            Err(_) => Vec::new(),
-        };
+        let keys = super::names::keys(&self.nodes).await.map_err(|e| {
+            ApiError::Busy(format!("the cluster's NATS server did not answer: {e:#}"))
+        })?;
         let mut nodes = Vec::with_capacity(keys.len());
         for key in keys {
             if let Ok(Some(value)) = self.nodes.get(&key).await {

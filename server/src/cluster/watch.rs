@@ -43,23 +43,22 @@ impl Cluster {
                         return;
                     }
                 };
-                let Ok(parsed) = serde_json::from_slice::<StreamMessage>(&message.payload) else {
-                    continue;
-                };
-                let t = match &parsed {
-                    StreamMessage::Diagnostics(d) => d.t,
-                    StreamMessage::Status(s) => s.t,
-                    StreamMessage::Probes(p) => p.t,
-                    _ => 0.0,
-                };
-                let item = Item::new(&parsed);
-                let terminal = item.is_terminal();
-                if tx.send(Event::Item(Timed { t, item })).await.is_err() {
-                    return;
-                }
-                if terminal {
-                    let _ = tx.send(Event::End).await;
-                    return;
+                for parsed in super::messages(&message.payload) {
+                    let t = match &parsed {
+                        StreamMessage::Diagnostics(d) => d.t,
+                        StreamMessage::Status(s) => s.t,
+                        StreamMessage::Probes(p) => p.t,
+                        _ => 0.0,
+                    };
+                    let item = Item::new(&parsed);
+                    let terminal = item.is_terminal();
+                    if tx.send(Event::Item(Timed { t, item })).await.is_err() {
+                        return;
+                    }
+                    if terminal {
+                        let _ = tx.send(Event::End).await;
+                        return;
+                    }
                 }
             }
         });
