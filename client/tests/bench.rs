@@ -95,9 +95,10 @@ fn the_table_has_a_header_and_one_row_per_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines.len(), 2, "{out}");
-    assert!(lines[0].contains("all p-s/s") && lines[0].contains("ns/pair"));
-    assert!(lines[1].starts_with("dam_break_2d"), "{out}");
+    assert_eq!(lines.len(), 3, "{out}");
+    assert!(lines[0].starts_with("cpu: "), "the machine first: {out}");
+    assert!(lines[1].contains("all p-s/s") && lines[1].contains("ns/pair"));
+    assert!(lines[2].starts_with("dam_break_2d"), "{out}");
     let _ = std::fs::remove_dir_all(&d);
 }
 
