@@ -13,9 +13,7 @@ use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 use common::{assert_same_recording, uninterrupted};
-use harness::{
-    download, nats_binary, owner, submit, succeeded, wait_finished, wait_for, Nats, Node,
-};
+use harness::{download, owner, submit, succeeded, wait_finished, wait_for, Cluster, Node};
 use sph_proto::{JobStatus, StreamMessage};
 use sph_runner::recording;
 
@@ -92,13 +90,14 @@ fn node_named<'a>(nodes: &'a mut [Node], name: &str) -> &'a mut Node {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn thirty_jobs_on_three_nodes_finish_once_each_as_a_standalone_run() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let nats = Nats::start(binary, &dir.path().join("nats"));
-    let nodes: Vec<Node> = ["a", "b", "c"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &[]))
-        .collect();
+    let Some(Cluster {
+        dir,
+        nats: _nats,
+        nodes,
+    }) = Cluster::start(&["a", "b", "c"], &[])
+    else {
+        return;
+    };
     let case = dam_break(0.01);
     let want = uninterrupted(&case, dir.path());
     let http = reqwest::Client::new();
@@ -152,13 +151,14 @@ async fn thirty_jobs_on_three_nodes_finish_once_each_as_a_standalone_run() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_killed_node_s_job_moves_and_a_watcher_elsewhere_sees_every_step_once() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let nats = Nats::start(binary, &dir.path().join("nats"));
-    let mut nodes: Vec<Node> = ["a", "b", "c"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &[]))
-        .collect();
+    let Some(Cluster {
+        dir,
+        nats: _nats,
+        mut nodes,
+    }) = Cluster::start(&["a", "b", "c"], &[])
+    else {
+        return;
+    };
     let case = dam_break(0.6);
     let want = uninterrupted(&case, dir.path());
     let http = reqwest::Client::new();
@@ -204,13 +204,14 @@ async fn a_killed_node_s_job_moves_and_a_watcher_elsewhere_sees_every_step_once(
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_node_frozen_past_its_lease_is_fenced_and_writes_nothing() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let nats = Nats::start(binary, &dir.path().join("nats"));
-    let nodes: Vec<Node> = ["a", "b"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &[]))
-        .collect();
+    let Some(Cluster {
+        dir,
+        nats: _nats,
+        nodes,
+    }) = Cluster::start(&["a", "b"], &[])
+    else {
+        return;
+    };
     let case = dam_break(0.6);
     let want = uninterrupted(&case, dir.path());
     let http = reqwest::Client::new();
@@ -272,13 +273,14 @@ async fn a_node_frozen_past_its_lease_is_fenced_and_writes_nothing() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn nats_killed_and_restarted_mid_run_loses_nothing() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let mut nats = Nats::start(binary, &dir.path().join("nats"));
-    let nodes: Vec<Node> = ["a", "b"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &[]))
-        .collect();
+    let Some(Cluster {
+        dir,
+        mut nats,
+        nodes,
+    }) = Cluster::start(&["a", "b"], &[])
+    else {
+        return;
+    };
     let case = dam_break(0.6);
     let want = uninterrupted(&case, dir.path());
     let http = reqwest::Client::new();
@@ -306,13 +308,14 @@ async fn nats_killed_and_restarted_mid_run_loses_nothing() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn cancel_delete_download_and_replay_from_a_node_that_is_not_the_owner() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let nats = Nats::start(binary, &dir.path().join("nats"));
-    let nodes: Vec<Node> = ["a", "b"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &[]))
-        .collect();
+    let Some(Cluster {
+        dir,
+        nats: _nats,
+        nodes,
+    }) = Cluster::start(&["a", "b"], &[])
+    else {
+        return;
+    };
     let http = reqwest::Client::new();
     let long = dam_break(5.0);
     let running = submit(&http, &nodes[0], &long).await.id;
@@ -412,15 +415,16 @@ async fn cancel_delete_download_and_replay_from_a_node_that_is_not_the_owner() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_node_that_leaves_hands_its_job_back_at_a_checkpoint_without_waiting_for_the_lease() {
-    let Some(binary) = nats_binary() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let nats = Nats::start(binary, &dir.path().join("nats"));
     // A lease far longer than the test: only a hand-back moves the job in time.
     let flags = ["--cluster-lease-seconds", "600"];
-    let mut nodes: Vec<Node> = ["a", "b"]
-        .iter()
-        .map(|n| Node::start(&nats, n, dir.path(), &flags))
-        .collect();
+    let Some(Cluster {
+        dir,
+        nats: _nats,
+        mut nodes,
+    }) = Cluster::start(&["a", "b"], &flags)
+    else {
+        return;
+    };
     let case = dam_break(0.6);
     let want = uninterrupted(&case, dir.path());
     let http = reqwest::Client::new();

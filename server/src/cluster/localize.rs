@@ -13,10 +13,19 @@ impl Cluster {
     /// The job, local: running here, or finished and fetched. 409 for a job queued or running
     /// on another node.
     pub async fn local_job(&self, id: &str) -> Result<Arc<Job>, ApiError> {
-        if let Ok(job) = self.manager.get(id) {
-            return Ok(job);
+        let local = self.manager.get(id).ok();
+        if let Some(job) = local.as_ref().filter(|j| !j.status().is_terminal()) {
+            return Ok(Arc::clone(job));
         }
         let info = self.info(id).await?;
+        if let Some(job) = local {
+            let mine = job.info();
+            if mine.status == info.status && mine.step == info.step {
+                return Ok(job);
+            }
+            // A stale copy: a run this node lost to another (fenced) ended otherwise.
+            self.manager.forget(id);
+        }
         if !info.status.is_terminal() {
             return Err(ApiError::Conflict(format!(
                 "job {id} is {} on another node: its files are served once it has finished",

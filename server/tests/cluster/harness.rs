@@ -231,6 +231,27 @@ impl Drop for Node {
     }
 }
 
+/// A NATS server and nodes named `names`, each started with `flags`, in one temporary folder;
+/// `None` (skipped, saying so) without `nats-server`.
+pub struct Cluster {
+    pub dir: tempfile::TempDir,
+    pub nats: Nats,
+    pub nodes: Vec<Node>,
+}
+
+impl Cluster {
+    pub fn start(names: &[&str], flags: &[&str]) -> Option<Cluster> {
+        let binary = nats_binary()?;
+        let dir = tempfile::tempdir().unwrap();
+        let nats = Nats::start(binary, &dir.path().join("nats"));
+        let nodes = names
+            .iter()
+            .map(|n| Node::start(&nats, n, dir.path(), flags))
+            .collect();
+        Some(Cluster { dir, nats, nodes })
+    }
+}
+
 pub async fn submit(http: &reqwest::Client, node: &Node, case: &str) -> JobInfo {
     let r = http
         .post(node.url("/v1/jobs"))
