@@ -118,6 +118,23 @@ async fn try_claim(
         message.ack().await.map_err(|e| anyhow::anyhow!("{e}"))?;
         return Ok(());
     }
+    // A holder may still be writing (its lease valid by its own clock) when the message comes
+    // again early (NATS restarted, its timers with it): the claim waits until the entry has
+    // gone a whole lease unrenewed, so that the holder's writes have stopped (they stop 80 %
+    // of a lease after its last renewal was sent) before this node's begin.
+    if let Some((Owner { node: Some(_), .. }, seen)) = &current {
+        let deadline = tokio::time::Instant::now() + cluster.lease;
+        while tokio::time::Instant::now() < deadline {
+            tokio::time::sleep(cluster.lease / 4).await;
+            let _ = message.ack_with(AckKind::Progress).await;
+        }
+        let now = cluster.owners.entry(id).await?.map(|e| e.revision);
+        if now != Some(*seen) {
+            tracing::info!(job = id, "its holder renewed its claim: left to it");
+            let _ = message.ack_with(AckKind::Nak(Some(cluster.lease))).await;
+            return Ok(());
+        }
+    }
     let epoch = current.as_ref().map_or(0, |(o, _)| o.epoch) + 1;
     let mine = Owner {
         node: Some(cluster.node.clone()),
