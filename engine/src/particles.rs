@@ -4,9 +4,9 @@
 //! then the ghost particles of the mirror walls (see `boundary.rs`), rebuilt before every
 //! density evaluation. Fields that the case's numerics do not use stay empty (never
 //! allocated): `u`/`du` only with an energy equation, `omega` only with adaptive h, `drho` only
-//! with the continuity equation, `v_wall` only with wall particles. The terms' own states
-//! (switches, XSPH, transport velocity, EDAC) are `Option`s in [`TermStates`], allocated by
-//! the terms that are on.
+//! with the continuity equation, `v_wall` only with wall particles and a term that reads it
+//! (`Terms::uses_wall_velocity`). The terms' own states (switches, XSPH, transport velocity,
+//! EDAC) are `Option`s in [`TermStates`], allocated by the terms that are on.
 
 use crate::physics::state::Rated;
 use crate::physics::TermStates;
@@ -58,7 +58,8 @@ pub struct Particles<const D: usize> {
     pub v_sig: Vec<f64>,
     /// For a ghost, the particle it mirrors (`ghost_of[i - n_persistent()]`).
     pub ghost_of: Vec<u32>,
-    /// The no-slip velocity ṽ of each wall particle (Adami 2012), `v_wall[w - n_real]`.
+    /// The no-slip velocity ṽ of each wall particle (Adami 2012), `v_wall[w - n_real]`; empty
+    /// unless the pair loop reads it (`Terms::uses_wall_velocity`).
     pub v_wall: Vec<Vector<D>>,
     /// The acceleration of each wall particle, `a_wall[w - n_real]`, for the wall pressure's
     /// `g − a_w` (only with moving walls: `wall_motion.rs`; empty otherwise, meaning 0).

@@ -9,8 +9,10 @@ use crate::particles::{cut, Particles, Vector};
 use crate::physics::adami2012_wall::WallSums;
 use crate::physics::{Eos, Terms};
 
-/// Sets `p`, `rho`, `c` (and `u` for a gas) of every wall particle and its no-slip velocity,
-/// from the fluid particles within its support; `vel` are the velocities the forces will use.
+/// Sets `p`, `rho`, `c` (and `u` for a gas) of every wall particle and, when the pair loop
+/// reads it, its no-slip velocity, from the fluid particles within its support; `vel` are the
+/// velocities the forces will use, the walls' included (`p.v` may be empty meanwhile:
+/// `Simulation::with_force_velocities`).
 pub fn update<const D: usize>(
     p: &mut Particles<D>,
     vel: &[Vector<D>],
@@ -26,7 +28,6 @@ pub fn update<const D: usize>(
     // The states read the fluid's entries and write the walls': split each array between them.
     let Particles {
         x,
-        v,
         h,
         rho,
         p: pressure,
@@ -37,7 +38,13 @@ pub fn update<const D: usize>(
         ..
     } = p;
     let a_wall: &[Vector<D>] = a_wall;
-    let (x, v, h) = (&x[..], &v[..], &h[..]);
+    // Kept only for the term that reads it (a branch may have turned that term on).
+    if terms.uses_wall_velocity() {
+        v_wall.resize(nw, Vector::zeros());
+    } else {
+        *v_wall = Vec::new();
+    }
+    let (x, h) = (&x[..], &h[..]);
     let (rho_f, rho_w) = rho.split_at_mut(n);
     let (p_f, p_w) = pressure.split_at_mut(n);
     let (u_f, u_w) = if has_u {
@@ -72,7 +79,7 @@ pub fn update<const D: usize>(
                 u_sum += u_f[f] * wf;
             }
         });
-        let v_wall = sums.no_slip_velocity(&v[w]);
+        let v_wall = sums.no_slip_velocity(&vel[w]);
         match terms.eos {
             Eos::Tait(t) => {
                 // A wall holds no tension (absolute pressure ≥ 0, as for the gas below).
@@ -121,19 +128,19 @@ pub fn update<const D: usize>(
     let count = nw.div_ceil(RUN);
     let u_len = nw.min(u_w.len());
     let mut u_runs = cut(&mut u_w[..u_len], RUN, count).into_iter();
+    let mut v_wall_runs = cut(v_wall, RUN, count).into_iter();
     let runs: Vec<WallRun<'_, D>> = p_w[..nw]
         .chunks_mut(RUN)
         .zip(rho_w[..nw].chunks_mut(RUN))
         .zip(c[n..n + nw].chunks_mut(RUN))
-        .zip(v_wall.chunks_mut(RUN))
         .enumerate()
-        .map(|(k, (((p, rho), c), v_wall))| WallRun {
+        .map(|(k, ((p, rho), c))| WallRun {
             start: k * RUN,
             p,
             rho,
             c,
             u: u_runs.next().unwrap_or_default(),
-            v_wall,
+            v_wall: v_wall_runs.next().unwrap_or_default(),
         })
         .collect();
     runs.into_par_iter().for_each(|run| run.fill(n, &state_of));
@@ -158,6 +165,7 @@ struct WallRun<'a, const D: usize> {
     rho: &'a mut [f64],
     c: &'a mut [f64],
     u: &'a mut [f64],
+    /// Empty when the pair loop does not read ṽ.
     v_wall: &'a mut [Vector<D>],
 }
 
@@ -176,7 +184,9 @@ impl<const D: usize> WallRun<'_, D> {
             if !self.u.is_empty() {
                 self.u[k] = u;
             }
-            self.v_wall[k] = v_wall;
+            if !self.v_wall.is_empty() {
+                self.v_wall[k] = v_wall;
+            }
         }
     }
 }

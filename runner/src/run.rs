@@ -163,7 +163,8 @@ impl RunError {
 /// Gives the observer the wall particles at the start and whenever they moved since.
 #[derive(Debug, Default)]
 struct BoundaryWatch {
-    /// Positions last given; `None` before the first.
+    /// Positions last given (empty when the walls never move: nothing to compare); `None`
+    /// before the first.
     pub(crate) given: Option<Vec<[f64; 3]>>,
 }
 
@@ -172,13 +173,35 @@ impl BoundaryWatch {
         if sim.wall_count() == 0 {
             return Ok(());
         }
-        let frame = sim.boundary_frame();
-        if self.given.as_ref() == Some(&frame.x) {
-            return Ok(());
+        // Compared in place: a frame of the walls is built only to be given.
+        if let Some(given) = &self.given {
+            if !sim.walls_move() || sim.walls_at(given) {
+                return Ok(());
+            }
         }
+        let frame = sim.boundary_frame();
         observer.on_boundary(&frame).map_err(RunError::Output)?;
-        self.given = Some(frame.x);
+        self.given = Some(Self::kept(sim, frame.x));
         Ok(())
+    }
+
+    /// The walls as a checkpointed run had last given them: where they are now.
+    fn given_now(sim: &AnySimulation) -> BoundaryWatch {
+        let given = if sim.walls_move() {
+            sim.boundary_frame().x
+        } else {
+            Vec::new()
+        };
+        BoundaryWatch { given: Some(given) }
+    }
+
+    /// What is kept of positions given: nothing when the walls never move.
+    fn kept(sim: &AnySimulation, x: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
+        if sim.walls_move() {
+            x
+        } else {
+            Vec::new()
+        }
     }
 }
 
@@ -239,7 +262,7 @@ pub fn run_with(
             out.clock.next = state.frame_next;
             out.reference.set_history(state.history);
             if state.boundary_given {
-                out.walls.given = Some(sim.boundary_frame().x);
+                out.walls = BoundaryWatch::given_now(&sim);
             }
             if let Some(p) = out.probes.as_mut() {
                 p.restore(state.probe_next.as_deref(), sim.time());
@@ -297,7 +320,7 @@ pub fn run_with(
             out.frame(&sim, observer)?;
         }
     }
-    let final_frame = out.frame(&sim, observer)?;
+    let final_frame = out.final_frame(&sim, observer)?;
     let Outputs {
         reference,
         recording,
@@ -336,19 +359,49 @@ struct Outputs {
 
 impl Outputs {
     /// An output frame now: to the reference and the observer, with the walls if they moved.
-    fn frame(
+    /// The fluid frame is dropped before the walls are given, so that a fluid frame and a
+    /// wall frame are never alive at once (the run's peak memory at its first frame).
+    fn frame(&mut self, sim: &AnySimulation, observer: &mut dyn Observer) -> Result<(), RunError> {
+        let t = Instant::now();
+        drop(self.fluid_frame(sim, observer)?);
+        self.walls_after_frame(sim, observer, t)
+    }
+
+    /// The last frame: [`Self::frame`], returning it.
+    fn final_frame(
         &mut self,
         sim: &AnySimulation,
         observer: &mut dyn Observer,
     ) -> Result<Frame, RunError> {
         let t = Instant::now();
+        let frame = self.fluid_frame(sim, observer)?;
+        self.walls_after_frame(sim, observer, t)?;
+        Ok(frame)
+    }
+
+    /// The fluid's frame, to the reference and the observer.
+    fn fluid_frame(
+        &mut self,
+        sim: &AnySimulation,
+        observer: &mut dyn Observer,
+    ) -> Result<Frame, RunError> {
         let frame = output_frame(sim, observer)?;
         self.reference.observe(&frame);
         observer.on_frame(&frame).map_err(RunError::Output)?;
+        Ok(frame)
+    }
+
+    /// After a frame begun at `t`: the walls if they moved, the time it took, the clock.
+    fn walls_after_frame(
+        &mut self,
+        sim: &AnySimulation,
+        observer: &mut dyn Observer,
+        t: Instant,
+    ) -> Result<(), RunError> {
         self.walls.offer(sim, observer)?;
         self.recording += t.elapsed();
         self.clock.passed(sim.time());
-        Ok(frame)
+        Ok(())
     }
 }
 

@@ -141,6 +141,14 @@ pub struct Terms {
     pub edac: Option<Edac>,
 }
 
+impl Terms {
+    /// Whether the pair loop reads the walls' no-slip velocity ṽ (Adami 2012): only the
+    /// physical viscosity with no-slip walls does, so it is computed and kept only then.
+    pub fn uses_wall_velocity(&self) -> bool {
+        self.physical_viscosity.is_some() && self.wall_slip == WallSlip::NoSlip
+    }
+}
+
 /// The per-particle states of the enabled terms, each allocated by its term (`None` when the
 /// term is off), and carried by [`crate::Particles`].
 #[derive(Debug, Clone, Default, PartialEq)]

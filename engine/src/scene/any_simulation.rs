@@ -149,6 +149,21 @@ impl AnySimulation {
         each!(self, s => s.particles().n_wall)
     }
 
+    /// Whether any wall block moves: otherwise the walls stay where they started.
+    pub fn walls_move(&self) -> bool {
+        each!(self, s => s.walls_move())
+    }
+
+    /// Whether the wall particles are at `given` (as [`Self::boundary_frame`] pads them),
+    /// without building a frame.
+    pub fn walls_at(&self, given: &[[f64; 3]]) -> bool {
+        each!(self, s => {
+            let p = s.particles();
+            let walls = &p.x[p.n_real..p.n_persistent()];
+            walls.len() == given.len() && walls.iter().zip(given).all(|(x, g)| pad(x) == *g)
+        })
+    }
+
     /// A snapshot of the wall particles (their extrapolated pressure and density included).
     pub fn boundary_frame(&self) -> Frame {
         each!(self, s => {

@@ -167,23 +167,47 @@ impl<const D: usize> Simulation<D> {
         add_since(&mut self.timing.density, started);
     }
 
-    /// The velocities of every particle for a force evaluation: the fluid's `v`, or with
-    /// `predict = Some(dt)` the predictor `v + dt a`, then the walls' prescribed velocities and
-    /// the mirrored velocities of the current ghosts.
-    pub(crate) fn velocities_with_ghosts(&self, predict: Option<f64>) -> Vec<Vector<D>> {
+    /// The velocities of every particle for a force evaluation, as a new array: the fluid's
+    /// and walls' `v`, then the mirrored velocities of the current ghosts.
+    pub(crate) fn velocities_with_ghosts(&self) -> Vec<Vector<D>> {
         let p = &self.p;
-        let (n, persistent) = (p.n_real, p.n_persistent());
-        let mut vel: Vec<Vector<D>> = (0..persistent)
-            .into_par_iter()
-            .with_min_len(PAR_MIN_LEN)
-            .map(|i| match predict {
-                Some(dt) if i < n => p.v[i] + dt * p.a[i],
-                _ => p.v[i],
-            })
-            .collect();
+        let mut vel = p.v[..p.n_persistent()].to_vec();
         vel.resize(p.len(), Vector::zeros());
         self.cfg.domain.mirror_velocities(p, &mut vel);
         vel
+    }
+
+    /// Runs `f` with the velocities of every particle for a force evaluation: the fluid's `v`,
+    /// or with `predict = Some(dt)` the predictor `v + dt a`, then the walls' prescribed
+    /// velocities and the mirrored velocities of the current ghosts. They are made in place
+    /// of `p.v` (empty meanwhile; `f` reads them from its argument), and the fluid's and the
+    /// ghosts' own are put back after: a copy of the fluid's velocities rather than of every
+    /// particle's, as the walls are most of a 3D tank.
+    pub(crate) fn with_force_velocities<R>(
+        &mut self,
+        predict: Option<f64>,
+        f: impl FnOnce(&mut Self, &[Vector<D>]) -> R,
+    ) -> R {
+        let (n, persistent) = (self.p.n_real, self.p.n_persistent());
+        let mut vel = std::mem::take(&mut self.p.v);
+        let fluid = predict.map(|dt| {
+            let kept = vel[..n].to_vec();
+            vel[..n]
+                .par_iter_mut()
+                .zip(self.p.a[..n].par_iter())
+                .with_min_len(PAR_MIN_LEN)
+                .for_each(|(v, a)| *v += dt * a);
+            kept
+        });
+        let ghosts = vel[persistent..].to_vec();
+        self.cfg.domain.mirror_velocities(&self.p, &mut vel);
+        let out = f(self, &vel);
+        if let Some(kept) = fluid {
+            vel[..n].copy_from_slice(&kept);
+        }
+        vel[persistent..].copy_from_slice(&ghosts);
+        self.p.v = vel;
+        out
     }
 
     /// EOS, wall states, ghost refresh and the pair forces with velocities `vel`.
@@ -237,8 +261,7 @@ impl<const D: usize> Integrated<D> for Simulation<D> {
     fn evaluate(&mut self, predict: f64, cancel: Cancel<'_>) -> Result<(), EngineError> {
         self.update_density(cancel)?;
         cancel.check(self.step)?;
-        let vel = self.velocities_with_ghosts(Some(predict));
-        self.update_forces(&vel, cancel);
+        self.with_force_velocities(Some(predict), |s, vel| s.update_forces(vel, cancel));
         cancel.check(self.step)
     }
 

@@ -52,6 +52,12 @@ impl<const D: usize> Simulation<D> {
         &self.p
     }
 
+    /// Whether any wall block moves (`wall_motion.rs`): otherwise the walls stay where they
+    /// started for the whole run.
+    pub fn walls_move(&self) -> bool {
+        self.motion.is_some()
+    }
+
     pub fn step_count(&self) -> u64 {
         self.step
     }

@@ -18,7 +18,7 @@ impl<const D: usize> Simulation<D> {
     ) -> Result<Vec<ProbeValue>, EngineError> {
         let mut s = self.clone();
         s.update_density(cancel)?;
-        let vel = s.velocities_with_ghosts(None);
+        let vel = s.velocities_with_ghosts();
         s.update_forces(&vel, cancel);
         cancel.check(s.step)?;
         let grid = s.grid.as_ref().expect("grid built by update_density");

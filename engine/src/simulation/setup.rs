@@ -109,8 +109,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         drop(thermo);
-        let vel = sim.velocities_with_ghosts(None);
-        sim.update_forces(&vel, cancel);
+        sim.with_force_velocities(None, |s, vel| s.update_forces(vel, cancel));
         cancel.check(0)?;
         sim.check()?;
         sim.next = timestep::next(&sim.p, &sim.cfg.numerics.time, &sim.cfg.terms);
@@ -126,8 +125,7 @@ impl<const D: usize> Simulation<D> {
     pub fn reevaluate(&mut self) -> Result<(), EngineError> {
         self.place_walls(0.0);
         self.update_density(Cancel::NEVER)?;
-        let vel = self.velocities_with_ghosts(None);
-        self.update_forces(&vel, Cancel::NEVER);
+        self.with_force_velocities(None, |s, vel| s.update_forces(vel, Cancel::NEVER));
         self.check()?;
         self.next = timestep::next(&self.p, &self.cfg.numerics.time, &self.cfg.terms);
         let now = self.diagnostics();
@@ -206,7 +204,11 @@ fn initial_particles<const D: usize>(
         wall_motions: _,
         wall_body: _,
     } = init;
-    let v_wall = if nw > 0 { wall_v.clone() } else { Vec::new() };
+    let v_wall = if nw > 0 && cfg.terms.uses_wall_velocity() {
+        wall_v.clone()
+    } else {
+        Vec::new()
+    };
     let (x, v, m, rho) = (
         joined(x, wall_x),
         joined(v, wall_v),

@@ -82,17 +82,12 @@ impl<const D: usize> Simulation<D> {
                 self.apply_eos();
                 if self.p.n_wall > 0 {
                     // Wall densities enter the Shepard sums: bring them up to date first.
-                    let vel = self.velocities_with_ghosts(None);
-                    let grid = self.grid.as_ref().expect("grid built by update_density");
-                    let t = Instant::now();
-                    walls::update(
-                        &mut self.p,
-                        &vel,
-                        grid,
-                        self.cfg.numerics.kernel,
-                        &self.cfg.terms,
-                    );
-                    add_since(&mut self.timing.walls, t);
+                    self.with_force_velocities(None, |s, vel| {
+                        let grid = s.grid.as_ref().expect("grid built by update_density");
+                        let t = Instant::now();
+                        walls::update(&mut s.p, vel, grid, s.cfg.numerics.kernel, &s.cfg.terms);
+                        add_since(&mut s.timing.walls, t);
+                    });
                 }
                 let t = Instant::now();
                 self.p.refresh_ghosts();

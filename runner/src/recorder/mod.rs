@@ -49,12 +49,15 @@ pub use error::{is_storage_full, RecordError, NO_SPACE};
 use flusher::{flusher, Shared, State};
 pub(crate) use paths::sync_dir;
 pub use paths::{final_path, partial_path};
-pub use point_cloud::point_cloud;
+pub use point_cloud::{encode_point_cloud, point_cloud};
 pub use resume::resume_source_path;
 
 /// Target uncompressed size of a chunk. 1 MiB holds a few thousand diagnostics messages or a
 /// frame of ~12 000 particles; a frame larger than this gets a chunk of its own.
 pub const CHUNK_SIZE: u64 = 1024 * 1024;
+
+/// The largest encoding buffer kept from one point cloud to the next.
+const KEPT_BUFFER: usize = 4 * CHUNK_SIZE as usize;
 
 /// The longest wall time written data stays in memory before it reaches the file.
 pub const FLUSH_INTERVAL: Duration = Duration::from_secs(2);
@@ -298,12 +301,15 @@ impl Recorder {
     }
 
     fn cloud(&mut self, channel: u16, f: &Frame) -> Result<(), RecordError> {
-        let cloud = point_cloud(f)?;
         let mut buf = std::mem::take(&mut self.buf);
         buf.clear();
-        Encode::encode(&cloud, &mut buf).map_err(|e| RecordError::Format(e.to_string()))?;
+        encode_point_cloud(f, &mut buf)?;
         let written = self.write(channel, step_sequence(f.step), f.t, &buf);
-        self.buf = buf;
+        // Kept for the next frame only while small: the walls' frame, given once, would
+        // otherwise hold its size for the whole run.
+        if buf.capacity() <= KEPT_BUFFER {
+            self.buf = buf;
+        }
         written
     }
 
