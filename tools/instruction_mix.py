@@ -15,10 +15,11 @@ and logic are not flops.
 """
 
 import argparse
+import os
 import re
 import subprocess
 import sys
-from collections import defaultdict
+from collections import Counter, defaultdict
 
 ARITH = re.compile(r"^v?(add|sub|mul|div|sqrt|min|max)(s|p)d$")
 FMA = re.compile(r"^vf(n?)m(add|sub)(132|213|231)(s|p)d$")
@@ -54,31 +55,41 @@ def disassemble(binary):
 
 
 def symbols(binary):
-    """{name: address} of the functions of `binary` (demangled)."""
+    """[(name, address)] of the functions of `binary` (demangled: generic functions repeat)."""
     out = subprocess.run(
         ["nm", "-C", "--defined-only", binary], check=True, capture_output=True, text=True
     ).stdout
-    table = {}
+    table = []
     for line in out.splitlines():
         parts = line.split(" ", 2)
         if len(parts) == 3 and parts[1] in "tT":
-            table.setdefault(parts[2], int(parts[0], 16))
+            table.append((parts[2], int(parts[0], 16)))
     return table
 
 
-def profile(path):
-    """{function name: {address: executions}} from a callgrind file dumped with instrs."""
+def profile(path, binary):
+    """{function name: {address: executions}} of the functions of `binary` (other objects,
+    such as libc, left out) from a callgrind file dumped with `--dump-instr=yes`."""
     names = {}
+    objects = {}
     costs = defaultdict(lambda: defaultdict(int))
     fn = None
+    ob = None
     last = 0
     positions = None
     in_call = False
+    ours = os.path.realpath(binary)
     with open(path) as f:
         for line in f:
             line = line.rstrip("\n")
             if line.startswith("positions:"):
                 positions = line.split()[1:]
+                continue
+            if line.startswith("ob="):
+                ob = compressed(line[3:], objects)
+                continue
+            if line.startswith("cob="):
+                compressed(line[4:], objects)
                 continue
             if line.startswith("fn="):
                 fn = compressed(line[3:], names)
@@ -87,19 +98,18 @@ def profile(path):
             if line.startswith("cfn="):
                 compressed(line[4:], names)  # a callee's name is defined here too
                 continue
-            if line.startswith(("calls=",)):
+            if line.startswith("calls="):
                 in_call = True  # the next cost line is the call's inclusive cost
                 continue
-            if not line or not (line[0] in "0123456789+-*"):
+            if not line or line[0] not in "0123456789+-*":
                 continue
             parts = line.split()
             token = parts[0]
             if token.startswith("0x"):
                 addr = int(token, 16)
-            elif token.startswith("+"):
-                addr = last + int(token[1:], 16 if token[1:].startswith("0x") else 10)
-            elif token.startswith("-"):
-                addr = last - int(token[1:], 16 if token[1:].startswith("0x") else 10)
+            elif token[0] in "+-":
+                step = int(token[1:], 16 if token[1:].startswith("0x") else 10)
+                addr = last + step if token[0] == "+" else last - step
             elif token == "*":
                 addr = last
             else:
@@ -108,11 +118,29 @@ def profile(path):
             if in_call:
                 in_call = False
                 continue
-            # Columns: the positions (instr, maybe line), then the events (Ir first).
-            ir = int(parts[len(positions)]) if len(parts) > len(positions) else 0
-            if fn is not None:
+            # Columns: the positions (instr, then line), then the events (Ir first).
+            if fn is not None and ob is not None and os.path.realpath(ob) == ours:
+                ir = int(parts[len(positions)]) if len(parts) > len(positions) else 0
                 costs[fn][addr] += ir
     return costs
+
+
+def load_offset(costs, syms, code):
+    """Where valgrind loaded the binary: of the offsets that put a profiled function's first
+    address on a symbol of the same name (generic functions share a name), the one under
+    which the executed addresses are instruction starts of the disassembly."""
+    by_name = defaultdict(list)
+    for name, addr in syms:
+        by_name[name].append(addr)
+    votes = Counter()
+    for name, by_addr in costs.items():
+        for addr in by_name.get(re.sub(r"'\d+$", "", name), []):
+            votes[min(by_addr) - addr] += 1
+    addresses = [a for by_addr in costs.values() for a in by_addr]
+    for offset, _ in votes.most_common(5):
+        if sum((a - offset) in code for a in addresses) >= 0.99 * len(addresses):
+            return offset
+    sys.exit("cannot match the profile's addresses to the binary's instructions")
 
 
 def compressed(token, names):
@@ -134,22 +162,10 @@ def main():
     args = ap.parse_args()
     code = disassemble(args.binary)
     syms = symbols(args.binary)
-    costs = profile(args.profile)
-    # Callgrind's addresses are where valgrind loaded the binary; find the load offset from
-    # a function present in both (the most executed one that nm names).
-    offset = None
-    for name, by_addr in sorted(costs.items(), key=lambda kv: -sum(kv[1].values())):
-        base = re.sub(r"'\d+$", "", name)
-        if base in syms:
-            first = min(by_addr)
-            for cand in (first - syms[base],):
-                if all((a - cand) in code for a in list(by_addr)[:50]):
-                    offset = cand
-                    break
-        if offset is not None:
-            break
-    if offset is None:
-        sys.exit("cannot match the profile's addresses to the binary's")
+    costs = profile(args.profile, args.binary)
+    if os.path.getmtime(args.binary) > os.path.getmtime(args.profile):
+        sys.exit(f"{args.binary} is newer than {args.profile}: profile the binary you name")
+    offset = load_offset(costs, syms, code)
     rows = []
     for name, by_addr in costs.items():
         if args.match not in name:
