@@ -24,10 +24,10 @@ const CHAINS: usize = 4 * VECTORS;
 const ITERATIONS: usize = 4_000_000;
 const REPEATS: usize = 5;
 
-/// Multiply, then add, on `CHAINS` independent accumulators in vectors of 4 f64 (`wide`: one
-/// AVX register, or two SSE2 registers in the portable build): 2 flops per lane.
-#[inline(never)]
-fn multiply_add(iterations: usize, m: f64, c: f64) -> f64 {
+/// `CHAINS` independent accumulators in vectors of 4 f64 (`wide`: one AVX register, or two
+/// SSE2 registers in the portable build), each advanced `iterations` times by `step`.
+#[inline(always)]
+fn packed(iterations: usize, m: f64, c: f64, step: impl Fn(f64x4, f64x4, f64x4) -> f64x4) -> f64 {
     let (m, c) = (f64x4::splat(m), f64x4::splat(c));
     let mut acc = [f64x4::ZERO; VECTORS];
     for (k, a) in acc.iter_mut().enumerate() {
@@ -35,27 +35,23 @@ fn multiply_add(iterations: usize, m: f64, c: f64) -> f64 {
     }
     for _ in 0..iterations {
         for a in acc.iter_mut() {
-            *a = *a * m + c;
+            *a = step(*a, m, c);
         }
     }
     acc.iter().map(|a| a.reduce_add()).sum()
 }
 
-/// The same with the fused multiply-add instruction: only measured in a build that has it
-/// (elsewhere `wide` falls back to the multiply and add above).
+/// A multiply, then an add: 2 flops per lane.
+#[inline(never)]
+fn multiply_add(iterations: usize, m: f64, c: f64) -> f64 {
+    packed(iterations, m, c, |a, m, c| a * m + c)
+}
+
+/// The fused multiply-add instruction: only measured in a build that has it (elsewhere `wide`
+/// falls back to the multiply and add above).
 #[inline(never)]
 fn fused_multiply_add(iterations: usize, m: f64, c: f64) -> f64 {
-    let (m, c) = (f64x4::splat(m), f64x4::splat(c));
-    let mut acc = [f64x4::ZERO; VECTORS];
-    for (k, a) in acc.iter_mut().enumerate() {
-        *a = f64x4::splat(k as f64 * 1e-3);
-    }
-    for _ in 0..iterations {
-        for a in acc.iter_mut() {
-            *a = a.mul_add(m, c);
-        }
-    }
-    acc.iter().map(|a| a.reduce_add()).sum()
+    packed(iterations, m, c, |a, m, c| a.mul_add(m, c))
 }
 
 /// Eight scalar chains, each reading its neighbour's last value so that the vectoriser
