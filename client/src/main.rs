@@ -4,8 +4,11 @@
 //! this file only names the subcommands and hands each its arguments.
 //!
 //! Exit codes: 0 success; 1 a job failed or the server refused an operation; 2 a usage error or
-//! an invalid case.
+//! an invalid case; 141 the output was closed before it ended (`closed_output.rs`).
 
+mod closed_output;
+
+use std::panic::{self, AssertUnwindSafe};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -110,11 +113,16 @@ fn dispatch(command: Command, global: &GlobalArgs) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match dispatch(cli.command, &cli.global) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
+    closed_output::install();
+    match panic::catch_unwind(AssertUnwindSafe(|| dispatch(cli.command, &cli.global))) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(f)) => {
             eprintln!("error: {}", f.message);
             ExitCode::from(f.code)
         }
+        Err(payload) if closed_output::is_closed_output(payload.as_ref()) => {
+            ExitCode::from(closed_output::STATUS)
+        }
+        Err(payload) => panic::resume_unwind(payload),
     }
 }

@@ -172,3 +172,26 @@ fn a_box_that_is_not_a_whole_number_of_spacings_reports_what_it_fills() {
         "{out}"
     );
 }
+
+/// Output into a pipe nobody reads (`sph schema | head -1` once head has gone): the command
+/// ends quietly with the status of a process killed by SIGPIPE, without a panic's message.
+/// The pipe's reader is closed before the command starts, so every write fails.
+#[test]
+fn a_closed_output_ends_the_command_quietly() {
+    for args in [&["schema"][..], &["validate", &preset("sod_1d")][..]] {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args(args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .expect("sph runs");
+        assert_eq!(out.status.code(), Some(141), "{args:?}: {}", stderr(&out));
+        assert!(
+            !stderr(&out).contains("panicked"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+}
