@@ -204,11 +204,9 @@ fn initial_particles<const D: usize>(
         wall_motions: _,
         wall_body: _,
     } = init;
-    let v_wall = if nw > 0 && cfg.terms.uses_wall_velocity() {
-        wall_v.clone()
-    } else {
-        Vec::new()
-    };
+    // The walls' no-slip velocity is sized and computed by the wall pass (`walls::update`),
+    // which runs before every force evaluation, the first included, and only when read.
+    let v_wall = Vec::new();
     let (x, v, m, rho) = (
         joined(x, wall_x),
         joined(v, wall_v),
