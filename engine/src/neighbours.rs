@@ -7,11 +7,13 @@
 //! which is exact while the radius is at most half the periodic width.
 
 use rayon::prelude::*;
+use wide::{f64x4, CmpLt};
 
 use crate::particles::{Vector, PAR_MIN_LEN};
 
-/// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: `(j, r_aj, |r_aj|²)`.
-pub type Candidate<const D: usize> = (u32, Vector<D>, f64);
+/// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: its place in the grid's
+/// cell order (its index is `order` there, its position the grid's copy).
+pub type Candidate = u32;
 
 /// Cells over an axis-aligned box.
 #[derive(Debug, Clone)]
@@ -28,6 +30,10 @@ pub struct CellGrid<const D: usize> {
     /// `order[start[c]..start[c + 1]]` are the particles of cell `c`.
     start: Vec<u32>,
     order: Vec<u32>,
+    /// The positions the grid was built from, in cell order and one array per axis:
+    /// `xs[k][i]` is coordinate k of particle `order[i]`. The pair search reads a row of cells
+    /// as consecutive values, four at a time, instead of through `order`.
+    xs: [Vec<f64>; D],
     /// Largest smoothing length of each cell's particles (empty unless built with h, and when
     /// all particles have one h, `h_max`).
     cell_h: Vec<f64>,
@@ -97,6 +103,7 @@ impl<const D: usize> CellGrid<D> {
             any_periodic: periodic.iter().any(|&p| p),
             start: Vec::new(),
             order: Vec::new(),
+            xs: std::array::from_fn(|_| Vec::new()),
             cell_h: Vec::new(),
             h_max: 0.0,
             one_h: false,
@@ -108,6 +115,13 @@ impl<const D: usize> CellGrid<D> {
             .map(|p| grid.cell_of(p) as u32)
             .collect();
         let (start, order) = counting_sort(&cell, ncells);
+        grid.xs = std::array::from_fn(|k| {
+            order
+                .par_iter()
+                .with_min_len(PAR_MIN_LEN)
+                .map(|&j| x[j as usize][k])
+                .collect()
+        });
         grid.start = start;
         grid.order = order;
         if let Some(h) = h {
@@ -142,6 +156,15 @@ impl<const D: usize> CellGrid<D> {
             .collect();
         self.h_max = cell_h.iter().copied().fold(0.0, f64::max);
         self.cell_h = cell_h;
+    }
+
+    /// Frees the grid's copy of the positions, which only the pair search reads, once the
+    /// step's force passes are done. A simulation keeps its grid between steps, and the copy
+    /// would add 8·D bytes per particle to the peak at a frame; every evaluation builds a new
+    /// grid, so nothing is allocated twice. The searches that take the positions as an argument
+    /// still work; [`CellGrid::for_each_pair_buffered`] then needs a grid built afresh.
+    pub fn release_positions(&mut self) {
+        self.xs = std::array::from_fn(|_| Vec::new());
     }
 
     /// The largest h of cell `c`'s particles (at most `h_max`, which it is when all h are one).
@@ -365,16 +388,24 @@ impl<const D: usize> CellGrid<D> {
     /// radius of its largest h, instead of cell by cell. The candidates and their order are
     /// those of a scan cell by cell; a run may offer a few more (a corner cell out of reach, a
     /// cell of smaller h), which the caller's exact pair radius rejects.
+    ///
+    /// The positions are the grid's own copy in cell order (those it was built from), so a run
+    /// is read as consecutive values, four at a time; `f` gets each partner's index and
+    /// `r_ab`, `|r_ab|²` computed as from the particle's own position.
     #[inline]
     pub fn for_each_pair_buffered(
         &self,
-        x: &[Vector<D>],
         xa: &Vector<D>,
         h_a: f64,
         zeta: f64,
-        buf: &mut Vec<Candidate<D>>,
+        buf: &mut Vec<Candidate>,
         mut f: impl FnMut(usize, Vector<D>, f64),
     ) {
+        assert_eq!(
+            self.xs[0].len(),
+            self.order.len(),
+            "a pair search on a grid whose positions were released"
+        );
         let reach = zeta * h_a.max(self.h_max);
         let mut ranges = self.ranges(xa, reach);
         let (n0, r0) = (self.dims[0], ranges[0]);
@@ -405,40 +436,83 @@ impl<const D: usize> CellGrid<D> {
                     continue;
                 }
                 if buf.len() < n + (e - s) {
-                    buf.resize(n + (e - s), (0, Vector::zeros(), 0.0));
+                    buf.resize(n + (e - s), 0);
                 }
                 n = if self.any_periodic {
-                    self.gather::<true>(x, xa, &self.order[s..e], r2max, buf, n)
+                    self.gather_periodic(xa, s..e, r2max, buf, n)
                 } else {
-                    self.gather::<false>(x, xa, &self.order[s..e], r2max, buf, n)
+                    self.gather(xa, s..e, r2max, buf, n)
                 };
             }
         });
-        for &(j, d, r2) in &buf[..n] {
-            f(j as usize, d, r2);
+        for &i in &buf[..n] {
+            let i = i as usize;
+            let d = self.separation(xa, &self.position(i));
+            f(self.order[i] as usize, d, d.norm_squared());
         }
     }
 
-    /// Writes every particle of `run` into `buf` from `n` on, advancing past those nearer than
-    /// √`r2max`; returns the new count. `PERIODIC`: with the minimum image.
+    /// The position of the particle at place `i` of the cell order.
     #[inline(always)]
-    fn gather<const PERIODIC: bool>(
+    fn position(&self, i: usize) -> Vector<D> {
+        Vector::from_fn(|k, _| self.xs[k][i])
+    }
+
+    /// Writes every place of `run` (of the cell order) into `buf` from `n` on, advancing past
+    /// those nearer to `xa` than √`r2max`; returns the new count. Four places at a time: the
+    /// separations and `|r|²` in the lanes of `f64x4` (each lane the scalar's IEEE operations in
+    /// the scalar's order, so the same test), then the four places written and the count
+    /// advanced by the mask, without a branch.
+    #[inline(always)]
+    fn gather(
         &self,
-        x: &[Vector<D>],
         xa: &Vector<D>,
-        run: &[u32],
+        run: std::ops::Range<usize>,
         r2max: f64,
-        buf: &mut [Candidate<D>],
+        buf: &mut [Candidate],
         mut n: usize,
     ) -> usize {
-        for &j in run {
-            let d = if PERIODIC {
-                self.separation(xa, &x[j as usize])
-            } else {
-                xa - x[j as usize]
+        let a: [f64x4; D] = std::array::from_fn(|k| f64x4::splat(xa[k]));
+        let limit = f64x4::splat(r2max);
+        let packed_end = run.start + (run.end - run.start) / 4 * 4;
+        for i in (run.start..packed_end).step_by(4) {
+            let lanes = |k: usize| {
+                let c: [f64; 4] = self.xs[k][i..i + 4].try_into().expect("four places");
+                a[k] - f64x4::from(c)
             };
-            let r2 = d.norm_squared();
-            buf[n] = (j, d, r2);
+            let d = lanes(0);
+            let mut r2 = d * d;
+            for k in 1..D {
+                let d = lanes(k);
+                r2 += d * d;
+            }
+            let mask = r2.cmp_lt(limit).move_mask() as usize;
+            for lane in 0..4 {
+                buf[n] = (i + lane) as Candidate;
+                n += (mask >> lane) & 1;
+            }
+        }
+        for i in packed_end..run.end {
+            let r2 = (xa - self.position(i)).norm_squared();
+            buf[n] = i as Candidate;
+            n += usize::from(r2 < r2max);
+        }
+        n
+    }
+
+    /// As [`CellGrid::gather`], one place at a time with the minimum image.
+    #[inline(always)]
+    fn gather_periodic(
+        &self,
+        xa: &Vector<D>,
+        run: std::ops::Range<usize>,
+        r2max: f64,
+        buf: &mut [Candidate],
+        mut n: usize,
+    ) -> usize {
+        for i in run {
+            let r2 = self.separation(xa, &self.position(i)).norm_squared();
+            buf[n] = i as Candidate;
             n += usize::from(r2 < r2max);
         }
         n
@@ -588,7 +662,7 @@ mod tests {
                 }
             });
             let mut buffered = Vec::new();
-            grid.for_each_pair_buffered(&x, &x[a], ra, 1.0, &mut Vec::new(), |j, _, r2| {
+            grid.for_each_pair_buffered(&x[a], ra, 1.0, &mut Vec::new(), |j, _, r2| {
                 if within(j, r2) {
                     buffered.push((j, r2));
                 }
@@ -657,6 +731,19 @@ mod tests {
                 assert!(order[s..e].iter().all(|&i| cell[i as usize] == c as u32));
             }
         }
+    }
+
+    #[test]
+    #[should_panic(expected = "positions were released")]
+    fn a_pair_search_needs_the_positions_the_grid_was_built_from() {
+        let x = vec![Vector::<2>::new(0.2, 0.2), Vector::<2>::new(0.25, 0.2)];
+        let mut grid = CellGrid::build(&x, Vector::zeros(), Vector::repeat(1.0), [false; 2], 0.1);
+        grid.release_positions();
+        // The searches given the positions still work without the copy.
+        let mut seen = 0;
+        grid.for_each_within(&x, &x[0], 0.1, |_, _, _| seen += 1);
+        assert_eq!(seen, 2);
+        grid.for_each_pair_buffered(&x[0], 0.1, 1.0, &mut Vec::new(), |_, _, _| {});
     }
 
     #[test]

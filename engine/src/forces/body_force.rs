@@ -23,11 +23,11 @@ pub struct BodyForce {
 
 /// The acceleration of fluid particle a from its pair with `only` alone (`None`: from no pair).
 type PairAcceleration<const D: usize> =
-    fn(&PairLoop<'_, D>, &mut Vec<Candidate<D>>, usize, Option<usize>) -> Vector<D>;
+    fn(&PairLoop<'_, D>, &mut Vec<Candidate>, usize, Option<usize>) -> Vector<D>;
 
 fn acceleration_of<const D: usize, const ENERGY: bool, const EDAC: bool>(
     ctx: &PairLoop<'_, D>,
-    buf: &mut Vec<Candidate<D>>,
+    buf: &mut Vec<Candidate>,
     a: usize,
     only: Option<usize>,
 ) -> Vector<D> {
@@ -70,12 +70,12 @@ pub fn body_forces<const D: usize>(
     let h_max = p.h.iter().copied().fold(0.0, f64::max);
     let body_of = |b: usize| (n..walls).contains(&b).then(|| wall_body[b - n]);
     // Per chunk of fixed particles, summed in order: the same sums for any thread count.
-    let chunk_sum = |buf: &mut Vec<Candidate<D>>, c: usize| -> Vec<BodyForce> {
+    let chunk_sum = |buf: &mut Vec<Candidate>, c: usize| -> Vec<BodyForce> {
         let mut out = vec![BodyForce::default(); bodies.len()];
         let mut partners = Vec::new();
         for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
             partners.clear();
-            grid.for_each_pair_buffered(&p.x, &p.x[a], h_max, zeta, buf, |b, _r_ab, r2| {
+            grid.for_each_pair_buffered(&p.x[a], h_max, zeta, buf, |b, _r_ab, r2| {
                 if r2 > 0.0 && body_of(b).is_some_and(|id| bodies.iter().any(|x| x.0 == id)) {
                     partners.push(b);
                 }

@@ -110,7 +110,7 @@ fn pressure_factors<const D: usize>(pr: &Particles<D>, terms: &Terms) -> (Vec<f6
 const RUN: usize = 128;
 
 /// One monomorphised [`run_rates`], picked once per evaluation.
-type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate<D>>, &mut RateRun<'_, D>);
+type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate>, &mut RateRun<'_, D>);
 
 /// The loop compiled for this combination of the optional term groups (energy equation, EDAC,
 /// the rarer rest) and of fixed h (every particle's the same, as in the liquid presets: no
@@ -149,7 +149,7 @@ fn run_rates<
     const FIXED_H: bool,
 >(
     ctx: &PairLoop<'_, D>,
-    buf: &mut Vec<Candidate<D>>,
+    buf: &mut Vec<Candidate>,
     run: &mut RateRun<'_, D>,
 ) {
     for k in 0..run.len {
@@ -196,7 +196,7 @@ impl<const D: usize> PairLoop<'_, D> {
     #[inline(always)]
     fn rates<const ENERGY: bool, const EDAC: bool, const EXTRA: bool, const FIXED_H: bool>(
         &self,
-        buf: &mut Vec<Candidate<D>>,
+        buf: &mut Vec<Candidate>,
         a: usize,
         pairs_with: impl Fn(usize) -> bool,
     ) -> Rates<D> {
@@ -210,7 +210,7 @@ impl<const D: usize> PairLoop<'_, D> {
         r.v_sig = own.c;
         let mut on = terms.start::<EDAC, EXTRA>(&own);
         self.grid
-            .for_each_pair_buffered(&pr.x, &pr.x[a], own.h, zeta, buf, |b, r_ab, r2| {
+            .for_each_pair_buffered(&pr.x[a], own.h, zeta, buf, |b, r_ab, r2| {
                 let hb = if FIXED_H { own.h } else { partners.h[b] };
                 // Whether b is a's own neighbour, once within the pair's reach.
                 let own_neighbour = if FIXED_H {

@@ -182,7 +182,8 @@ impl<const D: usize> Simulation<D> {
     /// velocities and the mirrored velocities of the current ghosts. They are made in place
     /// of `p.v` (empty meanwhile; `f` reads them from its argument), and the fluid's and the
     /// ghosts' own are put back after: a copy of the fluid's velocities rather than of every
-    /// particle's, as the walls are most of a 3D tank.
+    /// particle's, as the walls are most of a 3D tank. The grid's copy of the positions is
+    /// released after `f` ([`CellGrid::release_positions`]).
     pub(crate) fn with_force_velocities<R>(
         &mut self,
         predict: Option<f64>,
@@ -202,6 +203,10 @@ impl<const D: usize> Simulation<D> {
         let ghosts = vel[persistent..].to_vec();
         self.cfg.domain.mirror_velocities(&self.p, &mut vel);
         let out = f(self, &vel);
+        if let Some(grid) = self.grid.as_mut() {
+            // The force pass is done: a frame or the next step needs no copy of the positions.
+            grid.release_positions();
+        }
         if let Some(kept) = fluid {
             vel[..n].copy_from_slice(&kept);
         }
