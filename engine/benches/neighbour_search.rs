@@ -72,7 +72,7 @@ fn pairs<const D: usize>(bencher: divan::Bencher, n: usize) {
                 .into_par_iter()
                 .map_init(Vec::new, |buf, a| {
                     let mut s = 0.0;
-                    g.for_each_pair_buffered(&x[a], H, ZETA, buf, |_, _, r2| {
+                    g.for_each_pair_buffered(&x, &x[a], H, ZETA, buf, |_, _, r2| {
                         if r2 > 0.0 {
                             s += 1.0 / r2;
                         }

@@ -7,12 +7,12 @@
 //! which is exact while the radius is at most half the periodic width.
 
 use rayon::prelude::*;
-use wide::{f64x4, CmpLt};
+use wide::{f32x4, CmpLt};
 
 use crate::particles::{Vector, PAR_MIN_LEN};
 
 /// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: its place in the grid's
-/// cell order (its index is `order` there, its position the grid's copy).
+/// cell order (its index is `order` there).
 pub type Candidate = u32;
 
 /// Cells over an axis-aligned box.
@@ -30,10 +30,14 @@ pub struct CellGrid<const D: usize> {
     /// `order[start[c]..start[c + 1]]` are the particles of cell `c`.
     start: Vec<u32>,
     order: Vec<u32>,
-    /// The positions the grid was built from, in cell order and one array per axis:
-    /// `xs[k][i]` is coordinate k of particle `order[i]`. The pair search reads a row of cells
-    /// as consecutive values, four at a time, instead of through `order`.
-    xs: [Vec<f64>; D],
+    /// The positions the grid was built from, in cell order, one array per axis, relative to
+    /// `lo` and rounded to f32: `xs[k][i]` is coordinate k of particle `order[i]`. The pair
+    /// search reads a row of cells as consecutive values, four at a time, to test which
+    /// particles may be in reach; those that may are then measured exactly from the positions.
+    xs: [Vec<f32>; D],
+    /// How far the distance from the f32 positions may be from the exact one, at most: the
+    /// f32 test takes the reach plus this.
+    slack: f64,
     /// Largest smoothing length of each cell's particles (empty unless built with h, and when
     /// all particles have one h, `h_max`).
     cell_h: Vec<f64>,
@@ -104,6 +108,7 @@ impl<const D: usize> CellGrid<D> {
             start: Vec::new(),
             order: Vec::new(),
             xs: std::array::from_fn(|_| Vec::new()),
+            slack: 0.0,
             cell_h: Vec::new(),
             h_max: 0.0,
             one_h: false,
@@ -119,9 +124,10 @@ impl<const D: usize> CellGrid<D> {
             order
                 .par_iter()
                 .with_min_len(PAR_MIN_LEN)
-                .map(|&j| x[j as usize][k])
+                .map(|&j| (x[j as usize][k] - lo[k]) as f32)
                 .collect()
         });
+        grid.slack = f32_slack::<D>(x, &lo);
         grid.start = start;
         grid.order = order;
         if let Some(h) = h {
@@ -395,6 +401,7 @@ impl<const D: usize> CellGrid<D> {
     #[inline]
     pub fn for_each_pair_buffered(
         &self,
+        x: &[Vector<D>],
         xa: &Vector<D>,
         h_a: f64,
         zeta: f64,
@@ -416,6 +423,7 @@ impl<const D: usize> CellGrid<D> {
         };
         // Rows: the stencil with axis 0 pinned to its first cell.
         ranges[0] = AxisRange { first: 0, len: 1 };
+        let a: [f32x4; D] = std::array::from_fn(|k| f32x4::splat((xa[k] - self.lo[k]) as f32));
         let mut n = 0;
         self.for_each_cell(&ranges, |row, coords| {
             let d2 = self.cell_distance2_from(xa, coords, 1);
@@ -438,47 +446,46 @@ impl<const D: usize> CellGrid<D> {
                 if buf.len() < n + (e - s) {
                     buf.resize(n + (e - s), 0);
                 }
+                // Rounded up past the f32 rounding of the square (relative 2⁻²⁴).
+                let limit = ((r + self.slack) * (1.0 + 1e-6)).powi(2) as f32;
                 n = if self.any_periodic {
-                    self.gather_periodic(xa, s..e, r2max, buf, n)
+                    self.gather_periodic(xa, s..e, limit, buf, n)
                 } else {
-                    self.gather(xa, s..e, r2max, buf, n)
+                    self.gather(&a, s..e, limit, buf, n)
                 };
             }
         });
+        // The candidates measured exactly: those within the largest reach are offered, a
+        // superset of those within their run's (the caller's pair radius decides).
         for &i in &buf[..n] {
-            let i = i as usize;
-            let d = self.separation(xa, &self.position(i));
-            f(self.order[i] as usize, d, d.norm_squared());
+            let j = self.order[i as usize] as usize;
+            let d = self.separation(xa, &x[j]);
+            let r2 = d.norm_squared();
+            if r2 < reach * reach {
+                f(j, d, r2);
+            }
         }
     }
 
-    /// The position of the particle at place `i` of the cell order.
-    #[inline(always)]
-    fn position(&self, i: usize) -> Vector<D> {
-        Vector::from_fn(|k, _| self.xs[k][i])
-    }
-
     /// Writes every place of `run` (of the cell order) into `buf` from `n` on, advancing past
-    /// those nearer to `xa` than √`r2max`; returns the new count. Four places at a time: the
-    /// separations and `|r|²` in the lanes of `f64x4` (each lane the scalar's IEEE operations in
-    /// the scalar's order, so the same test), then the four places written and the count
-    /// advanced by the mask, without a branch.
+    /// those nearer to `a` (the f32 position of particle a, in every lane) than √`limit`;
+    /// returns the new count. Four places at a time in the lanes of `f32x4`, then the four
+    /// places written and the count advanced by the mask, without a branch.
     #[inline(always)]
     fn gather(
         &self,
-        xa: &Vector<D>,
+        a: &[f32x4; D],
         run: std::ops::Range<usize>,
-        r2max: f64,
+        limit: f32,
         buf: &mut [Candidate],
         mut n: usize,
     ) -> usize {
-        let a: [f64x4; D] = std::array::from_fn(|k| f64x4::splat(xa[k]));
-        let limit = f64x4::splat(r2max);
+        let limit4 = f32x4::splat(limit);
         let packed_end = run.start + (run.end - run.start) / 4 * 4;
         for i in (run.start..packed_end).step_by(4) {
             let lanes = |k: usize| {
-                let c: [f64; 4] = self.xs[k][i..i + 4].try_into().expect("four places");
-                a[k] - f64x4::from(c)
+                let c: [f32; 4] = self.xs[k][i..i + 4].try_into().expect("four places");
+                a[k] - f32x4::from(c)
             };
             let d = lanes(0);
             let mut r2 = d * d;
@@ -486,34 +493,52 @@ impl<const D: usize> CellGrid<D> {
                 let d = lanes(k);
                 r2 += d * d;
             }
-            let mask = r2.cmp_lt(limit).move_mask() as usize;
+            let mask = r2.cmp_lt(limit4).move_mask() as usize;
             for lane in 0..4 {
                 buf[n] = (i + lane) as Candidate;
                 n += (mask >> lane) & 1;
             }
         }
         for i in packed_end..run.end {
-            let r2 = (xa - self.position(i)).norm_squared();
+            let mut r2 = 0.0f32;
+            for k in 0..D {
+                let d = a[k].to_array()[0] - self.xs[k][i];
+                r2 += d * d;
+            }
             buf[n] = i as Candidate;
-            n += usize::from(r2 < r2max);
+            n += usize::from(r2 < limit);
         }
         n
     }
 
-    /// As [`CellGrid::gather`], one place at a time with the minimum image.
+    /// As [`CellGrid::gather`], one place at a time with the minimum image (in f32, from the
+    /// f32 widths).
     #[inline(always)]
     fn gather_periodic(
         &self,
         xa: &Vector<D>,
         run: std::ops::Range<usize>,
-        r2max: f64,
+        limit: f32,
         buf: &mut [Candidate],
         mut n: usize,
     ) -> usize {
+        let a: [f32; D] = std::array::from_fn(|k| (xa[k] - self.lo[k]) as f32);
         for i in run {
-            let r2 = self.separation(xa, &self.position(i)).norm_squared();
+            let mut r2 = 0.0f32;
+            for k in 0..D {
+                let mut d = a[k] - self.xs[k][i];
+                if self.periodic[k] {
+                    let w = self.width[k] as f32;
+                    if d > 0.5 * w {
+                        d -= w;
+                    } else if d < -0.5 * w {
+                        d += w;
+                    }
+                }
+                r2 += d * d;
+            }
             buf[n] = i as Candidate;
-            n += usize::from(r2 < r2max);
+            n += usize::from(r2 < limit);
         }
         n
     }
@@ -606,6 +631,20 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     (start, order)
 }
 
+/// An upper bound on how far a distance measured between the f32 positions of the grid (each
+/// coordinate relative to `lo` and rounded to f32) is from the exact one. Each rounded
+/// coordinate is within `|x − lo| 2⁻²⁴` of its value, so a separation along an axis is within
+/// `2 X 2⁻²⁴` (X the largest `|x − lo|`), plus the subtraction's own rounding; the distance
+/// within √D times that. Taken twice over, and for a periodic axis with its width too.
+fn f32_slack<const D: usize>(x: &[Vector<D>], lo: &Vector<D>) -> f64 {
+    let far = x
+        .par_iter()
+        .with_min_len(PAR_MIN_LEN)
+        .map(|p| (0..D).map(|k| (p[k] - lo[k]).abs()).fold(0.0, f64::max))
+        .reduce(|| 0.0, f64::max);
+    2.0 * (D as f64).sqrt() * 4.0 * far * f64::from(f32::EPSILON)
+}
+
 /// A piece of a slice and the index of its first element in the whole.
 type Piece<'a, T> = (usize, &'a mut [T]);
 
@@ -662,7 +701,7 @@ mod tests {
                 }
             });
             let mut buffered = Vec::new();
-            grid.for_each_pair_buffered(&x[a], ra, 1.0, &mut Vec::new(), |j, _, r2| {
+            grid.for_each_pair_buffered(&x, &x[a], ra, 1.0, &mut Vec::new(), |j, _, r2| {
                 if within(j, r2) {
                     buffered.push((j, r2));
                 }
@@ -743,7 +782,42 @@ mod tests {
         let mut seen = 0;
         grid.for_each_within(&x, &x[0], 0.1, |_, _, _| seen += 1);
         assert_eq!(seen, 2);
-        grid.for_each_pair_buffered(&x[0], 0.1, 1.0, &mut Vec::new(), |_, _, _| {});
+        grid.for_each_pair_buffered(&x, &x[0], 0.1, 1.0, &mut Vec::new(), |_, _, _| {});
+    }
+
+    /// Partners just inside and just outside the radius, far from the grid's corner, where
+    /// the f32 positions of the pair search are coarsest: the search offers exactly those
+    /// inside.
+    #[test]
+    fn the_pair_search_is_exact_at_the_radius_far_from_the_corner() {
+        let radius: f64 = 0.02;
+        let lo = Vector::<3>::zeros();
+        let hi = Vector::<3>::repeat(4000.0);
+        let centre = Vector::<3>::new(3999.3, 2000.1, 3000.7);
+        let mut x = vec![centre];
+        for k in 0..3 {
+            for s in [-1.0, 1.0] {
+                for f in [1.0 - 1e-9, 1.0 - 1e-10, 1.0 + 1e-10, 1.0 + 1e-9] {
+                    let mut p = centre;
+                    p[k] += s * radius * f;
+                    x.push(p);
+                }
+            }
+        }
+        let h = vec![radius; x.len()];
+        let grid = CellGrid::build_with_h(&x, Some(&h), lo, hi, [false; 3], radius);
+        let mut offered = Vec::new();
+        grid.for_each_pair_buffered(&x, &x[0], radius, 1.0, &mut Vec::new(), |j, _, r2| {
+            if r2 < radius * radius {
+                offered.push(j);
+            }
+        });
+        let inside: Vec<usize> = (0..x.len())
+            .filter(|&j| (x[0] - x[j]).norm_squared() < radius * radius)
+            .collect();
+        // Half of them inside (f64 keeps 4.5e-11 of the radius here), half outside.
+        assert_eq!(inside.len(), 1 + 12, "partners just inside: {inside:?}");
+        assert_eq!(offered, inside);
     }
 
     #[test]

@@ -75,7 +75,7 @@ pub fn body_forces<const D: usize>(
         let mut partners = Vec::new();
         for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
             partners.clear();
-            grid.for_each_pair_buffered(&p.x[a], h_max, zeta, buf, |b, _r_ab, r2| {
+            grid.for_each_pair_buffered(&p.x, &p.x[a], h_max, zeta, buf, |b, _r_ab, r2| {
                 if r2 > 0.0 && body_of(b).is_some_and(|id| bodies.iter().any(|x| x.0 == id)) {
                     partners.push(b);
                 }

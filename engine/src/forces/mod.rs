@@ -210,7 +210,7 @@ impl<const D: usize> PairLoop<'_, D> {
         r.v_sig = own.c;
         let mut on = terms.start::<EDAC, EXTRA>(&own);
         self.grid
-            .for_each_pair_buffered(&pr.x[a], own.h, zeta, buf, |b, r_ab, r2| {
+            .for_each_pair_buffered(&pr.x, &pr.x[a], own.h, zeta, buf, |b, r_ab, r2| {
                 let hb = if FIXED_H { own.h } else { partners.h[b] };
                 // Whether b is a's own neighbour, once within the pair's reach.
                 let own_neighbour = if FIXED_H {
