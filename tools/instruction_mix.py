@@ -10,7 +10,8 @@ arithmetic, scalar or packed, and the flops they did.
 Callgrind counts the executions of every instruction address (`--dump-instr=yes`);
 `objdump -d` names the instruction at each address. Flops: an add, subtract, multiply,
 divide, square root, minimum or maximum counts one per lane, a fused multiply-add two per
-lane (lanes: 1 for `…sd`, 2 for `…pd` on xmm, 4 on ymm). Comparisons, moves, conversions
+lane (lanes: 1 for `…sd` and `…ss`, 2 for `…pd` and 4 for `…ps` on xmm, twice that on
+ymm). Comparisons, moves, conversions
 and logic are not flops.
 """
 
@@ -21,8 +22,8 @@ import subprocess
 import sys
 from collections import Counter, defaultdict
 
-ARITH = re.compile(r"^v?(add|sub|mul|div|sqrt|min|max)(s|p)d$")
-FMA = re.compile(r"^vf(n?)m(add|sub)(132|213|231)(s|p)d$")
+ARITH = re.compile(r"^v?(add|sub|mul|div|sqrt|min|max)(s|p)(d|s)$")
+FMA = re.compile(r"^vf(n?)m(add|sub)(132|213|231)(s|p)(d|s)$")
 
 
 def flops_of(mnemonic, operands):
@@ -31,11 +32,11 @@ def flops_of(mnemonic, operands):
     f = FMA.match(mnemonic)
     if not m and not f:
         return None
-    kind = (m.group(2) if m else f.group(4))
+    kind, width = (m.group(2), m.group(3)) if m else (f.group(4), f.group(5))
     per_lane = 2 if f else 1
     if kind == "s":
         return per_lane, False
-    lanes = 4 if "%ymm" in operands else 2
+    lanes = (4 if "%ymm" in operands else 2) * (2 if width == "s" else 1)
     return per_lane * lanes, True
 
 
