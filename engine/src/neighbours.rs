@@ -15,6 +15,22 @@ use crate::particles::{Vector, PAR_MIN_LEN};
 /// cell order (its index is `order` there).
 pub type Candidate = u32;
 
+/// The cells of a grid from which a search may meet a particle of some kind
+/// ([`CellGrid::near_below`]).
+#[derive(Debug)]
+pub struct NearCells<'a, const D: usize> {
+    grid: &'a CellGrid<D>,
+    near: Vec<bool>,
+}
+
+impl<const D: usize> NearCells<'_, D> {
+    /// Whether a search from `xa` may meet one.
+    #[inline]
+    pub fn may_meet(&self, xa: &Vector<D>) -> bool {
+        self.near[self.grid.cell_of(xa)]
+    }
+}
+
 /// Cells over an axis-aligned box.
 #[derive(Debug, Clone)]
 pub struct CellGrid<const D: usize> {
@@ -234,9 +250,7 @@ impl<const D: usize> CellGrid<D> {
         for k in 0..D {
             let n = self.dims[k];
             let c = self.coord(xa, k);
-            let x = radius * self.inv_side[k];
-            let t = x as i64; // x ≥ 0; signed, as in `coord`
-            let reach = (t + i64::from((t as f64) < x)) as usize; // ceil
+            let reach = self.reach_in_cells(radius, k);
             out[k] = if self.periodic[k] {
                 if 2 * reach + 1 >= n {
                     AxisRange { first: 0, len: n }
@@ -255,6 +269,56 @@ impl<const D: usize> CellGrid<D> {
             };
         }
         out
+    }
+
+    /// How many cells a search of `radius` spans along axis `k` either side of its own.
+    #[inline]
+    fn reach_in_cells(&self, radius: f64, k: usize) -> usize {
+        let x = radius * self.inv_side[k];
+        let t = x as i64; // x ≥ 0; signed, as in `coord`
+        (t + i64::from((t as f64) < x)) as usize // ceil
+    }
+
+    /// The cells from which a search of at most `radius` may meet a particle with index below
+    /// `limit` (the fluid, which comes first): those holding one, widened along each axis by
+    /// the cells such a search spans (as [`CellGrid::for_each_within_below`] visits them:
+    /// wrapped on periodic axes, clipped at the others' ends). A search from any other cell
+    /// finds nothing, so it need not be made.
+    pub fn near_below(&self, limit: usize, radius: f64) -> NearCells<'_, D> {
+        let ncells = self.start.len() - 1;
+        let mut near: Vec<bool> = (0..ncells)
+            .map(|c| {
+                let s = self.start[c] as usize;
+                s < self.start[c + 1] as usize && (self.order[s] as usize) < limit
+            })
+            .collect();
+        let mut stride = 1;
+        for k in 0..D {
+            let n = self.dims[k];
+            let reach = self.reach_in_cells(radius, k);
+            if reach > 0 {
+                let whole = self.periodic[k] && 2 * reach + 1 >= n;
+                let from = near.clone();
+                for c in (0..ncells).filter(|&c| from[c]) {
+                    let ck = (c / stride) % n;
+                    let line = c - ck * stride;
+                    let (first, len) = if whole {
+                        (0, n)
+                    } else if self.periodic[k] {
+                        ((ck + n - reach) % n, 2 * reach + 1)
+                    } else {
+                        let first = ck.saturating_sub(reach);
+                        (first, (ck + reach).min(n - 1) - first + 1)
+                    };
+                    for o in 0..len {
+                        let t = (first + o) % n;
+                        near[line + t * stride] = true;
+                    }
+                }
+            }
+            stride *= n;
+        }
+        NearCells { grid: self, near }
     }
 
     /// Squared distance from `xa` to the nearest point of cell `coords` (minimum image).
@@ -710,6 +774,15 @@ mod tests {
                 buffered, cell_by_cell,
                 "buffered pair search of particle {a}"
             );
+            // A search that finds a particle below the limit starts from a cell near one.
+            let limit = x.len() / 2;
+            let near = grid.near_below(limit, rmax);
+            let mut below = 0;
+            grid.for_each_within_below(&x, &x[a], ra, limit, |_, _, _| below += 1);
+            assert!(
+                below == 0 || near.may_meet(&x[a]),
+                "particle {a} is near {below}"
+            );
             let mut found = Vec::new();
             grid.for_each_within(&x, &x[a], ra, |j, r, r2| {
                 assert!((r2 - r.norm_squared()).abs() < 1e-15);
@@ -818,6 +891,58 @@ mod tests {
         // Half of them inside (f64 keeps 4.5e-11 of the radius here), half outside.
         assert_eq!(inside.len(), 1 + 12, "partners just inside: {inside:?}");
         assert_eq!(offered, inside);
+    }
+
+    /// Fluid (the first particles) in a few places, the others on a lattice around: every
+    /// search that meets fluid starts from a cell `near_below` marks, across a periodic seam
+    /// too, and most cells far from the fluid are not marked.
+    fn near_cells_hold_every_search_that_meets_fluid<const D: usize>(periodic: [bool; D]) {
+        let fluid = [[0.02; 3], [0.5, 0.97, 0.5], [0.31, 0.62, 0.08]];
+        let mut x: Vec<Vector<D>> = fluid
+            .iter()
+            .map(|p| Vector::<D>::from_fn(|k, _| p[k]))
+            .collect();
+        let steps: usize = if D == 3 { 20 } else { 60 };
+        let total = steps.pow(D as u32);
+        for i in 0..total {
+            x.push(Vector::<D>::from_fn(|k, _| {
+                let c = (i / steps.pow(k as u32)) % steps;
+                (c as f64 + 0.5) / steps as f64
+            }));
+        }
+        let radius = 0.07;
+        let grid = CellGrid::build(&x, Vector::zeros(), Vector::repeat(1.0), periodic, 0.05);
+        let near = grid.near_below(fluid.len(), radius);
+        let mut skipped = 0;
+        for xa in &x {
+            let mut met = 0;
+            grid.for_each_within_below(&x, xa, radius, fluid.len(), |_, _, _| met += 1);
+            if near.may_meet(xa) {
+                continue;
+            }
+            assert_eq!(
+                met, 0,
+                "a search from {xa:?} meets fluid from an unmarked cell"
+            );
+            skipped += 1;
+        }
+        assert!(
+            skipped > x.len() / 2,
+            "only {skipped} of {} unmarked",
+            x.len()
+        );
+    }
+
+    #[test]
+    fn near_cells_2d() {
+        near_cells_hold_every_search_that_meets_fluid::<2>([false, false]);
+        near_cells_hold_every_search_that_meets_fluid::<2>([true, true]);
+    }
+
+    #[test]
+    fn near_cells_3d() {
+        near_cells_hold_every_search_that_meets_fluid::<3>([false, true, false]);
+        near_cells_hold_every_search_that_meets_fluid::<3>([true, true, true]);
     }
 
     #[test]

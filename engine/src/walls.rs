@@ -66,19 +66,24 @@ pub fn update<const D: usize>(
         )),
         Eos::IdealGas(_) => None,
     };
+    // Most wall particles of a 3D tank have no fluid within reach: their search is not made.
+    let reach = kernel.support() * h[n..n + nw].iter().copied().fold(0.0, f64::max);
+    let near_fluid = grid.near_below(n, reach);
     let state_of = |w: usize| {
         let h = h[w];
         let mut sums = WallSums::<D>::new();
         let mut u_sum = 0.0;
         // Fluid only (indices below n): cells of wall particles are skipped at once.
         let support = kernel.support() * h;
-        grid.for_each_within_below(x, &x[w], support, n, |f, r_wf, r2| {
-            let wf = kernel.w(r2.sqrt(), h, D);
-            sums.add(wf, p_f[f], rho_f[f], &r_wf, &vel[f]);
-            if has_u {
-                u_sum += u_f[f] * wf;
-            }
-        });
+        if near_fluid.may_meet(&x[w]) {
+            grid.for_each_within_below(x, &x[w], support, n, |f, r_wf, r2| {
+                let wf = kernel.w(r2.sqrt(), h, D);
+                sums.add(wf, p_f[f], rho_f[f], &r_wf, &vel[f]);
+                if has_u {
+                    u_sum += u_f[f] * wf;
+                }
+            });
+        }
         let v_wall = sums.no_slip_velocity(&vel[w]);
         match terms.eos {
             Eos::Tait(t) => {
