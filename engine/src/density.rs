@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::cancel::Cancel;
 use crate::error::EngineError;
 use crate::kernel::Kernel;
-use crate::neighbours::CellGrid;
+use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::Particles;
 
 const MAX_ITERATIONS: usize = 60;
@@ -60,12 +60,12 @@ fn sums<const D: usize>(
     p: &Particles<D>,
     grid: &CellGrid<D>,
     kernel: Kernel,
-    a: usize,
-    h: f64,
+    (a, h): (usize, f64),
+    buf: &mut Vec<Candidate>,
 ) -> (f64, f64) {
     let mut rho = 0.0;
     let mut drho_dh = 0.0;
-    grid.for_each_within(&p.x, &p.x[a], kernel.support() * h, |j, _, r2| {
+    grid.for_each_within_buffered(&p.x, &p.x[a], kernel.support() * h, buf, |j, _, r2| {
         let k = kernel.eval(r2.sqrt(), h, D);
         rho += p.m[j] * k.w;
         drho_dh += p.m[j] * k.dw_dh;
@@ -95,7 +95,7 @@ pub fn summation<const D: usize>(
     let stopped = AtomicBool::new(false);
     let solved: Vec<Result<Solved, EngineError>> = (0..n)
         .into_par_iter()
-        .map(|a| {
+        .map_init(Vec::new, |buf, a| {
             if a.is_multiple_of(CANCEL_POLL) && cancel.requested() {
                 stopped.store(true, Ordering::Relaxed);
             }
@@ -103,7 +103,7 @@ pub fn summation<const D: usize>(
                 return Err(EngineError::Cancelled { step });
             }
             let Some(tol) = tolerance else {
-                let (rho, _) = sums(pr, grid, kernel, a, pr.h[a]);
+                let (rho, _) = sums(pr, grid, kernel, (a, pr.h[a]), buf);
                 return Ok(Solved {
                     rho,
                     h: pr.h[a],
@@ -114,7 +114,7 @@ pub fn summation<const D: usize>(
             let m = pr.m[a];
             let mut h = pr.h[a].min(h_cap);
             for _ in 0..MAX_ITERATIONS {
-                let (rho, drho_dh) = sums(pr, grid, kernel, a, h);
+                let (rho, drho_dh) = sums(pr, grid, kernel, (a, h), buf);
                 let rho_h = m * (eta / h).powi(D as i32);
                 let f = rho - rho_h;
                 let fp = drho_dh + d * rho_h / h;
@@ -179,12 +179,18 @@ pub fn shepard<const D: usize>(p: &mut Particles<D>, grid: &CellGrid<D>, kernel:
     let pr: &Particles<D> = p;
     let norm: Vec<f64> = (0..pr.n_real)
         .into_par_iter()
-        .map(|a| {
+        .map_init(Vec::new, |buf, a| {
             let h = pr.h[a];
             let mut s = 0.0;
-            grid.for_each_within(&pr.x, &pr.x[a], kernel.support() * h, |j, _, r2| {
-                s += pr.m[j] / pr.rho[j] * kernel.w(r2.sqrt(), h, D);
-            });
+            grid.for_each_within_buffered(
+                &pr.x,
+                &pr.x[a],
+                kernel.support() * h,
+                buf,
+                |j, _, r2| {
+                    s += pr.m[j] / pr.rho[j] * kernel.w(r2.sqrt(), h, D);
+                },
+            );
             s
         })
         .collect();

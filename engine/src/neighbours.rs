@@ -7,7 +7,7 @@
 //! which is exact while the radius is at most half the periodic width.
 
 use rayon::prelude::*;
-use wide::{f32x4, CmpLt};
+use wide::{f32x4, CmpGt, CmpLt};
 
 use crate::particles::{Vector, PAR_MIN_LEN};
 
@@ -143,7 +143,7 @@ impl<const D: usize> CellGrid<D> {
                 .map(|&j| (x[j as usize][k] - lo[k]) as f32)
                 .collect()
         });
-        grid.slack = f32_slack::<D>(x, &lo);
+        grid.slack = f32_slack::<D>(x, &lo, &width);
         grid.start = start;
         grid.order = order;
         if let Some(h) = h {
@@ -472,12 +472,73 @@ impl<const D: usize> CellGrid<D> {
         buf: &mut Vec<Candidate>,
         mut f: impl FnMut(usize, Vector<D>, f64),
     ) {
+        let reach = zeta * h_a.max(self.h_max);
+        let n = self.gather_rows(xa, reach, buf, |c0, len| {
+            let h_run = if self.cell_h.is_empty() {
+                h_a.max(self.h_max)
+            } else {
+                self.cell_h[c0..c0 + len].iter().fold(h_a, |m, &h| m.max(h))
+            };
+            zeta * h_run
+        });
+        // The candidates measured exactly: those within the largest reach are offered, a
+        // superset of those within their run's (the caller's pair radius decides).
+        self.offer(x, xa, reach * reach, &buf[..n], &mut f);
+    }
+
+    /// As [`CellGrid::for_each_within`], the same particles in the same order, through the
+    /// rows and the f32 test of [`CellGrid::for_each_pair_buffered`]: for a grid whose
+    /// positions are those of `x` and not released.
+    #[inline]
+    pub fn for_each_within_buffered(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        radius: f64,
+        buf: &mut Vec<Candidate>,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let n = self.gather_rows(xa, radius, buf, |_, _| radius);
+        self.offer(x, xa, radius * radius, &buf[..n], &mut f);
+    }
+
+    /// Calls `f(j, r_aj, |r_aj|²)` for each candidate place of `places` whose exact distance
+    /// is below √`r2max`, in their order.
+    #[inline(always)]
+    fn offer(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        r2max: f64,
+        places: &[Candidate],
+        f: &mut impl FnMut(usize, Vector<D>, f64),
+    ) {
+        for &i in places {
+            let j = self.order[i as usize] as usize;
+            let d = self.separation(xa, &x[j]);
+            let r2 = d.norm_squared();
+            if r2 < r2max {
+                f(j, d, r2);
+            }
+        }
+    }
+
+    /// Gathers into `buf` the places (of the cell order) of every particle that may lie within
+    /// `radius_of(first cell, cells)` of `xa`, over the rows of the stencil of `reach` (the
+    /// largest such radius), each row's cells along axis 0 as one run; returns their count.
+    #[inline(always)]
+    fn gather_rows(
+        &self,
+        xa: &Vector<D>,
+        reach: f64,
+        buf: &mut Vec<Candidate>,
+        radius_of: impl Fn(usize, usize) -> f64,
+    ) -> usize {
         assert_eq!(
             self.xs[0].len(),
             self.order.len(),
             "a pair search on a grid whose positions were released"
         );
-        let reach = zeta * h_a.max(self.h_max);
         let mut ranges = self.ranges(xa, reach);
         let (n0, r0) = (self.dims[0], ranges[0]);
         let runs = if r0.first + r0.len <= n0 {
@@ -496,15 +557,9 @@ impl<const D: usize> CellGrid<D> {
                     continue;
                 }
                 let c0 = row + first;
-                let h_run = if self.cell_h.is_empty() {
-                    h_a.max(self.h_max)
-                } else {
-                    self.cell_h[c0..c0 + len].iter().fold(h_a, |m, &h| m.max(h))
-                };
-                let r = zeta * h_run;
-                let r2max = r * r;
+                let r = radius_of(c0, len);
                 let (s, e) = (self.start[c0] as usize, self.start[c0 + len] as usize);
-                if s == e || d2 >= r2max {
+                if s == e || d2 >= r * r {
                     continue;
                 }
                 if buf.len() < n + (e - s) {
@@ -513,30 +568,23 @@ impl<const D: usize> CellGrid<D> {
                 // Rounded up past the f32 rounding of the square (relative 2⁻²⁴).
                 let limit = ((r + self.slack) * (1.0 + 1e-6)).powi(2) as f32;
                 n = if self.any_periodic {
-                    self.gather_periodic(xa, s..e, limit, buf, n)
+                    self.gather::<true>(&a, s..e, limit, buf, n)
                 } else {
-                    self.gather(&a, s..e, limit, buf, n)
+                    self.gather::<false>(&a, s..e, limit, buf, n)
                 };
             }
         });
-        // The candidates measured exactly: those within the largest reach are offered, a
-        // superset of those within their run's (the caller's pair radius decides).
-        for &i in &buf[..n] {
-            let j = self.order[i as usize] as usize;
-            let d = self.separation(xa, &x[j]);
-            let r2 = d.norm_squared();
-            if r2 < reach * reach {
-                f(j, d, r2);
-            }
-        }
+        n
     }
 
     /// Writes every place of `run` (of the cell order) into `buf` from `n` on, advancing past
     /// those nearer to `a` (the f32 position of particle a, in every lane) than √`limit`;
     /// returns the new count. Four places at a time in the lanes of `f32x4`, then the four
-    /// places written and the count advanced by the mask, without a branch.
+    /// places written and the count advanced by the mask, without a branch. `PERIODIC`: each
+    /// separation along a periodic axis wrapped to its nearer image (in f32, from the f32
+    /// width; the slack covers it).
     #[inline(always)]
-    fn gather(
+    fn gather<const PERIODIC: bool>(
         &self,
         a: &[f32x4; D],
         run: std::ops::Range<usize>,
@@ -545,11 +593,21 @@ impl<const D: usize> CellGrid<D> {
         mut n: usize,
     ) -> usize {
         let limit4 = f32x4::splat(limit);
+        let width: [f32; D] = std::array::from_fn(|k| self.width[k] as f32);
+        let wrap = |k: usize, d: f32x4| {
+            if !PERIODIC || !self.periodic[k] {
+                return d;
+            }
+            let (w, half) = (f32x4::splat(width[k]), f32x4::splat(0.5 * width[k]));
+            let above = d.cmp_gt(half);
+            let below = d.cmp_lt(-half);
+            above.blend(d - w, below.blend(d + w, d))
+        };
         let packed_end = run.start + (run.end - run.start) / 4 * 4;
         for i in (run.start..packed_end).step_by(4) {
             let lanes = |k: usize| {
                 let c: [f32; 4] = self.xs[k][i..i + 4].try_into().expect("four places");
-                a[k] - f32x4::from(c)
+                wrap(k, a[k] - f32x4::from(c))
             };
             let d = lanes(0);
             let mut r2 = d * d;
@@ -566,37 +624,12 @@ impl<const D: usize> CellGrid<D> {
         for i in packed_end..run.end {
             let mut r2 = 0.0f32;
             for k in 0..D {
-                let d = a[k].to_array()[0] - self.xs[k][i];
-                r2 += d * d;
-            }
-            buf[n] = i as Candidate;
-            n += usize::from(r2 < limit);
-        }
-        n
-    }
-
-    /// As [`CellGrid::gather`], one place at a time with the minimum image (in f32, from the
-    /// f32 widths).
-    #[inline(always)]
-    fn gather_periodic(
-        &self,
-        xa: &Vector<D>,
-        run: std::ops::Range<usize>,
-        limit: f32,
-        buf: &mut [Candidate],
-        mut n: usize,
-    ) -> usize {
-        let a: [f32; D] = std::array::from_fn(|k| (xa[k] - self.lo[k]) as f32);
-        for i in run {
-            let mut r2 = 0.0f32;
-            for k in 0..D {
-                let mut d = a[k] - self.xs[k][i];
-                if self.periodic[k] {
-                    let w = self.width[k] as f32;
-                    if d > 0.5 * w {
-                        d -= w;
-                    } else if d < -0.5 * w {
-                        d += w;
+                let mut d = a[k].to_array()[0] - self.xs[k][i];
+                if PERIODIC && self.periodic[k] {
+                    if d > 0.5 * width[k] {
+                        d -= width[k];
+                    } else if d < -0.5 * width[k] {
+                        d += width[k];
                     }
                 }
                 r2 += d * d;
@@ -699,13 +732,15 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
 /// coordinate relative to `lo` and rounded to f32) is from the exact one. Each rounded
 /// coordinate is within `|x − lo| 2⁻²⁴` of its value, so a separation along an axis is within
 /// `2 X 2⁻²⁴` (X the largest `|x − lo|`), plus the subtraction's own rounding; the distance
-/// within √D times that. Taken twice over, and for a periodic axis with its width too.
-fn f32_slack<const D: usize>(x: &[Vector<D>], lo: &Vector<D>) -> f64 {
+/// within √D times that. Taken twice over, and with X at least the widest axis, which bounds
+/// the rounding of a periodic width and of its wrap.
+fn f32_slack<const D: usize>(x: &[Vector<D>], lo: &Vector<D>, width: &Vector<D>) -> f64 {
     let far = x
         .par_iter()
         .with_min_len(PAR_MIN_LEN)
         .map(|p| (0..D).map(|k| (p[k] - lo[k]).abs()).fold(0.0, f64::max))
-        .reduce(|| 0.0, f64::max);
+        .reduce(|| 0.0, f64::max)
+        .max(width.max());
     2.0 * (D as f64).sqrt() * 4.0 * far * f64::from(f32::EPSILON)
 }
 
@@ -788,6 +823,14 @@ mod tests {
                 assert!((r2 - r.norm_squared()).abs() < 1e-15);
                 found.push(j);
             });
+            // The buffered within-search: the same particles, order and separations.
+            let mut exact = Vec::new();
+            grid.for_each_within(&x, &x[a], ra, |j, r, r2| exact.push((j, r, r2)));
+            let mut buffered = Vec::new();
+            grid.for_each_within_buffered(&x, &x[a], ra, &mut Vec::new(), |j, r, r2| {
+                buffered.push((j, r, r2))
+            });
+            assert_eq!(buffered, exact, "buffered within-search of particle {a}");
             let n = found.len();
             found.sort_unstable();
             found.dedup();
@@ -859,38 +902,54 @@ mod tests {
     }
 
     /// Partners just inside and just outside the radius, far from the grid's corner, where
-    /// the f32 positions of the pair search are coarsest: the search offers exactly those
-    /// inside.
-    #[test]
-    fn the_pair_search_is_exact_at_the_radius_far_from_the_corner() {
+    /// the f32 positions of the pair search are coarsest, and across a periodic seam: the
+    /// searches offer exactly those inside.
+    fn exact_at_the_radius(periodic: [bool; 3], centre: Vector<3>) {
         let radius: f64 = 0.02;
         let lo = Vector::<3>::zeros();
         let hi = Vector::<3>::repeat(4000.0);
-        let centre = Vector::<3>::new(3999.3, 2000.1, 3000.7);
         let mut x = vec![centre];
         for k in 0..3 {
             for s in [-1.0, 1.0] {
                 for f in [1.0 - 1e-9, 1.0 - 1e-10, 1.0 + 1e-10, 1.0 + 1e-9] {
                     let mut p = centre;
                     p[k] += s * radius * f;
+                    if periodic[k] && p[k] >= 4000.0 {
+                        p[k] -= 4000.0;
+                    }
                     x.push(p);
                 }
             }
         }
         let h = vec![radius; x.len()];
-        let grid = CellGrid::build_with_h(&x, Some(&h), lo, hi, [false; 3], radius);
+        let grid = CellGrid::build_with_h(&x, Some(&h), lo, hi, periodic, radius);
+        let inside: Vec<usize> = (0..x.len())
+            .filter(|&j| grid.separation(&x[0], &x[j]).norm_squared() < radius * radius)
+            .collect();
+        // Half of them inside (f64 keeps 4.5e-11 of the radius here), half outside.
+        assert_eq!(inside.len(), 1 + 12, "partners just inside: {inside:?}");
         let mut offered = Vec::new();
         grid.for_each_pair_buffered(&x, &x[0], radius, 1.0, &mut Vec::new(), |j, _, r2| {
             if r2 < radius * radius {
                 offered.push(j);
             }
         });
-        let inside: Vec<usize> = (0..x.len())
-            .filter(|&j| (x[0] - x[j]).norm_squared() < radius * radius)
-            .collect();
-        // Half of them inside (f64 keeps 4.5e-11 of the radius here), half outside.
-        assert_eq!(inside.len(), 1 + 12, "partners just inside: {inside:?}");
-        assert_eq!(offered, inside);
+        offered.sort_unstable();
+        assert_eq!(offered, inside, "pair search");
+        let mut within = Vec::new();
+        grid.for_each_within_buffered(&x, &x[0], radius, &mut Vec::new(), |j, _, _| within.push(j));
+        within.sort_unstable();
+        assert_eq!(within, inside, "within-search");
+    }
+
+    #[test]
+    fn the_searches_are_exact_at_the_radius_far_from_the_corner() {
+        exact_at_the_radius([false; 3], Vector::<3>::from([3999.3, 2000.1, 3000.7]));
+        // Partners past the end of axis 0 wrap to its start.
+        exact_at_the_radius(
+            [true, false, true],
+            Vector::<3>::from([3999.99, 2000.1, 3000.7]),
+        );
     }
 
     /// Fluid (the first particles) in a few places, the others on a lattice around: every
