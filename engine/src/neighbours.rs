@@ -180,11 +180,12 @@ impl<const D: usize> CellGrid<D> {
         self.cell_h = cell_h;
     }
 
-    /// Frees the grid's copy of the positions, which only the pair search reads, once the
-    /// step's force passes are done. A simulation keeps its grid between steps, and the copy
-    /// would add 8·D bytes per particle to the peak at a frame; every evaluation builds a new
-    /// grid, so nothing is allocated twice. The searches that take the positions as an argument
-    /// still work; [`CellGrid::for_each_pair_buffered`] then needs a grid built afresh.
+    /// Frees the grid's f32 copy of the positions, which only the buffered searches read, once
+    /// the step's force passes are done. A simulation keeps its grid between steps, and the
+    /// copy would add 4·D bytes per particle to the peak at a frame; every evaluation builds a
+    /// new grid, so nothing is allocated twice. The unbuffered searches still work;
+    /// [`CellGrid::for_each_pair_buffered`] and [`CellGrid::for_each_within_buffered`] then
+    /// need a grid built afresh.
     pub fn release_positions(&mut self) {
         self.xs = std::array::from_fn(|_| Vec::new());
     }
