@@ -48,7 +48,7 @@ fn recorded(dir: &Path) -> (PathBuf, Recording) {
 }
 
 /// The walls of frame `f`: the latest boundary frame at or before its time.
-fn walls_of<'r>(rec: &'r Recording, f: &Frame) -> &'r Frame {
+fn walls_of<'r>(rec: &'r Recording, f: &Frame) -> &'r Frame<'static> {
     rec.boundary
         .iter()
         .rev()
@@ -157,7 +157,7 @@ fn vtk_reads(file: &Path) -> Option<serde_json::Value> {
 }
 
 /// Where a frame keeps a scalar field.
-type Field = fn(&Frame) -> &Vec<f64>;
+type Field = for<'f> fn(&'f Frame<'_>) -> &'f [f64];
 
 fn f64s(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()

@@ -28,7 +28,12 @@ impl Observer for Diagnostics {
 }
 
 /// The Sod 1D preset run to t = 0.05.
-fn short_sod() -> (String, Vec<DiagnosticsRecord>, Vec<Frame>, CaseReference) {
+fn short_sod() -> (
+    String,
+    Vec<DiagnosticsRecord>,
+    Vec<Frame<'static>>,
+    CaseReference,
+) {
     let path = format!("{}/../cases/sod_1d.json", env!("CARGO_MANIFEST_DIR"));
     let mut case: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();

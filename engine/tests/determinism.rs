@@ -4,12 +4,12 @@ mod common;
 
 use sph_engine::*;
 
-fn run_with_threads(scene: &Scene, threads: usize) -> Frame {
+fn run_with_threads(scene: &Scene, threads: usize) -> Frame<'static> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| common::run(scene).frame())
+    pool.install(|| common::run(scene).frame().into_owned())
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! and every frame to an [`Observer`], and summarises the run. `sph run` uses it in-process; the
 //! server will drive the same code, so there is one path from case to results.
 
+use std::borrow::Cow;
 use std::time::{Duration, Instant};
 
 use sph_engine::reference::ShockTubeErrors;
@@ -99,7 +100,7 @@ pub struct RunSummary {
     pub recording: Duration,
     pub first: Diagnostics,
     pub last: Diagnostics,
-    pub final_frame: Frame,
+    pub final_frame: Frame<'static>,
     pub shock_tube: Option<ShockTubeErrors>,
     /// The errors against the case's reference, whatever it is (shock tube, hydrostatic,
     /// channel flow, dam break), primary first.
@@ -188,7 +189,7 @@ impl BoundaryWatch {
     /// The walls as a checkpointed run had last given them: where they are now.
     fn given_now(sim: &AnySimulation) -> BoundaryWatch {
         let given = if sim.walls_move() {
-            sim.boundary_frame().x
+            sim.boundary_frame().x.into_owned()
         } else {
             Vec::new()
         };
@@ -196,9 +197,9 @@ impl BoundaryWatch {
     }
 
     /// What is kept of positions given: nothing when the walls never move.
-    fn kept(sim: &AnySimulation, x: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
+    fn kept(sim: &AnySimulation, x: Cow<'_, [[f64; 3]]>) -> Vec<[f64; 3]> {
         if sim.walls_move() {
-            x
+            x.into_owned()
         } else {
             Vec::new()
         }
@@ -320,19 +321,22 @@ pub fn run_with(
             out.frame(&sim, observer)?;
         }
     }
-    let final_frame = out.final_frame(&sim, observer)?;
+    let (particles, wall_particles, steps) =
+        (sim.particle_count(), sim.wall_count(), sim.step_count());
+    let phases = sim.phase_times().since(&phases_before);
+    let final_frame = out.final_frame(sim, observer)?;
     let Outputs {
         reference,
         recording,
         ..
     } = out;
     Ok(RunSummary {
-        particles: sim.particle_count(),
-        wall_particles: sim.wall_count(),
-        steps: sim.step_count(),
+        particles,
+        wall_particles,
+        steps,
         wall: started.elapsed(),
         setup,
-        phases: sim.phase_times().since(&phases_before),
+        phases,
         recording,
         first,
         last,
@@ -367,24 +371,30 @@ impl Outputs {
         self.walls_after_frame(sim, observer, t)
     }
 
-    /// The last frame: [`Self::frame`], returning it.
+    /// The last frame: [`Self::frame`], then the simulation made into the same frame for the
+    /// run's summary, which owns the simulation's arrays instead of copying them: a copy
+    /// would be the run's peak memory.
     fn final_frame(
         &mut self,
-        sim: &AnySimulation,
+        sim: AnySimulation,
         observer: &mut dyn Observer,
-    ) -> Result<Frame, RunError> {
+    ) -> Result<Frame<'static>, RunError> {
+        self.frame(&sim, observer)?;
         let t = Instant::now();
-        let frame = self.fluid_frame(sim, observer)?;
-        self.walls_after_frame(sim, observer, t)?;
+        let poll = || observer.cancelled();
+        let frame = sim
+            .into_refreshed_frame(Cancel::new(&poll))
+            .map_err(RunError::from_engine)?;
+        self.recording += t.elapsed();
         Ok(frame)
     }
 
     /// The fluid's frame, to the reference and the observer.
-    fn fluid_frame(
+    fn fluid_frame<'s>(
         &mut self,
-        sim: &AnySimulation,
+        sim: &'s AnySimulation,
         observer: &mut dyn Observer,
-    ) -> Result<Frame, RunError> {
+    ) -> Result<Frame<'s>, RunError> {
         let frame = output_frame(sim, observer)?;
         self.reference.observe(&frame);
         observer.on_frame(&frame).map_err(RunError::Output)?;
@@ -537,7 +547,10 @@ impl Checkpointer<'_> {
 
 /// A frame with densities and pressures at the frame's own positions (the integrator keeps
 /// half-step values), computed without changing the run; cancelled like a step.
-fn output_frame(sim: &AnySimulation, observer: &dyn Observer) -> Result<Frame, RunError> {
+fn output_frame<'s>(
+    sim: &'s AnySimulation,
+    observer: &dyn Observer,
+) -> Result<Frame<'s>, RunError> {
     let poll = || observer.cancelled();
     sim.refreshed_frame_cancellable(Cancel::new(&poll))
         .map_err(RunError::from_engine)

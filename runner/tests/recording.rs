@@ -36,7 +36,7 @@ const N: usize = 100;
 #[derive(Default)]
 struct Collect {
     diagnostics: Vec<DiagnosticsRecord>,
-    frames: Vec<Frame>,
+    frames: Vec<Frame<'static>>,
     statuses: Vec<StatusRecord>,
 }
 
@@ -46,7 +46,7 @@ impl Observer for Collect {
         Ok(())
     }
     fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
-        self.frames.push(f.clone());
+        self.frames.push(f.to_owned_frame());
         Ok(())
     }
     fn on_status(&mut self, s: &StatusRecord) -> Result<(), ObserverError> {
@@ -414,17 +414,17 @@ fn diagnostics(step: u64, t: f64) -> DiagnosticsRecord {
     r
 }
 
-fn frame(step: u64, t: f64, n: usize) -> Frame {
+fn frame(step: u64, t: f64, n: usize) -> Frame<'static> {
     Frame {
         step,
         t,
         x: (0..n).map(|i| [i as f64, 0.5, -1.0]).collect(),
-        v: vec![[0.25, 0.0, 0.0]; n],
-        rho: vec![1.0; n],
-        p: vec![t; n],
-        u: vec![2.5; n],
-        h: vec![0.02; n],
-        m: vec![1e-3; n],
+        v: vec![[0.25, 0.0, 0.0]; n].into(),
+        rho: vec![1.0; n].into(),
+        p: vec![t; n].into(),
+        u: vec![2.5; n].into(),
+        h: vec![0.02; n].into(),
+        m: vec![1e-3; n].into(),
     }
 }
 

@@ -29,7 +29,7 @@ fn preset(name: &str, coarsen: f64) -> (String, sph_proto::Case) {
 #[derive(Default)]
 struct Collect {
     diagnostics: Vec<DiagnosticsRecord>,
-    frames: Vec<Frame>,
+    frames: Vec<Frame<'static>>,
     checkpoints: Vec<u64>,
 }
 
@@ -39,7 +39,7 @@ impl Observer for Collect {
         Ok(())
     }
     fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
-        self.frames.push(f.clone());
+        self.frames.push(f.to_owned_frame());
         Ok(())
     }
     fn on_checkpoint(&mut self, w: &sph_runner::checkpoint::Written, _t: f64) {

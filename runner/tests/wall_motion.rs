@@ -27,17 +27,17 @@ fn case(
 /// The fluid frames and the wall frames of a run.
 #[derive(Default)]
 struct Collect {
-    frames: Vec<Frame>,
-    walls: Vec<Frame>,
+    frames: Vec<Frame<'static>>,
+    walls: Vec<Frame<'static>>,
 }
 
 impl Observer for Collect {
     fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
-        self.frames.push(f.clone());
+        self.frames.push(f.to_owned_frame());
         Ok(())
     }
     fn on_boundary(&mut self, f: &Frame) -> Result<(), ObserverError> {
-        self.walls.push(f.clone());
+        self.walls.push(f.to_owned_frame());
         Ok(())
     }
 }
@@ -219,7 +219,7 @@ fn the_piston_runs_stable_and_pushes_a_wave() {
         near > far + 0.003,
         "surface {near} by the piston, {far} far from it"
     );
-    for x in &last.x {
+    for x in last.x.iter() {
         assert!(
             x[0] > 0.0 && x[0] < 2.5 && x[1] > 0.0 && x[1] < 0.35,
             "{x:?} left the flume"

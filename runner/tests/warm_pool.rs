@@ -14,7 +14,7 @@ fn dam_break() -> sph_proto::Case {
     sph_proto::parse_case(&case.to_string(), &Default::default()).unwrap()
 }
 
-fn final_frame(threads: usize, warm: bool) -> sph_engine::Frame {
+fn final_frame(threads: usize, warm: bool) -> sph_engine::Frame<'static> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

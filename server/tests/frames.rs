@@ -65,11 +65,11 @@ fn values(frame: &Frame, field: &str) -> Vec<f64> {
         "vx" => axis(&frame.v, 0),
         "vy" => axis(&frame.v, 1),
         "vz" => axis(&frame.v, 2),
-        "rho" => frame.rho.clone(),
-        "p" => frame.p.clone(),
-        "u" => frame.u.clone(),
-        "h" => frame.h.clone(),
-        "m" => frame.m.clone(),
+        "rho" => frame.rho.to_vec(),
+        "p" => frame.p.to_vec(),
+        "u" => frame.u.to_vec(),
+        "h" => frame.h.to_vec(),
+        "m" => frame.m.to_vec(),
         other => panic!("field {other}"),
     }
 }
@@ -186,7 +186,7 @@ async fn a_finished_jobs_frames_are_its_recordings() {
     )
     .await;
     assert_eq!(got.header["index"], last);
-    assert_eq!(got.columns[0], rec.frames[last].rho);
+    assert_eq!(got.columns[0], *rec.frames[last].rho);
 
     // The walls' frames, listed the same way.
     let r = server

@@ -23,7 +23,7 @@ fn ending_at(case: &str, end: f64) -> String {
     json.to_string()
 }
 
-fn recorded_frames(data: &Path, id: &str) -> Vec<Frame> {
+fn recorded_frames(data: &Path, id: &str) -> Vec<Frame<'static>> {
     let path = data.join("jobs").join(id).join("recording.mcap");
     sph_runner::recording::read(&path).unwrap().frames
 }

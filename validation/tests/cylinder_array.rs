@@ -42,7 +42,7 @@ struct Flow {
 
 fn superficial_velocity(f: &Frame) -> f64 {
     f.v.iter()
-        .zip(f.m.iter().zip(&f.rho))
+        .zip(f.m.iter().zip(f.rho.iter()))
         .map(|(v, (m, rho))| v[0] * m / rho)
         .sum::<f64>()
         / (L * L)

@@ -12,7 +12,7 @@ fn hydrostatic_tank_stays_at_rest_with_the_hydrostatic_pressure() {
     assert!((s.last.t - 2.0).abs() < 1e-12);
     let f = &s.final_frame;
     // No fluid particle crossed a wall: all inside the tank's interior.
-    for x in &f.x {
+    for x in f.x.iter() {
         assert!(
             (0.0..=1.0).contains(&x[0]) && (0.0..=1.2).contains(&x[1]),
             "leaked to {x:?}"

@@ -61,7 +61,7 @@ pub fn plot(source: &Path, output: &Path) -> Result<(), Failure> {
 #[derive(Debug, Default)]
 struct Collect {
     diagnostics: Vec<DiagnosticsRecord>,
-    frames: Vec<Frame>,
+    frames: Vec<Frame<'static>>,
     probes: Vec<ProbesRecord>,
 }
 
@@ -71,7 +71,7 @@ impl Observer for Collect {
         Ok(())
     }
     fn on_frame(&mut self, f: &Frame) -> Result<(), ObserverError> {
-        self.frames.push(f.clone());
+        self.frames.push(f.to_owned_frame());
         Ok(())
     }
     fn on_probes(&mut self, r: &ProbesRecord) -> Result<(), ObserverError> {
@@ -86,7 +86,7 @@ type Run = (
     Option<sph_proto::Case>,
     Option<CaseReference>,
     Vec<DiagnosticsRecord>,
-    Vec<Frame>,
+    Vec<Frame<'static>>,
     Vec<ProbesRecord>,
 );
 

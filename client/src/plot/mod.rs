@@ -37,7 +37,7 @@ pub struct PlotInput<'a> {
     /// Every step's diagnostics (decimated for drawing).
     pub diagnostics: &'a [DiagnosticsRecord],
     /// The particle frames in time order (the recorded ones; the last is the final state).
-    pub frames: &'a [Frame],
+    pub frames: &'a [Frame<'a>],
     /// The case's reference; with a non-empty final frame, adds the panels comparing the run
     /// with it.
     pub reference: Option<&'a CaseReference>,

@@ -250,7 +250,7 @@ impl ChannelFlow {
         let mut exact_sum = vec![0.0; slabs];
         let mut count = vec![0usize; slabs];
         let mut outside = 0;
-        for (x, v) in frame.x.iter().zip(&frame.v) {
+        for (x, v) in frame.x.iter().zip(frame.v.iter()) {
             let y = self.distance(x);
             if !(0.0..=l).contains(&y) {
                 outside += 1;
@@ -539,8 +539,11 @@ mod tests {
         for i in 0..n {
             for j in 0..5 {
                 let y = (i as f64 + 0.5) * dy;
-                frame.x.push([j as f64 * dy, flow.lower_plate + y, 0.0]);
-                frame.v.push([flow.velocity(y, t), 0.0, 0.0]);
+                frame
+                    .x
+                    .to_mut()
+                    .push([j as f64 * dy, flow.lower_plate + y, 0.0]);
+                frame.v.to_mut().push([flow.velocity(y, t), 0.0, 0.0]);
             }
         }
         let e = flow.errors(&frame, 20);
@@ -550,9 +553,9 @@ mod tests {
         // Centre line of Couette at 0.1 L²/ν: 1 − (4/π) e^{−0.1π²} + … ≈ 0.525 of V0/2.
         assert!((e.centre - 0.525).abs() < 5e-3, "{}", e.centre);
         // A particle's error shows in its slab only, diluted by the slab's count.
-        frame.v[0][0] += 0.1 * flow.peak_speed();
-        frame.x.push([0.0, flow.lower_plate - 1e-9, 0.0]);
-        frame.v.push([0.0; 3]);
+        frame.v.to_mut()[0][0] += 0.1 * flow.peak_speed();
+        frame.x.to_mut().push([0.0, flow.lower_plate - 1e-9, 0.0]);
+        frame.v.to_mut().push([0.0; 3]);
         let e = flow.errors(&frame, 20);
         assert!((e.max - 0.01).abs() < 1e-9, "{}", e.max);
         assert_eq!(e.outside, 1);

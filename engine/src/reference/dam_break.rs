@@ -139,7 +139,7 @@ impl DamBreak {
     /// The front history of a run: the sample of every frame that has one, in frame order.
     pub fn front_history<'a>(
         &self,
-        frames: impl IntoIterator<Item = &'a Frame>,
+        frames: impl IntoIterator<Item = &'a Frame<'a>>,
     ) -> Vec<FrontSample> {
         frames.into_iter().filter_map(|f| self.sample(f)).collect()
     }
@@ -149,7 +149,7 @@ impl DamBreak {
 mod tests {
     use super::*;
 
-    fn frame(t: f64, x: &[[f64; 2]]) -> Frame {
+    fn frame(t: f64, x: &[[f64; 2]]) -> Frame<'static> {
         Frame {
             t,
             x: x.iter().map(|p| [p[0], p[1], 0.0]).collect(),

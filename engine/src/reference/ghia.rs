@@ -79,7 +79,7 @@ impl LidDrivenCavity {
         let mut y_sum = vec![0.0; rows];
         let mut u_sum = vec![0.0; rows];
         let mut count = vec![0usize; rows];
-        for (x, v) in frame.x.iter().zip(&frame.v) {
+        for (x, v) in frame.x.iter().zip(frame.v.iter()) {
             if (x[0] - centre).abs() >= self.spacing {
                 continue;
             }
@@ -151,14 +151,15 @@ mod tests {
     }
 
     /// A lattice frame whose u is `u(y/L)·U` everywhere.
-    fn frame(c: &LidDrivenCavity, u: impl Fn(f64) -> f64) -> Frame {
+    fn frame(c: &LidDrivenCavity, u: impl Fn(f64) -> f64) -> Frame<'static> {
         let n = (c.side / c.spacing).round() as usize;
         let mut f = Frame::default();
         for i in 0..n {
             for j in 0..n {
                 let (x, y) = ((i as f64 + 0.5) * c.spacing, (j as f64 + 0.5) * c.spacing);
-                f.x.push([c.min[0] + x, c.min[1] + y, 0.0]);
-                f.v.push([u(y / c.side) * c.lid_velocity, 0.3, 0.0]);
+                f.x.to_mut().push([c.min[0] + x, c.min[1] + y, 0.0]);
+                f.v.to_mut()
+                    .push([u(y / c.side) * c.lid_velocity, 0.3, 0.0]);
             }
         }
         f

@@ -61,7 +61,7 @@ impl Hydrostatic {
             };
             slabs
         ];
-        for (x, &p) in frame.x.iter().zip(&frame.p) {
+        for (x, &p) in frame.x.iter().zip(frame.p.iter()) {
             let z = x[self.axis];
             let k = ((z - self.bottom) / depth * slabs as f64).floor();
             if k >= 0.0 && (k as usize) < slabs {
@@ -124,9 +124,9 @@ mod tests {
         for i in 0..4 {
             for j in 0..20 {
                 let z = 0.5 + (j as f64 + 0.5) * 0.05;
-                frame.x.push([i as f64 * 0.05, z, 0.0]);
-                frame.v.push([0.0; 3]);
-                frame.p.push(column.pressure(z));
+                frame.x.to_mut().push([i as f64 * 0.05, z, 0.0]);
+                frame.v.to_mut().push([0.0; 3]);
+                frame.p.to_mut().push(column.pressure(z));
             }
         }
         let bins = column.profile(&frame, 10);
@@ -139,7 +139,7 @@ mod tests {
         assert!((bins[0].exact - column.pressure(0.55)).abs() < 1e-9);
         assert_eq!(column.errors(&frame, 10).profile, 0.0);
         // One particle 8 % of ρ0 g H high: 1 % on its slab of 8.
-        frame.p[0] += 0.08 * column.bottom_pressure();
+        frame.p.to_mut()[0] += 0.08 * column.bottom_pressure();
         let e = column.errors(&frame, 10);
         assert!((e.profile - 0.01).abs() < 1e-12, "{}", e.profile);
     }

@@ -187,7 +187,7 @@ mod tests {
     }
 
     /// A frame of n × n particles of unit total mass with velocity `v(x, y)`.
-    fn frame(n: usize, t: f64, v: impl Fn(f64, f64) -> [f64; 2]) -> Frame {
+    fn frame(n: usize, t: f64, v: impl Fn(f64, f64) -> [f64; 2]) -> Frame<'static> {
         let mut f = Frame {
             t,
             ..Frame::default()
@@ -196,10 +196,10 @@ mod tests {
             for j in 0..n {
                 let (x, y) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
                 let u = v(x, y);
-                f.x.push([x, y, 0.0]);
-                f.v.push([u[0], u[1], 0.0]);
-                f.m.push(1.0 / (n * n) as f64);
-                f.rho.push(1.0);
+                f.x.to_mut().push([x, y, 0.0]);
+                f.v.to_mut().push([u[0], u[1], 0.0]);
+                f.m.to_mut().push(1.0 / (n * n) as f64);
+                f.rho.to_mut().push(1.0);
             }
         }
         f

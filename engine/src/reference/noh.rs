@@ -68,7 +68,7 @@ impl Noh {
         let (mut central, mut nc) = (0.0, 0usize);
         let (mut l1, mut nl) = (0.0, 0usize);
         let mut nearest = (f64::INFINITY, f64::NAN);
-        for (x, &rho) in frame.x.iter().zip(&frame.rho) {
+        for (x, &rho) in frame.x.iter().zip(frame.rho.iter()) {
             let r = radius(x);
             if (0.3 * big_r..=0.8 * big_r).contains(&r) {
                 sum += rho;

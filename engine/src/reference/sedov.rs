@@ -248,7 +248,13 @@ impl Sedov {
         let speed_scale = 2.0 * self.shock_speed(t) / (gamma + 1.0);
         let pressure_scale = 2.0 * self.rho0 * self.shock_speed(t).powi(2) / (gamma + 1.0);
         let (mut l1, mut linf, mut l1_v, mut l1_p, mut n) = (0.0, 0.0f64, 0.0, 0.0, 0usize);
-        for (((x, v), rho), p) in frame.x.iter().zip(&frame.v).zip(&frame.rho).zip(&frame.p) {
+        for (((x, v), rho), p) in frame
+            .x
+            .iter()
+            .zip(frame.v.iter())
+            .zip(frame.rho.iter())
+            .zip(frame.p.iter())
+        {
             let r = self.radius(x);
             if r >= reach {
                 continue;
@@ -353,7 +359,7 @@ mod tests {
 
     /// A lattice around the centre carrying the exact fields, plus `dv` (over the post-shock
     /// speed, tangential) and `dp` (over the post-shock pressure).
-    fn exact_frame(b: &Sedov, t: f64, dv: f64, dp: f64) -> Frame {
+    fn exact_frame(b: &Sedov, t: f64, dv: f64, dp: f64) -> Frame<'static> {
         let gamma = b.solution.gamma;
         let rdot = 0.5 * b.shock_radius(t) / t;
         let (us, ps) = (
@@ -372,14 +378,14 @@ mod tests {
                 );
                 let r = (dx * dx + dy * dy).sqrt();
                 let vr = b.radial_speed(r, t);
-                f.x.push([b.centre[0] + dx, b.centre[1] + dy, 0.0]);
-                f.v.push([
+                f.x.to_mut().push([b.centre[0] + dx, b.centre[1] + dy, 0.0]);
+                f.v.to_mut().push([
                     vr * dx / r - dv * us * dy / r,
                     vr * dy / r + dv * us * dx / r,
                     0.0,
                 ]);
-                f.rho.push(b.density(r, t));
-                f.p.push(b.pressure(r, t) + dp * ps);
+                f.rho.to_mut().push(b.density(r, t));
+                f.p.to_mut().push(b.pressure(r, t) + dp * ps);
             }
         }
         f

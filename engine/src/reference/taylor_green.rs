@@ -69,7 +69,7 @@ impl TaylorGreen {
     pub fn errors(&self, frame: &Frame) -> TaylorGreenErrors {
         let exact = self.max_speed(frame.t);
         let mut l1 = 0.0;
-        for (x, v) in frame.x.iter().zip(&frame.v) {
+        for (x, v) in frame.x.iter().zip(frame.v.iter()) {
             let e = self.velocity([x[0], x[1]], frame.t);
             l1 += (v[0] - e[0]).hypot(v[1] - e[1]);
         }
@@ -150,8 +150,8 @@ mod tests {
             for j in 0..n {
                 let x = [(i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64];
                 let v = tg.velocity(x, t);
-                frame.x.push([x[0], x[1], 0.0]);
-                frame.v.push([v[0], v[1], 0.0]);
+                frame.x.to_mut().push([x[0], x[1], 0.0]);
+                frame.v.to_mut().push([v[0], v[1], 0.0]);
             }
         }
         let e = tg.errors(&frame);

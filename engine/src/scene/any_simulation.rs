@@ -1,26 +1,15 @@
 //! [`AnySimulation`]: a simulation of any dimension, which dispatches once on the dimension to
-//! one of the three compiled engines, and the [`Frame`] snapshots it gives of its particles.
+//! one of the three compiled engines, and the [`Frame`]s it gives of its particles.
 
+use std::borrow::Cow;
+
+use super::frame::{or_zeros, owned_padded, padded, Frame};
 use super::Scene;
 use crate::cancel::Cancel;
 use crate::config::DensityMethod;
 use crate::diagnostics::{pad, Diagnostics};
 use crate::error::EngineError;
 use crate::simulation::Simulation;
-
-/// A full snapshot of the fluid particles, vectors padded to 3 components.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Frame {
-    pub step: u64,
-    pub t: f64,
-    pub x: Vec<[f64; 3]>,
-    pub v: Vec<[f64; 3]>,
-    pub rho: Vec<f64>,
-    pub p: Vec<f64>,
-    pub u: Vec<f64>,
-    pub h: Vec<f64>,
-    pub m: Vec<f64>,
-}
 
 /// A simulation of any dimension.
 #[derive(Debug, Clone)]
@@ -164,21 +153,22 @@ impl AnySimulation {
         })
     }
 
-    /// A snapshot of the wall particles (their extrapolated pressure and density included).
-    pub fn boundary_frame(&self) -> Frame {
+    /// A snapshot of the wall particles (their extrapolated pressure and density included),
+    /// borrowing the simulation's arrays where it can ([`Frame`]).
+    pub fn boundary_frame(&self) -> Frame<'_> {
         each!(self, s => {
             let p = s.particles();
             let r = p.n_real..p.n_persistent();
             Frame {
                 step: s.step_count(),
                 t: s.time(),
-                x: p.x[r.clone()].iter().map(pad).collect(),
-                v: p.v[r.clone()].iter().map(pad).collect(),
-                rho: p.rho[r.clone()].to_vec(),
-                p: p.p[r.clone()].to_vec(),
-                u: if p.u.is_empty() { vec![0.0; p.n_wall] } else { p.u[r.clone()].to_vec() },
-                h: p.h[r.clone()].to_vec(),
-                m: p.m[r].to_vec(),
+                x: padded(&p.x[r.clone()]),
+                v: padded(&p.v[r.clone()]),
+                rho: Cow::Borrowed(&p.rho[r.clone()]),
+                p: Cow::Borrowed(&p.p[r.clone()]),
+                u: or_zeros(if p.u.is_empty() { &[] } else { &p.u[r.clone()] }, p.n_wall),
+                h: Cow::Borrowed(&p.h[r.clone()]),
+                m: Cow::Borrowed(&p.m[r]),
             }
         })
     }
@@ -186,26 +176,73 @@ impl AnySimulation {
     /// A snapshot of the fluid particles with the state [`AnySimulation::refresh_state`] would
     /// give (density and pressure at the frame's positions), leaving the run as it is. With the
     /// continuity equation that is the EOS of the frame's densities, so no copy of the
-    /// simulation is made (a copy would double the peak memory at every frame).
-    pub fn refreshed_frame(&self) -> Result<Frame, EngineError> {
+    /// simulation is made (a copy would double the peak memory at every frame): the frame
+    /// borrows all but the pressures ([`Frame`]).
+    pub fn refreshed_frame(&self) -> Result<Frame<'_>, EngineError> {
         self.refreshed_frame_cancellable(Cancel::NEVER)
     }
 
     /// [`Self::refreshed_frame`], polling `cancel` inside the density pass of the copy.
-    pub fn refreshed_frame_cancellable(&self, cancel: Cancel<'_>) -> Result<Frame, EngineError> {
-        let continuity = each!(self, s => s.config().numerics.density == DensityMethod::Continuity);
-        if !continuity {
+    pub fn refreshed_frame_cancellable(
+        &self,
+        cancel: Cancel<'_>,
+    ) -> Result<Frame<'_>, EngineError> {
+        if !self.continuity() {
             let mut copy = self.clone();
             cancel.check(copy.step_count())?;
             each!(&mut copy, s => s.refresh_state_cancellable(cancel))?;
-            return Ok(copy.frame());
+            return Ok(copy.frame().into_owned());
         }
         let mut f = self.frame();
-        let eos = each!(self, s => s.config().terms.eos);
-        for i in 0..f.rho.len() {
-            f.p[i] = eos.pressure_and_sound_speed(f.rho[i], f.u[i]).0;
+        f.p = Cow::Owned(self.eos_pressures(&f.rho, &f.u));
+        Ok(f)
+    }
+
+    /// [`Self::refreshed_frame`] of a simulation that is done with: it owns the simulation's
+    /// arrays instead of copying them, so that a run's final frame does not add to its peak.
+    pub fn into_refreshed_frame(self, cancel: Cancel<'_>) -> Result<Frame<'static>, EngineError> {
+        let mut sim = self;
+        if !sim.continuity() {
+            cancel.check(sim.step_count())?;
+            each!(&mut sim, s => s.refresh_state_cancellable(cancel))?;
+            return Ok(sim.into_frame());
+        }
+        let eos = each!(&sim, s => s.config().terms.eos);
+        let mut f = sim.into_frame();
+        let Frame { rho, p, u, .. } = &mut f;
+        for ((p, &rho), &u) in p.to_mut().iter_mut().zip(rho.iter()).zip(u.iter()) {
+            *p = eos.pressure_and_sound_speed(rho, u).0;
         }
         Ok(f)
+    }
+
+    /// The fluid's frame, made of the simulation's own arrays cut to the fluid particles.
+    fn into_frame(self) -> Frame<'static> {
+        each!(self, s => {
+            let (step, t) = (s.step_count(), s.time());
+            let p = s.p;
+            let n = p.n_real;
+            let cut = |mut values: Vec<f64>| {
+                values.truncate(n);
+                Cow::Owned(values)
+            };
+            let u = if p.u.is_empty() { Cow::Owned(vec![0.0; n]) } else { cut(p.u) };
+            let (rho, pressure, h, m) = (cut(p.rho), cut(p.p), cut(p.h), cut(p.m));
+            Frame { step, t, x: owned_padded(p.x, n), v: owned_padded(p.v, n), rho, p: pressure, u, h, m }
+        })
+    }
+
+    fn continuity(&self) -> bool {
+        each!(self, s => s.config().numerics.density == DensityMethod::Continuity)
+    }
+
+    /// The EOS pressure of each (ρ, u): the pressures of a refreshed frame.
+    fn eos_pressures(&self, rho: &[f64], u: &[f64]) -> Vec<f64> {
+        let eos = each!(self, s => s.config().terms.eos);
+        rho.iter()
+            .zip(u)
+            .map(|(&rho, &u)| eos.pressure_and_sound_speed(rho, u).0)
+            .collect()
     }
 
     /// Every probe of `probes` at the current time ([`Simulation::sample_probes`]).
@@ -217,21 +254,22 @@ impl AnySimulation {
         each!(self, s => s.sample_probes(probes, cancel))
     }
 
-    /// A snapshot of the fluid particles.
-    pub fn frame(&self) -> Frame {
+    /// A snapshot of the fluid particles, borrowing the simulation's arrays where it can
+    /// ([`Frame`]).
+    pub fn frame(&self) -> Frame<'_> {
         each!(self, s => {
             let p = s.particles();
             let n = p.n_real;
             Frame {
                 step: s.step_count(),
                 t: s.time(),
-                x: p.x[..n].iter().map(pad).collect(),
-                v: p.v[..n].iter().map(pad).collect(),
-                rho: p.rho[..n].to_vec(),
-                p: p.p[..n].to_vec(),
-                u: if p.u.is_empty() { vec![0.0; n] } else { p.u[..n].to_vec() },
-                h: p.h[..n].to_vec(),
-                m: p.m[..n].to_vec(),
+                x: padded(&p.x[..n]),
+                v: padded(&p.v[..n]),
+                rho: Cow::Borrowed(&p.rho[..n]),
+                p: Cow::Borrowed(&p.p[..n]),
+                u: or_zeros(if p.u.is_empty() { &[] } else { &p.u[..n] }, n),
+                h: Cow::Borrowed(&p.h[..n]),
+                m: Cow::Borrowed(&p.m[..n]),
             }
         })
     }

@@ -8,13 +8,15 @@
 
 mod any_simulation;
 mod block;
+mod frame;
 pub mod region;
 mod solid_layers;
 mod velocity_field;
 
-pub use any_simulation::{AnySimulation, Frame};
+pub use any_simulation::AnySimulation;
 use block::Carving;
 pub use block::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity};
+pub use frame::Frame;
 pub use velocity_field::VelocityField;
 
 use crate::boundary::{Boundary, Domain};

@@ -161,14 +161,14 @@ struct Writer<'s> {
     format: Format,
     sink: &'s mut dyn Sink,
     /// The latest `/boundary` frame so far.
-    wall: Option<Frame>,
-    pending: Option<Frame>,
+    wall: Option<Frame<'static>>,
+    pending: Option<Frame<'static>>,
     frames: Vec<(String, f64)>,
     failed: Option<io::Error>,
 }
 
 impl Writer<'_> {
-    fn wall(&mut self, wall: Frame) -> io::Result<()> {
+    fn wall(&mut self, wall: Frame<'static>) -> io::Result<()> {
         // Walls of a later time are not the pending frame's.
         if self.pending.as_ref().is_some_and(|f| wall.t > f.t) {
             self.flush()?;
@@ -177,7 +177,7 @@ impl Writer<'_> {
         Ok(())
     }
 
-    fn fluid(&mut self, fluid: Frame) -> io::Result<()> {
+    fn fluid(&mut self, fluid: Frame<'static>) -> io::Result<()> {
         self.flush()?;
         self.pending = Some(fluid);
         Ok(())

@@ -9,7 +9,7 @@ use super::vtk_xml::{self, Particles};
 use super::*;
 use crate::recorder::Recorder;
 
-fn frame(step: u64, t: f64, n: usize, seed: f64) -> Frame {
+fn frame(step: u64, t: f64, n: usize, seed: f64) -> Frame<'static> {
     let value = |i: usize, k: usize| seed + i as f64 * 0.25 + k as f64 / 7.0;
     Frame {
         step,
@@ -187,11 +187,11 @@ fn export_writes_each_frame_with_the_latest_walls_and_the_times() {
     let path = dir.path().join("rec.mcap");
     // As the runner records: a step's walls after its fluid frame, and walls that moved at
     // 0.15 belong to the frames from 0.2 on.
-    let walls: Vec<Frame> = [(0, 0.0), (15, 0.15), (20, 0.2)]
+    let walls: Vec<Frame<'static>> = [(0, 0.0), (15, 0.15), (20, 0.2)]
         .iter()
         .map(|&(step, t)| frame(step, t, 2 + step as usize / 10, 5.0 + t))
         .collect();
-    let fluid: Vec<Frame> = (0..4)
+    let fluid: Vec<Frame<'static>> = (0..4)
         .map(|k| frame(10 * k, 0.1 * k as f64, 4, k as f64))
         .collect();
     let mut r = Recorder::create(&path, "{}").unwrap();

@@ -31,12 +31,12 @@ const VTK_VERTEX: u8 = 1;
 /// The particles of one exported file: a fluid frame and the wall particles beside it.
 #[derive(Debug, Clone, Copy)]
 pub struct Particles<'a> {
-    pub fluid: &'a Frame,
-    pub wall: Option<&'a Frame>,
+    pub fluid: &'a Frame<'a>,
+    pub wall: Option<&'a Frame<'a>>,
 }
 
-impl Particles<'_> {
-    fn parts(&self) -> impl Iterator<Item = (u8, &Frame)> + Clone {
+impl<'a> Particles<'a> {
+    fn parts(&self) -> impl Iterator<Item = (u8, &'a Frame<'a>)> + Clone {
         std::iter::once((FLUID, self.fluid)).chain(self.wall.map(|w| (WALL, w)))
     }
 
@@ -51,7 +51,7 @@ enum Array {
     Points,
     Velocity,
     /// A scalar field: its name and where a frame keeps it.
-    Scalar(&'static str, fn(&Frame) -> &[f64]),
+    Scalar(&'static str, for<'f> fn(&'f Frame<'_>) -> &'f [f64]),
     Id,
     Kind,
     Connectivity,

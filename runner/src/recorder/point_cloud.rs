@@ -126,13 +126,13 @@ mod tests {
         let f = Frame {
             step: 3,
             t: 0.5,
-            x: vec![[1.0, 2.0, 3.0], [4.0, 0.0, 0.0]],
-            v: vec![[0.1, 0.2, 0.3], [0.0; 3]],
-            rho: vec![1.0, 2.0],
-            p: vec![0.5, 0.6],
-            u: vec![2.5, 2.6],
-            h: vec![0.01, 0.02],
-            m: vec![1e-3, 2e-3],
+            x: vec![[1.0, 2.0, 3.0], [4.0, 0.0, 0.0]].into(),
+            v: vec![[0.1, 0.2, 0.3], [0.0; 3]].into(),
+            rho: vec![1.0, 2.0].into(),
+            p: vec![0.5, 0.6].into(),
+            u: vec![2.5, 2.6].into(),
+            h: vec![0.01, 0.02].into(),
+            m: vec![1e-3, 2e-3].into(),
         };
         let pc = point_cloud(&f).unwrap();
         assert_eq!(pc.point_stride, 88);
@@ -143,7 +143,7 @@ mod tests {
         let m1 = f64::from_le_bytes(pc.data[88 + 80..88 + 88].try_into().unwrap());
         assert_eq!(m1, 2e-3);
         let mut bad = f.clone();
-        bad.h.pop();
+        bad.h.to_mut().pop();
         assert!(matches!(point_cloud(&bad), Err(RecordError::Format(_))));
         assert!(matches!(
             encode_point_cloud(&bad, &mut Vec::new()),
@@ -160,12 +160,12 @@ mod tests {
                 step: 7,
                 t: 0.125,
                 x: (0..n).map(|i| [i as f64, 0.5, -1.0]).collect(),
-                v: vec![[0.25, -0.5, 1e-9]; n],
+                v: vec![[0.25, -0.5, 1e-9]; n].into(),
                 rho: (0..n).map(|i| 1000.0 + i as f64).collect(),
-                p: vec![101325.0; n],
-                u: vec![0.0; n],
-                h: vec![0.013; n],
-                m: vec![0.9; n],
+                p: vec![101325.0; n].into(),
+                u: vec![0.0; n].into(),
+                h: vec![0.013; n].into(),
+                m: vec![0.9; n].into(),
             };
             let mut expected = Vec::new();
             Encode::encode(&point_cloud(&f).unwrap(), &mut expected).unwrap();

@@ -126,7 +126,7 @@ impl Decoder {
 /// Decodes a `foxglove.PointCloud` of [`layout::POINT_FIELDS`] into a frame of step `step`.
 /// Fields are found by name, so their order and the stride may differ from what this crate
 /// writes; every one must be FLOAT64.
-pub fn frame_from_cloud(cloud: &PointCloud, step: u64) -> Result<Frame, RecordError> {
+pub fn frame_from_cloud(cloud: &PointCloud, step: u64) -> Result<Frame<'static>, RecordError> {
     let stride = cloud.point_stride as usize;
     let mut offsets = [0usize; 11];
     for (k, name) in layout::POINT_FIELDS.iter().enumerate() {
@@ -163,25 +163,20 @@ pub fn frame_from_cloud(cloud: &PointCloud, step: u64) -> Result<Frame, RecordEr
     let t = cloud
         .timestamp
         .map_or(0.0, |ts| ts.total_nanos() as f64 * 1e-9);
-    let mut frame = Frame {
+    let scalar = |k: usize| (0..n).map(|i| value(i, k)).collect();
+    Ok(Frame {
         step,
         t,
-        x: Vec::with_capacity(n),
-        v: Vec::with_capacity(n),
-        rho: Vec::with_capacity(n),
-        p: Vec::with_capacity(n),
-        u: Vec::with_capacity(n),
-        h: Vec::with_capacity(n),
-        m: Vec::with_capacity(n),
-    };
-    for i in 0..n {
-        frame.x.push([value(i, 0), value(i, 1), value(i, 2)]);
-        frame.v.push([value(i, 3), value(i, 4), value(i, 5)]);
-        frame.rho.push(value(i, 6));
-        frame.p.push(value(i, 7));
-        frame.u.push(value(i, 8));
-        frame.h.push(value(i, 9));
-        frame.m.push(value(i, 10));
-    }
-    Ok(frame)
+        x: (0..n)
+            .map(|i| [value(i, 0), value(i, 1), value(i, 2)])
+            .collect(),
+        v: (0..n)
+            .map(|i| [value(i, 3), value(i, 4), value(i, 5)])
+            .collect(),
+        rho: scalar(6),
+        p: scalar(7),
+        u: scalar(8),
+        h: scalar(9),
+        m: scalar(10),
+    })
 }

@@ -47,9 +47,9 @@ pub struct Recording {
     /// `/status`, in file order; the last one is the terminal status of a finished job.
     pub statuses: Vec<StatusRecord>,
     /// `/particles`, in file order.
-    pub frames: Vec<Frame>,
+    pub frames: Vec<Frame<'static>>,
     /// `/boundary`, in file order.
-    pub boundary: Vec<Frame>,
+    pub boundary: Vec<Frame<'static>>,
     /// `/probes`, in file order.
     pub probes: Vec<ProbesRecord>,
 }
@@ -61,8 +61,8 @@ pub enum Message {
     Case(String),
     Diagnostics(DiagnosticsRecord),
     Status(StatusRecord),
-    Particles(Frame),
-    Boundary(Frame),
+    Particles(Frame<'static>),
+    Boundary(Frame<'static>),
     Probes(ProbesRecord),
 }
 

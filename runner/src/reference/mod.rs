@@ -181,7 +181,7 @@ pub fn reference_errors(case: &proto::Case, frame: &Frame) -> Option<ReferenceRe
 }
 
 /// The errors of a run's output `frames` (in time order) against `case`'s reference.
-pub fn reference_errors_over(case: &proto::Case, frames: &[Frame]) -> Option<ReferenceReport> {
+pub fn reference_errors_over(case: &proto::Case, frames: &[Frame<'_>]) -> Option<ReferenceReport> {
     let mut run = RunReference::new(case_reference(case));
     frames.iter().for_each(|f| run.observe(f));
     run.report(frames.last()?)

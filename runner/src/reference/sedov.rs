@@ -97,10 +97,10 @@ mod tests {
                 let x = [-0.495 + 0.01 * i as f64, -0.495 + 0.01 * j as f64, 0.0];
                 let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
                 let vr = blast.radial_speed(r, t);
-                frame.x.push(x);
-                frame.v.push([vr * x[0] / r, vr * x[1] / r, 0.0]);
-                frame.rho.push(blast.density(r, t));
-                frame.p.push(blast.pressure(r, t));
+                frame.x.to_mut().push(x);
+                frame.v.to_mut().push([vr * x[0] / r, vr * x[1] / r, 0.0]);
+                frame.rho.to_mut().push(blast.density(r, t));
+                frame.p.to_mut().push(blast.pressure(r, t));
             }
         }
         let report = reference_errors(&case, &frame).expect("measurable");

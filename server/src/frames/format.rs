@@ -234,17 +234,17 @@ pub fn encode(
 mod tests {
     use super::*;
 
-    fn frame() -> Frame {
+    fn frame() -> Frame<'static> {
         Frame {
             step: 7,
             t: 0.25,
-            x: vec![[1.0, 2.0, 0.0], [-1.0, 4.0, 0.0], [0.5, 3.0, 0.0]],
-            v: vec![[3.0, 4.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
-            rho: vec![1.0, 0.125, 0.5],
-            p: vec![1.0, 0.1, 0.3],
-            u: vec![2.5, 2.0, 1.5],
-            h: vec![0.01; 3],
-            m: vec![0.001; 3],
+            x: vec![[1.0, 2.0, 0.0], [-1.0, 4.0, 0.0], [0.5, 3.0, 0.0]].into(),
+            v: vec![[3.0, 4.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]].into(),
+            rho: vec![1.0, 0.125, 0.5].into(),
+            p: vec![1.0, 0.1, 0.3].into(),
+            u: vec![2.5, 2.0, 1.5].into(),
+            h: vec![0.01; 3].into(),
+            m: vec![0.001; 3].into(),
         }
     }
 
@@ -301,10 +301,10 @@ mod tests {
             &mut empty.h,
             &mut empty.m,
         ] {
-            v.clear();
+            v.to_mut().clear();
         }
-        empty.x.clear();
-        empty.v.clear();
+        empty.x.to_mut().clear();
+        empty.v.to_mut().clear();
         let bytes = encode(&empty, 0, 1, &Field::RECORDED, Precision::F32);
         let (header, columns) = decode(&bytes);
         assert!(header["fields"][0]["min"].is_null());

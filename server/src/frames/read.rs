@@ -27,7 +27,7 @@ impl FrameKind {
     }
 
     /// The frame of `message`, if it is one of this kind.
-    fn of(self, message: Message) -> Option<Frame> {
+    fn of(self, message: Message) -> Option<Frame<'static>> {
         match (self, message) {
             (FrameKind::Fluid, Message::Particles(f))
             | (FrameKind::Boundary, Message::Boundary(f)) => Some(f),
@@ -48,7 +48,7 @@ impl Source {
     fn each_frame(
         &self,
         kind: FrameKind,
-        mut f: impl FnMut(u64, Frame) -> ControlFlow<()>,
+        mut f: impl FnMut(u64, Frame<'static>) -> ControlFlow<()>,
     ) -> Result<Tail, RecordError> {
         let mut index = 0;
         let mut on = |_, message| match kind.of(message) {
@@ -94,7 +94,7 @@ pub fn list(source: &Source, kind: FrameKind) -> Result<Vec<FrameRecord>, Record
 pub enum Found {
     Frame {
         index: u64,
-        frame: Frame,
+        frame: Frame<'static>,
     },
     /// The recording (as far as it reads) has no such frame: it has `count` of that kind.
     Missing {
@@ -118,9 +118,9 @@ pub fn find(source: &Source, kind: FrameKind, wanted: Wanted) -> Result<Found, R
 
 fn pick(
     wanted: Wanted,
-    found: &mut Option<(u64, Frame)>,
+    found: &mut Option<(u64, Frame<'static>)>,
     index: u64,
-    frame: Frame,
+    frame: Frame<'static>,
 ) -> ControlFlow<()> {
     match wanted {
         Wanted::Index(k) if index == k => {

@@ -187,7 +187,7 @@ impl Observer for JobObserver {
     /// The recorder has the frame already; the hub keeps it as the newest (a copy, one frame).
     fn on_frame(&mut self, frame: &Frame) -> Result<(), ObserverError> {
         if let Some(hub) = &self.hub {
-            hub.publish_frame(frame.clone());
+            hub.publish_frame(frame.to_owned_frame());
         }
         self.check_recording_size()
     }

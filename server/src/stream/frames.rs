@@ -10,7 +10,7 @@ use sph_proto::FrameRecord;
 #[derive(Default)]
 pub(super) struct FrameLog {
     records: Vec<FrameRecord>,
-    newest: Option<Arc<Frame>>,
+    newest: Option<Arc<Frame<'static>>>,
 }
 
 impl std::fmt::Debug for FrameLog {
@@ -26,7 +26,7 @@ impl std::fmt::Debug for FrameLog {
 #[derive(Debug, Clone)]
 pub struct Newest {
     pub record: FrameRecord,
-    pub frame: Arc<Frame>,
+    pub frame: Arc<Frame<'static>>,
 }
 
 impl FrameLog {
@@ -38,7 +38,7 @@ impl FrameLog {
     }
 
     /// Appends `frame` as the next index; its record.
-    pub(super) fn push(&mut self, frame: Arc<Frame>) -> FrameRecord {
+    pub(super) fn push(&mut self, frame: Arc<Frame<'static>>) -> FrameRecord {
         let record = FrameRecord {
             index: self.records.len() as u64,
             step: frame.step,

@@ -183,7 +183,7 @@ impl Hub {
 
     /// Keeps `frame` as the newest fluid frame, then publishes its `frame` message: a watcher
     /// who hears of it can fetch it at once.
-    pub fn publish_frame(&self, frame: Frame) {
+    pub fn publish_frame(&self, frame: Frame<'static>) {
         let frame = std::sync::Arc::new(frame);
         let mut state = self.lock();
         if state.finished {
@@ -418,17 +418,17 @@ pub(crate) mod tests {
         assert!(sub.history[0].is_terminal());
     }
 
-    fn frame(step: u64, particles: usize) -> Frame {
+    fn frame(step: u64, particles: usize) -> Frame<'static> {
         Frame {
             step,
             t: step as f64 * 0.1,
-            x: vec![[0.0; 3]; particles],
-            v: vec![[0.0; 3]; particles],
-            rho: vec![1.0; particles],
-            p: vec![1.0; particles],
-            u: vec![1.0; particles],
-            h: vec![0.1; particles],
-            m: vec![0.1; particles],
+            x: vec![[0.0; 3]; particles].into(),
+            v: vec![[0.0; 3]; particles].into(),
+            rho: vec![1.0; particles].into(),
+            p: vec![1.0; particles].into(),
+            u: vec![1.0; particles].into(),
+            h: vec![0.1; particles].into(),
+            m: vec![0.1; particles].into(),
         }
     }
 

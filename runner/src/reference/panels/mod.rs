@@ -153,7 +153,7 @@ impl<R: Comparison> Track for Tracked<'_, R> {
 
 /// The panels of the last of a run's output `frames` (in time order) against `reference`;
 /// `None` without frames.
-pub fn panels_over(reference: &CaseReference, frames: &[Frame]) -> Option<ReferencePanels> {
+pub fn panels_over(reference: &CaseReference, frames: &[Frame<'_>]) -> Option<ReferencePanels> {
     let mut tracker = reference.panel_tracker();
     frames.iter().for_each(|f| tracker.observe(f));
     Some(tracker.panels(frames.last()?))
@@ -172,22 +172,23 @@ mod tests {
     }
 
     /// A row of particles along the floor, `length` long, moving at `speed`, at time `t`.
-    fn row(t: f64, length: f64, speed: f64) -> Frame {
+    fn row(t: f64, length: f64, speed: f64) -> Frame<'static> {
         let n = (length / 0.01) as usize;
         let mut frame = Frame {
             t,
             ..Frame::default()
         };
         for i in 0..n {
-            frame.x.push([0.005 + 0.01 * i as f64, 0.005, 0.0]);
+            frame.x.to_mut().push([0.005 + 0.01 * i as f64, 0.005, 0.0]);
             frame
                 .v
+                .to_mut()
                 .push([speed * (1.0 + i as f64 / n as f64), 0.0, 0.0]);
-            frame.rho.push(1000.0);
-            frame.p.push(0.0);
-            frame.u.push(0.0);
-            frame.h.push(0.013);
-            frame.m.push(0.1);
+            frame.rho.to_mut().push(1000.0);
+            frame.p.to_mut().push(0.0);
+            frame.u.to_mut().push(0.0);
+            frame.h.to_mut().push(0.013);
+            frame.m.to_mut().push(0.1);
         }
         frame
     }
@@ -200,7 +201,7 @@ mod tests {
     fn a_history_reference_has_one_point_per_frame_and_the_runs_norms() {
         let case = preset("taylor_green_2d");
         let reference = CaseReference::from_case(&case).unwrap().unwrap();
-        let frames: Vec<Frame> = (0..4)
+        let frames: Vec<Frame<'static>> = (0..4)
             .map(|k| row(0.1 * k as f64, 0.5, 1.0 - 0.1 * k as f64))
             .collect();
         let shown = panels_over(&reference, &frames[..3]).unwrap();
@@ -222,7 +223,7 @@ mod tests {
     fn the_dam_break_front_has_a_point_per_frame_with_fluid_on_the_floor() {
         let case = preset("dam_break_2d");
         let reference = CaseReference::from_case(&case).unwrap().unwrap();
-        let mut frames: Vec<Frame> = (1..=5)
+        let mut frames: Vec<Frame<'static>> = (1..=5)
             .map(|k| row(0.05 * k as f64, 0.1 * k as f64, 0.0))
             .collect();
         frames.insert(
@@ -266,7 +267,7 @@ mod tests {
         let case = preset("sod_1d");
         let reference = CaseReference::from_case(&case).unwrap().unwrap();
         let mut frame = row(0.1, 0.5, 0.0);
-        frame.x.iter_mut().for_each(|x| x[0] -= 0.25);
+        frame.x.to_mut().iter_mut().for_each(|x| x[0] -= 0.25);
         let shown = panels_over(&reference, &[frame.clone()]).unwrap();
         let titles: Vec<&str> = shown.panels.iter().map(|p| p.title.as_str()).collect();
         assert_eq!(
