@@ -94,8 +94,38 @@ impl<const D: usize> CellGrid<D> {
         periodic: [bool; D],
         side: f64,
     ) -> Self {
+        let mut grid = Self::empty(lo, hi, periodic, side, x.len());
+        grid.fill(x, h);
+        grid
+    }
+
+    /// [`CellGrid::build_with_h`] in place of this grid, into its own arrays: the simulation
+    /// builds a grid at every evaluation, and arrays allocated afresh each time are what the
+    /// allocator keeps resident after they are freed (docs/performance.md, "Memory").
+    pub fn rebuild(
+        &mut self,
+        x: &[Vector<D>],
+        h: Option<&[f64]>,
+        lo: Vector<D>,
+        hi: Vector<D>,
+        periodic: [bool; D],
+        side: f64,
+    ) {
+        let mut grid = Self::empty(lo, hi, periodic, side, x.len());
+        grid.start = std::mem::take(&mut self.start);
+        grid.order = std::mem::take(&mut self.order);
+        grid.xs = std::mem::replace(&mut self.xs, std::array::from_fn(|_| Vec::new()));
+        grid.cell_h = std::mem::take(&mut self.cell_h);
+        grid.cell_h.clear();
+        grid.fill(x, h);
+        *self = grid;
+    }
+
+    /// A grid of no particles: the cells of side ≥ `side` over `[lo, hi]`, at most about
+    /// `4 n + 64` of them.
+    fn empty(lo: Vector<D>, hi: Vector<D>, periodic: [bool; D], side: f64, n: usize) -> Self {
         let width = hi - lo;
-        let max_cells = (4 * x.len() + 64) as f64;
+        let max_cells = (4 * n + 64) as f64;
         let mut side = side.max(f64::MIN_POSITIVE);
         let count = |s: f64| -> f64 { (0..D).map(|k| (width[k] / s).floor().max(1.0)).product() };
         if count(side) > max_cells {
@@ -113,7 +143,7 @@ impl<const D: usize> CellGrid<D> {
             sides[k] = width[k] / n as f64;
             inv_side[k] = n as f64 / width[k];
         }
-        let mut grid = CellGrid {
+        CellGrid {
             lo,
             width,
             side: sides,
@@ -128,28 +158,33 @@ impl<const D: usize> CellGrid<D> {
             cell_h: Vec::new(),
             h_max: 0.0,
             one_h: false,
-        };
-        let ncells: usize = dims.iter().product();
+        }
+    }
+
+    /// Bins `x` into the grid's cells, into the arrays it has (their capacity reused).
+    fn fill(&mut self, x: &[Vector<D>], h: Option<&[f64]>) {
+        let ncells: usize = self.dims.iter().product();
         let cell: Vec<u32> = x
             .par_iter()
             .with_min_len(PAR_MIN_LEN)
-            .map(|p| grid.cell_of(p) as u32)
+            .map(|p| self.cell_of(p) as u32)
             .collect();
-        let (start, order) = counting_sort(&cell, ncells);
-        grid.xs = std::array::from_fn(|k| {
-            order
-                .par_iter()
-                .with_min_len(PAR_MIN_LEN)
-                .map(|&j| (x[j as usize][k] - lo[k]) as f32)
-                .collect()
-        });
-        grid.slack = f32_slack::<D>(x, &lo, &width);
-        grid.start = start;
-        grid.order = order;
-        if let Some(h) = h {
-            grid.refresh_h(h);
+        counting_sort(&cell, ncells, &mut self.start, &mut self.order);
+        drop(cell);
+        let (order, lo) = (&self.order, self.lo);
+        for (k, xs) in self.xs.iter_mut().enumerate() {
+            xs.clear();
+            xs.par_extend(
+                order
+                    .par_iter()
+                    .with_min_len(PAR_MIN_LEN)
+                    .map(|&j| (x[j as usize][k] - lo[k]) as f32),
+            );
         }
-        grid
+        self.slack = f32_slack::<D>(x, &self.lo, &self.width);
+        if let Some(h) = h {
+            self.refresh_h(h);
+        }
     }
 
     /// Recomputes the per-cell largest h after the smoothing lengths changed (the density pass
@@ -165,29 +200,30 @@ impl<const D: usize> CellGrid<D> {
             return;
         }
         let ncells = self.start.len() - 1;
-        let cell_h: Vec<f64> = (0..ncells)
-            .into_par_iter()
-            .with_min_len(PAR_MIN_LEN / 4)
-            .map(|c| {
-                let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
-                self.order[s..e]
-                    .iter()
-                    .map(|&j| h[j as usize])
-                    .fold(0.0, f64::max)
-            })
-            .collect();
+        let mut cell_h = std::mem::take(&mut self.cell_h);
+        cell_h.clear();
+        cell_h.par_extend(
+            (0..ncells)
+                .into_par_iter()
+                .with_min_len(PAR_MIN_LEN / 4)
+                .map(|c| {
+                    let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
+                    self.order[s..e]
+                        .iter()
+                        .map(|&j| h[j as usize])
+                        .fold(0.0, f64::max)
+                }),
+        );
         self.h_max = cell_h.iter().copied().fold(0.0, f64::max);
         self.cell_h = cell_h;
     }
 
-    /// Frees the grid's f32 copy of the positions, which only the buffered searches read, once
-    /// the step's force passes are done. A simulation keeps its grid between steps, and the
-    /// copy would add 4·D bytes per particle to the peak at a frame; every evaluation builds a
-    /// new grid, so nothing is allocated twice. The unbuffered searches still work;
-    /// [`CellGrid::for_each_pair_buffered`] and [`CellGrid::for_each_within_buffered`] then
-    /// need a grid built afresh.
+    /// Marks the grid's f32 copy of the positions stale once the step's force passes are done
+    /// (the particles move next). Its arrays are kept for the next [`CellGrid::rebuild`]. The
+    /// unbuffered searches still work; [`CellGrid::for_each_pair_buffered`] and
+    /// [`CellGrid::for_each_within_buffered`] then need the grid built again.
     pub fn release_positions(&mut self) {
-        self.xs = std::array::from_fn(|_| Vec::new());
+        self.xs.iter_mut().for_each(Vec::clear);
     }
 
     /// The largest h of cell `c`'s particles (at most `h_max`, which it is when all h are one).
@@ -671,11 +707,12 @@ impl<const D: usize> CellGrid<D> {
 /// the threads however it likes: each part owns a range of cells, reads every particle's cell
 /// and counts (then places) only its own, into its own slice of `start` (then `order`). All
 /// arrays are allocated here, once, as the serial sort's.
-fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
+fn counting_sort(cell: &[u32], ncells: usize, start: &mut Vec<u32>, order: &mut Vec<u32>) {
     let n = cell.len();
     let parts = rayon::current_num_threads().min(n / PAR_MIN_LEN).max(1);
     // start[c + 1] counts cell c first; the prefix sum then makes it the cell's end.
-    let mut start = vec![0u32; ncells + 1];
+    start.clear();
+    start.resize(ncells + 1, 0);
     let even: Vec<usize> = (0..=parts).map(|k| k * ncells / parts).collect();
     let count = |(c0, counts): (usize, &mut [u32])| {
         let c1 = c0 + counts.len();
@@ -703,7 +740,9 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
         bounds.push(c.max(*bounds.last().unwrap_or(&0)));
     }
     bounds.push(ncells);
-    let mut order = vec![0u32; n];
+    // Every place is written below; zeroing first keeps it safe code.
+    order.clear();
+    order.resize(n, 0);
     let mut fill = start[..ncells].to_vec();
     let out_bounds: Vec<usize> = bounds.iter().map(|&c| start[c] as usize).collect();
     let place = |((c0, fill), (_, out)): (Piece<'_, u32>, Piece<'_, u32>)| {
@@ -719,14 +758,13 @@ fn counting_sort(cell: &[u32], ncells: usize) -> (Vec<u32>, Vec<u32>) {
     };
     let work: Vec<_> = split_by(&mut fill, &bounds)
         .into_iter()
-        .zip(split_by(&mut order, &out_bounds))
+        .zip(split_by(order, &out_bounds))
         .collect();
     if parts == 1 {
         work.into_iter().for_each(place);
     } else {
         work.into_par_iter().for_each(place);
     }
-    (start, order)
 }
 
 /// An upper bound on how far a distance measured between the f32 positions of the grid (each
@@ -875,12 +913,14 @@ mod tests {
             .collect();
         let mut expected: Vec<u32> = (0..n as u32).collect();
         expected.sort_by_key(|&i| cell[i as usize]);
+        // The arrays are reused from one sort to the next, as a grid's rebuild reuses them.
+        let (mut start, mut order) = (vec![7u32; 3], vec![9u32; 2 * n]);
         for threads in [1, 3, 7] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let (start, order) = pool.install(|| counting_sort(&cell, ncells));
+            pool.install(|| counting_sort(&cell, ncells, &mut start, &mut order));
             assert_eq!(order, expected, "{threads} threads");
             for c in 0..ncells {
                 let (s, e) = (start[c] as usize, start[c + 1] as usize);
@@ -991,6 +1031,59 @@ mod tests {
             "only {skipped} of {} unmarked",
             x.len()
         );
+    }
+
+    /// A grid rebuilt in place holds what a grid built afresh holds, whatever it held before:
+    /// more or fewer particles, other cells, per-cell h or none.
+    #[test]
+    fn a_rebuilt_grid_is_the_grid_built_afresh() {
+        let points = |n: usize, seed: u64| -> Vec<Vector<3>> {
+            let mut s = seed;
+            let mut next = move || {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            (0..n)
+                .map(|_| Vector::<3>::new(next(), next(), next()))
+                .collect()
+        };
+        let varying = |n: usize| -> Vec<f64> { (0..n).map(|i| 0.03 + 1e-5 * i as f64).collect() };
+        let (lo, hi) = (Vector::<3>::zeros(), Vector::<3>::repeat(1.0));
+        let periodic = [false, true, false];
+        let x = points(3000, 1);
+        for h in [varying(3000), vec![0.05; 3000]] {
+            let fresh = CellGrid::build_with_h(&x, Some(&h), lo, hi, periodic, 0.1);
+            let olds = [
+                CellGrid::build_with_h(
+                    &points(5000, 2),
+                    Some(&varying(5000)),
+                    lo,
+                    hi,
+                    [false; 3],
+                    0.07,
+                ),
+                CellGrid::build(&points(500, 3), lo, hi, [true; 3], 0.2),
+            ];
+            for mut grid in olds {
+                grid.rebuild(&x, Some(&h), lo, hi, periodic, 0.1);
+                assert_eq!(grid.dims, fresh.dims);
+                assert_eq!(grid.periodic, fresh.periodic);
+                assert_eq!(grid.start, fresh.start);
+                assert_eq!(grid.order, fresh.order);
+                assert_eq!(grid.xs, fresh.xs);
+                assert_eq!(grid.slack, fresh.slack);
+                assert_eq!(grid.cell_h, fresh.cell_h);
+                assert_eq!((grid.h_max, grid.one_h), (fresh.h_max, fresh.one_h));
+            }
+        }
+        // Rebuilt without h after a build with per-cell h: none is left.
+        let mut grid = CellGrid::build_with_h(&x, Some(&varying(3000)), lo, hi, periodic, 0.1);
+        assert!(!grid.cell_h.is_empty());
+        grid.rebuild(&x, None, lo, hi, periodic, 0.1);
+        assert!(grid.cell_h.is_empty());
+        assert_eq!((grid.h_max, grid.one_h), (0.0, false));
     }
 
     #[test]

@@ -129,14 +129,16 @@ impl<const D: usize> Simulation<D> {
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min);
-        self.grid = Some(CellGrid::build_with_h(
+        let (x, h, periodic, side) = (
             &self.p.x,
-            Some(&self.p.h),
-            lo,
-            hi,
+            Some(&self.p.h[..]),
             domain.periodic(),
             zeta * h_min,
-        ));
+        );
+        match self.grid.as_mut() {
+            Some(grid) => grid.rebuild(x, h, lo, hi, periodic, side),
+            None => self.grid = Some(CellGrid::build_with_h(x, h, lo, hi, periodic, side)),
+        }
         add_since(&mut self.timing.neighbour_search, started);
         Ok(())
     }
@@ -183,7 +185,7 @@ impl<const D: usize> Simulation<D> {
     /// of `p.v` (empty meanwhile; `f` reads them from its argument), and the fluid's and the
     /// ghosts' own are put back after: a copy of the fluid's velocities rather than of every
     /// particle's, as the walls are most of a 3D tank. The grid's copy of the positions is
-    /// released after `f` ([`CellGrid::release_positions`]).
+    /// marked stale after `f` ([`CellGrid::release_positions`]).
     pub(crate) fn with_force_velocities<R>(
         &mut self,
         predict: Option<f64>,
@@ -204,7 +206,7 @@ impl<const D: usize> Simulation<D> {
         self.cfg.domain.mirror_velocities(&self.p, &mut vel);
         let out = f(self, &vel);
         if let Some(grid) = self.grid.as_mut() {
-            // The force pass is done: a frame or the next step needs no copy of the positions.
+            // The force pass is done: the particles move next, so the copy is stale.
             grid.release_positions();
         }
         if let Some(kept) = fluid {
