@@ -11,6 +11,7 @@ use crate::kernel::Kernel;
 use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::Particles;
 use crate::physics::Terms;
+use crate::simulation::WallBodies;
 use crate::vector::Vector;
 
 /// The force and the moment about a centre on one body, three components whatever the
@@ -38,7 +39,7 @@ fn acceleration_of<const D: usize, const ENERGY: bool, const EDAC: bool>(
 }
 
 /// The force and moment on each of `bodies` (with its moment centre), from the state in `p`
-/// and velocities `vel` of a full evaluation (wall states included); `wall_body[i]` is the
+/// and velocities `vel` of a full evaluation (wall states included); `wall_body.of(i)` is the
 /// body of wall particle `n_real + i`.
 #[allow(clippy::too_many_arguments)]
 pub fn body_forces<const D: usize>(
@@ -47,7 +48,7 @@ pub fn body_forces<const D: usize>(
     grid: &CellGrid<D>,
     kernel: Kernel,
     terms: &Terms,
-    wall_body: &[u32],
+    wall_body: &WallBodies,
     bodies: &[(u32, [f64; 3])],
 ) -> Vec<BodyForce> {
     let (unit, f) = pressure_factors(p, terms);
@@ -68,7 +69,7 @@ pub fn body_forces<const D: usize>(
     let (n, walls) = (p.n_real, p.n_persistent());
     let zeta = kernel.support();
     let h_max = p.h.iter().copied().fold(0.0, f64::max);
-    let body_of = |b: usize| (n..walls).contains(&b).then(|| wall_body[b - n]);
+    let body_of = |b: usize| (n..walls).contains(&b).then(|| wall_body.of(b - n));
     // Per chunk of fixed particles, summed in order: the same sums for any thread count.
     let chunk_sum = |buf: &mut Vec<Candidate>, c: usize| -> Vec<BodyForce> {
         let mut out = vec![BodyForce::default(); bodies.len()];

@@ -9,6 +9,7 @@ mod evaluation;
 mod probes;
 mod setup;
 mod step;
+mod wall_bodies;
 
 use crate::config::Config;
 use crate::diagnostics::{self, Diagnostics};
@@ -20,6 +21,7 @@ use crate::timing::PhaseTimes;
 use crate::wall_motion::WallMotion;
 
 pub use setup::{InitialParticles, InitialThermo, NO_BODY};
+pub use wall_bodies::WallBodies;
 
 /// A running simulation.
 #[derive(Debug, Clone)]
@@ -39,7 +41,7 @@ pub struct Simulation<const D: usize> {
     /// The moving wall blocks, if any (`wall_motion.rs`).
     pub(crate) motion: Option<WallMotion<D>>,
     /// The body of each wall particle (`InitialParticles::wall_body`), fixed for the run.
-    pub(crate) wall_body: Vec<u32>,
+    pub(crate) wall_body: WallBodies,
 }
 
 impl<const D: usize> Simulation<D> {

@@ -13,7 +13,7 @@ use crate::timestep::{self, StepLimit};
 use crate::timing::PhaseTimes;
 use crate::wall_motion::{Motion, WallMotion};
 
-use super::Simulation;
+use super::{Simulation, WallBodies};
 
 /// The initial thermodynamic state of one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,11 +74,7 @@ impl<const D: usize> Simulation<D> {
     ) -> Result<Self, EngineError> {
         check_input(&init, cancel)?;
         let motion = WallMotion::new(&init.wall_motions, &init.wall_x);
-        let wall_body = if init.wall_body.is_empty() {
-            vec![NO_BODY; init.wall_x.len()]
-        } else {
-            init.wall_body.clone()
-        };
+        let wall_body = WallBodies::new(&init.wall_body, init.wall_x.len());
         let (p, thermo) = initial_particles(&cfg, init);
         let mut sim = Simulation {
             cfg,
