@@ -222,7 +222,7 @@ impl<const D: usize> CellGrid<D> {
     /// (the particles move next). Its arrays are kept for the next [`CellGrid::rebuild`]. The
     /// unbuffered searches still work; [`CellGrid::for_each_pair_buffered`] and
     /// [`CellGrid::for_each_within_buffered`] then need the grid built again.
-    pub fn release_positions(&mut self) {
+    pub fn mark_positions_stale(&mut self) {
         self.xs.iter_mut().for_each(Vec::clear);
     }
 
@@ -525,7 +525,7 @@ impl<const D: usize> CellGrid<D> {
 
     /// As [`CellGrid::for_each_within`], the same particles in the same order, through the
     /// rows and the f32 test of [`CellGrid::for_each_pair_buffered`]: for a grid whose
-    /// positions are those of `x` and not released.
+    /// positions are those of `x` and not marked stale.
     #[inline]
     pub fn for_each_within_buffered(
         &self,
@@ -574,7 +574,7 @@ impl<const D: usize> CellGrid<D> {
         assert_eq!(
             self.xs[0].len(),
             self.order.len(),
-            "a pair search on a grid whose positions were released"
+            "a pair search on a grid whose positions are stale"
         );
         let mut ranges = self.ranges(xa, reach);
         let (n0, r0) = (self.dims[0], ranges[0]);
@@ -930,11 +930,11 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "positions were released")]
+    #[should_panic(expected = "positions are stale")]
     fn a_pair_search_needs_the_positions_the_grid_was_built_from() {
         let x = vec![Vector::<2>::new(0.2, 0.2), Vector::<2>::new(0.25, 0.2)];
         let mut grid = CellGrid::build(&x, Vector::zeros(), Vector::repeat(1.0), [false; 2], 0.1);
-        grid.release_positions();
+        grid.mark_positions_stale();
         // The searches given the positions still work without the copy.
         let mut seen = 0;
         grid.for_each_within(&x, &x[0], 0.1, |_, _, _| seen += 1);

@@ -371,20 +371,29 @@ impl Outputs {
         self.walls_after_frame(sim, observer, t)
     }
 
-    /// The last frame: [`Self::frame`], then the simulation made into the same frame for the
-    /// run's summary, which owns the simulation's arrays instead of copying them: a copy
-    /// would be the run's peak memory.
+    /// The last frame: the simulation refreshed in place (it is done with, so no copy is made
+    /// for the frame), its fluid frame and walls as [`Self::frame`] gives them, then the
+    /// simulation made into that frame for the run's summary, which owns the simulation's
+    /// arrays instead of copying them: a copy would be the run's peak memory.
     fn final_frame(
         &mut self,
-        sim: AnySimulation,
+        mut sim: AnySimulation,
         observer: &mut dyn Observer,
     ) -> Result<Frame<'static>, RunError> {
-        self.frame(&sim, observer)?;
         let t = Instant::now();
-        let poll = || observer.cancelled();
-        let frame = sim
-            .into_refreshed_frame(Cancel::new(&poll))
-            .map_err(RunError::from_engine)?;
+        {
+            let watching: &dyn Observer = observer;
+            let poll = || watching.cancelled();
+            sim.refresh_state_cancellable(Cancel::new(&poll))
+                .map_err(RunError::from_engine)?;
+        }
+        let frame = sim.frame();
+        self.reference.observe(&frame);
+        observer.on_frame(&frame).map_err(RunError::Output)?;
+        drop(frame);
+        self.walls_after_frame(&sim, observer, t)?;
+        let t = Instant::now();
+        let frame = sim.into_frame();
         self.recording += t.elapsed();
         Ok(frame)
     }

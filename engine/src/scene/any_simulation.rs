@@ -125,7 +125,12 @@ impl AnySimulation {
     }
 
     pub fn refresh_state(&mut self) -> Result<(), EngineError> {
-        each!(self, s => s.refresh_state())
+        self.refresh_state_cancellable(Cancel::NEVER)
+    }
+
+    /// [`Self::refresh_state`], polling `cancel` inside the density pass.
+    pub fn refresh_state_cancellable(&mut self, cancel: Cancel<'_>) -> Result<(), EngineError> {
+        each!(self, s => s.refresh_state_cancellable(cancel))
     }
 
     /// Wall time per phase and the pair count since the simulation was built.
@@ -175,8 +180,8 @@ impl AnySimulation {
 
     /// A snapshot of the fluid particles with the state [`AnySimulation::refresh_state`] would
     /// give (density and pressure at the frame's positions), leaving the run as it is. With the
-    /// continuity equation that is the EOS of the frame's densities, so no copy of the
-    /// simulation is made (a copy would double the peak memory at every frame): the frame
+    /// continuity equation that is the EOS of the frame's densities (or, with EDAC, the
+    /// pressures as they are), so no copy of the simulation is made (a copy would double the peak memory at every frame): the frame
     /// borrows all but the pressures ([`Frame`]).
     pub fn refreshed_frame(&self) -> Result<Frame<'_>, EngineError> {
         self.refreshed_frame_cancellable(Cancel::NEVER)
@@ -194,30 +199,16 @@ impl AnySimulation {
             return Ok(copy.frame().into_owned());
         }
         let mut f = self.frame();
-        f.p = Cow::Owned(self.eos_pressures(&f.rho, &f.u));
-        Ok(f)
-    }
-
-    /// [`Self::refreshed_frame`] of a simulation that is done with: it owns the simulation's
-    /// arrays instead of copying them, so that a run's final frame does not add to its peak.
-    pub fn into_refreshed_frame(self, cancel: Cancel<'_>) -> Result<Frame<'static>, EngineError> {
-        let mut sim = self;
-        if !sim.continuity() {
-            cancel.check(sim.step_count())?;
-            each!(&mut sim, s => s.refresh_state_cancellable(cancel))?;
-            return Ok(sim.into_frame());
-        }
-        let eos = each!(&sim, s => s.config().terms.eos);
-        let mut f = sim.into_frame();
-        let Frame { rho, p, u, .. } = &mut f;
-        for ((p, &rho), &u) in p.to_mut().iter_mut().zip(rho.iter()).zip(u.iter()) {
-            *p = eos.pressure_and_sound_speed(rho, u).0;
+        if let Some(p) = each!(self, s => s.refreshed_pressures()) {
+            f.p = Cow::Owned(p);
         }
         Ok(f)
     }
 
-    /// The fluid's frame, made of the simulation's own arrays cut to the fluid particles.
-    fn into_frame(self) -> Frame<'static> {
+    /// [`Self::frame`] of a simulation that is done with: it owns the simulation's arrays cut
+    /// to the fluid particles instead of copying them, so that a run's final frame does not
+    /// add to its peak. After [`Self::refresh_state`] it is the refreshed frame.
+    pub fn into_frame(self) -> Frame<'static> {
         each!(self, s => {
             let (step, t) = (s.step_count(), s.time());
             let p = s.p;
@@ -234,15 +225,6 @@ impl AnySimulation {
 
     fn continuity(&self) -> bool {
         each!(self, s => s.config().numerics.density == DensityMethod::Continuity)
-    }
-
-    /// The EOS pressure of each (ρ, u): the pressures of a refreshed frame.
-    fn eos_pressures(&self, rho: &[f64], u: &[f64]) -> Vec<f64> {
-        let eos = each!(self, s => s.config().terms.eos);
-        rho.iter()
-            .zip(u)
-            .map(|(&rho, &u)| eos.pressure_and_sound_speed(rho, u).0)
-            .collect()
     }
 
     /// Every probe of `probes` at the current time ([`Simulation::sample_probes`]).

@@ -13,6 +13,7 @@ use crate::forces;
 use crate::integrator::Integrated;
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, Vector, PAR_MIN_LEN};
+use crate::physics::Eos;
 use crate::timing::add_since;
 use crate::walls;
 
@@ -152,21 +153,32 @@ impl<const D: usize> Simulation<D> {
             add_since(&mut self.timing.density, started);
             return;
         }
-        let eos = self.cfg.terms.eos;
         let n = self.p.n_real;
         let Particles { p, c, rho, u, .. } = &mut self.p;
-        let u: &[f64] = u;
+        let eos_of = eos_of(self.cfg.terms.eos, rho, u);
         p[..n]
             .par_iter_mut()
             .zip(c[..n].par_iter_mut())
-            .zip(rho[..n].par_iter())
             .enumerate()
             .with_min_len(PAR_MIN_LEN)
-            .for_each(|(i, ((p, c), &rho))| {
-                let u = if u.is_empty() { 0.0 } else { u[i] };
-                (*p, *c) = eos.pressure_and_sound_speed(rho, u);
-            });
+            .for_each(|(i, (p, c))| (*p, *c) = eos_of(i));
         add_since(&mut self.timing.density, started);
+    }
+
+    /// The fluid's pressures as [`Self::apply_eos`] would set them, leaving the state as it
+    /// is; `None` with EDAC, whose pressures are its own state and stay as they are.
+    pub(crate) fn refreshed_pressures(&self) -> Option<Vec<f64>> {
+        if self.cfg.terms.edac.is_some() {
+            return None;
+        }
+        let eos_of = eos_of(self.cfg.terms.eos, &self.p.rho, &self.p.u);
+        Some(
+            (0..self.p.n_real)
+                .into_par_iter()
+                .with_min_len(PAR_MIN_LEN)
+                .map(|i| eos_of(i).0)
+                .collect(),
+        )
     }
 
     /// The velocities of every particle for a force evaluation, as a new array: the fluid's
@@ -185,7 +197,7 @@ impl<const D: usize> Simulation<D> {
     /// of `p.v` (empty meanwhile; `f` reads them from its argument), and the fluid's and the
     /// ghosts' own are put back after: a copy of the fluid's velocities rather than of every
     /// particle's, as the walls are most of a 3D tank. The grid's copy of the positions is
-    /// marked stale after `f` ([`CellGrid::release_positions`]).
+    /// marked stale after `f` ([`CellGrid::mark_positions_stale`]).
     pub(crate) fn with_force_velocities<R>(
         &mut self,
         predict: Option<f64>,
@@ -207,7 +219,7 @@ impl<const D: usize> Simulation<D> {
         let out = f(self, &vel);
         if let Some(grid) = self.grid.as_mut() {
             // The force pass is done: the particles move next, so the copy is stale.
-            grid.release_positions();
+            grid.mark_positions_stale();
         }
         if let Some(kept) = fluid {
             vel[..n].copy_from_slice(&kept);
@@ -277,4 +289,11 @@ impl<const D: usize> Integrated<D> for Simulation<D> {
             motion.place(&mut self.p, self.t + after);
         }
     }
+}
+
+/// The EOS pressure and sound speed of particle i from its ρ (and u, for a gas; `u` is empty
+/// for a liquid): the one formula of [`Simulation::apply_eos`] and
+/// [`Simulation::refreshed_pressures`].
+fn eos_of<'a>(eos: Eos, rho: &'a [f64], u: &'a [f64]) -> impl Fn(usize) -> (f64, f64) + Sync + 'a {
+    move |i| eos.pressure_and_sound_speed(rho[i], if u.is_empty() { 0.0 } else { u[i] })
 }
