@@ -195,7 +195,9 @@ impl<const D: usize> Partners<'_, D> {
             inv_r,
             dwa,
             dwb,
-            f_mean: 0.5 * (dwa + dwb),
+            // With one h the means are the values themselves: 0.5·(x + x) is x exactly
+            // (short of overflow), so this skips the arithmetic without changing a bit.
+            f_mean: if FIXED_H { dwa } else { 0.5 * (dwa + dwb) },
             v_a: a.v,
             v_b,
             v_ab,
@@ -204,7 +206,7 @@ impl<const D: usize> Partners<'_, D> {
             m_b: self.m[b],
             h_a: ha,
             h_b: hb,
-            h_mean: 0.5 * (ha + hb),
+            h_mean: if FIXED_H { ha } else { 0.5 * (ha + hb) },
             rho_a: a.rho,
             rho_b,
             rho_mean: 0.5 * (a.rho + rho_b),
