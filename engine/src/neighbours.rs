@@ -15,6 +15,27 @@ use crate::particles::{Vector, PAR_MIN_LEN};
 /// cell order (its index is `order` there).
 pub type Candidate = u32;
 
+/// For each 4-bit mask of kept lanes: the kept lanes' offsets in order (then zeros), and how
+/// many there are. Written out by [`left_pack`] at compile time.
+const LEFT_PACK: [([Candidate; 4], usize); 16] = left_pack();
+
+const fn left_pack() -> [([Candidate; 4], usize); 16] {
+    let mut table = [([0; 4], 0); 16];
+    let mut mask = 0;
+    while mask < 16 {
+        let mut lane = 0;
+        while lane < 4 {
+            if mask >> lane & 1 == 1 {
+                table[mask].0[table[mask].1] = lane as Candidate;
+                table[mask].1 += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+}
+
 /// The cells of a grid from which a search may meet a particle of some kind
 /// ([`CellGrid::near_below`]).
 #[derive(Debug)]
@@ -653,10 +674,15 @@ impl<const D: usize> CellGrid<D> {
                 r2 += d * d;
             }
             let mask = r2.cmp_lt(limit4).move_mask() as usize;
-            for lane in 0..4 {
-                buf[n] = (i + lane) as Candidate;
-                n += (mask >> lane) & 1;
+            // The kept lanes packed to the front of four places (the rest are overwritten
+            // later or lie past the count): one store of four and one table lookup.
+            let (lanes, kept) = LEFT_PACK[mask];
+            let base = i as Candidate;
+            let dst: &mut [Candidate; 4] = (&mut buf[n..n + 4]).try_into().expect("four places");
+            for k in 0..4 {
+                dst[k] = base + lanes[k];
             }
+            n += kept;
         }
         for i in packed_end..run.end {
             let mut r2 = 0.0f32;
@@ -900,6 +926,14 @@ mod tests {
         fn matches_brute_force_one_radius_2d((p, r, per) in case::<2>()) {
             let one = vec![r[0]; r.len()];
             check(p, one, per);
+        }
+    }
+
+    #[test]
+    fn the_left_pack_table_lists_each_masks_lanes_in_order() {
+        for (mask, &(lanes, kept)) in LEFT_PACK.iter().enumerate() {
+            let set: Vec<Candidate> = (0..4).filter(|l| mask >> l & 1 == 1).collect();
+            assert_eq!(&lanes[..kept], &set[..], "mask {mask:04b}");
         }
     }
 
