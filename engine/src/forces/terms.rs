@@ -165,8 +165,9 @@ impl<const D: usize> On<'_, D> {
             r.du += cond.pair(s, pair);
         }
         // Free slip: no viscous stress from the walls, the artificial viscosity's included (it
-        // acted as a floor friction that slowed a dam break's thin front).
-        if pair.b_is_wall && !self.wall_viscosity {
+        // acted as a floor friction that slowed a dam break's thin front). The flag first: with
+        // no slip (the default) b's kind is then not needed here.
+        if !self.wall_viscosity && pair.b_is_wall {
             return 0.0;
         }
         match (&self.viscosity, alpha_ab) {
