@@ -14,8 +14,10 @@ pub use crate::vector::Vector;
 
 /// The fewest particles an elementwise parallel pass hands one task: below it a pass runs
 /// on the calling thread alone (waking a second thread for a few microseconds of work costs
-/// more than it saves on the small cases).
-pub const PAR_MIN_LEN: usize = 4096;
+/// more than it saves on the smallest cases). 512: on the EPYC of docs/performance.md the
+/// passes over the anchor's 2,178 fluid particles then split over two threads, −3 to −7 %
+/// per step against 4096 (no change on the Xeon measured before).
+pub const PAR_MIN_LEN: usize = 512;
 
 /// `v` cut into `count` runs of `len` (the last shorter), or into `count` empty runs if `v` is
 /// empty: the per-task slices of an array a scene may lack, to zip with those of one it has.
