@@ -387,10 +387,7 @@ impl Outputs {
             sim.refresh_state_cancellable(Cancel::new(&poll))
                 .map_err(RunError::from_engine)?;
         }
-        let frame = sim.frame();
-        self.reference.observe(&frame);
-        observer.on_frame(&frame).map_err(RunError::Output)?;
-        drop(frame);
+        self.show(&sim.frame(), observer)?;
         self.walls_after_frame(&sim, observer, t)?;
         let t = Instant::now();
         let frame = sim.into_frame();
@@ -405,9 +402,14 @@ impl Outputs {
         observer: &mut dyn Observer,
     ) -> Result<Frame<'s>, RunError> {
         let frame = output_frame(sim, observer)?;
-        self.reference.observe(&frame);
-        observer.on_frame(&frame).map_err(RunError::Output)?;
+        self.show(&frame, observer)?;
         Ok(frame)
+    }
+
+    /// A fluid frame to the reference and the observer.
+    fn show(&mut self, frame: &Frame, observer: &mut dyn Observer) -> Result<(), RunError> {
+        self.reference.observe(frame);
+        observer.on_frame(frame).map_err(RunError::Output)
     }
 
     /// After a frame begun at `t`: the walls if they moved, the time it took, the clock.

@@ -181,8 +181,8 @@ impl AnySimulation {
     /// A snapshot of the fluid particles with the state [`AnySimulation::refresh_state`] would
     /// give (density and pressure at the frame's positions), leaving the run as it is. With the
     /// continuity equation that is the EOS of the frame's densities (or, with EDAC, the
-    /// pressures as they are), so no copy of the simulation is made (a copy would double the peak memory at every frame): the frame
-    /// borrows all but the pressures ([`Frame`]).
+    /// pressures as they are), so no copy of the simulation is made (a copy would double the
+    /// peak memory at every frame): the frame borrows all but the pressures ([`Frame`]).
     pub fn refreshed_frame(&self) -> Result<Frame<'_>, EngineError> {
         self.refreshed_frame_cancellable(Cancel::NEVER)
     }
