@@ -15,6 +15,7 @@
 //! over it.
 
 use std::f64::consts::PI;
+use wide::{f64x4, CmpGe, CmpGt, CmpLt};
 
 /// A smoothing kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -122,6 +123,56 @@ impl Kernel {
                         0.5 * (-56.0 / 3.0 * x * (1.0 + 5.0 * x) * t4 * t),
                     )
                 }
+            }
+        }
+    }
+
+    /// f'(q) of four separations at once (the pair loop's lanes, `forces/packed.rs`): in each
+    /// lane the same operations in the same order as [`Kernel::shape`]'s, so the same value
+    /// bit for bit; a branch not taken is computed and discarded.
+    #[inline(always)]
+    pub fn dshape_lanes(self, q: f64x4, d: usize) -> f64x4 {
+        let zero = f64x4::ZERO;
+        let c = f64x4::splat;
+        match self {
+            Kernel::CubicSpline => {
+                let inner = q * (c(9.0) * q - c(12.0));
+                let t = c(2.0) - q;
+                let outer = c(-3.0) * t * t;
+                q.cmp_lt(c(1.0))
+                    .blend(inner, q.cmp_lt(c(2.0)).blend(outer, zero))
+            }
+            Kernel::QuinticSpline => {
+                let mut df = zero;
+                for (t, k) in [(c(3.0) - q, 1.0), (c(2.0) - q, -6.0), (c(1.0) - q, 15.0)] {
+                    let t2 = t * t;
+                    // Subtracting +0 where the term is off leaves df as it is, −0 included.
+                    df -= t.cmp_gt(zero).blend(c(5.0 * k) * t2 * t2, zero);
+                }
+                df
+            }
+            Kernel::WendlandC2 => {
+                let x = c(0.5) * q;
+                let t = c(1.0) - x;
+                let df = if d == 1 {
+                    c(0.5) * (c(-12.0) * x * t * t)
+                } else {
+                    let t3 = t * t * t;
+                    c(0.5) * (c(-20.0) * x * t3)
+                };
+                x.cmp_ge(c(1.0)).blend(zero, df)
+            }
+            Kernel::WendlandC4 => {
+                let x = c(0.5) * q;
+                let t = c(1.0) - x;
+                let t2 = t * t;
+                let t4 = t2 * t2;
+                let df = if d == 1 {
+                    c(0.5) * (c(-14.0) * x * (c(1.0) + c(4.0) * x) * t4)
+                } else {
+                    c(0.5) * (c(-56.0 / 3.0) * x * (c(1.0) + c(5.0) * x) * t4 * t)
+                };
+                x.cmp_ge(c(1.0)).blend(zero, df)
             }
         }
     }
@@ -249,6 +300,26 @@ mod tests {
                     assert!(same(v.w, k.w(r, h, d)));
                     assert!(same(v.dw_dr, k.dw_dr(r, h, d)));
                     assert!(same(v.dw_dh, k.dw_dh(r, h, d)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_lanes_derivative_is_the_scalar_one_bit_for_bit() {
+        // Separations across the whole support and past it, its edges and the spline joints
+        // included, four at a time in every order of lanes.
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                let zeta = k.support();
+                let mut qs: Vec<f64> = (0..=997).map(|i| i as f64 * 1.1 * zeta / 997.0).collect();
+                qs.extend([0.0, 1.0, 2.0, 3.0, zeta, f64::from_bits(zeta.to_bits() - 1)]);
+                for pack in qs.chunks(4).filter(|p| p.len() == 4) {
+                    let lanes = k.dshape_lanes(f64x4::new([pack[0], pack[1], pack[2], pack[3]]), d);
+                    for (q, got) in pack.iter().zip(lanes.to_array()) {
+                        let want = k.shape(*q, d).1;
+                        assert_eq!(got.to_bits(), want.to_bits(), "{k:?} d={d} q={q}");
+                    }
                 }
             }
         }

@@ -20,6 +20,7 @@
 
 mod body_force;
 pub use body_force::{body_forces, BodyForce};
+mod packed;
 pub mod pair;
 mod rates;
 pub mod term;
@@ -48,12 +49,35 @@ pub fn compute<const D: usize>(
     terms: &Terms,
     cancel: Cancel<'_>,
 ) {
+    compute_with(p, vel, grid, kernel, terms, cancel, Lanes::Packed);
+}
+
+/// Whether the plain combination's pairs are evaluated four at a time (`packed.rs`) or one by
+/// one (the reference the packed loop is tested against).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lanes {
+    Packed,
+    #[cfg_attr(not(test), allow(dead_code))]
+    Scalar,
+}
+
+/// [`compute`], with the plain combination's loop `lanes`.
+fn compute_with<const D: usize>(
+    p: &mut Particles<D>,
+    vel: &[Vector<D>],
+    grid: &CellGrid<D>,
+    kernel: Kernel,
+    terms: &Terms,
+    cancel: Cancel<'_>,
+    lanes: Lanes,
+) {
     let (unit, f) = pressure_factors(p, terms);
     let rates_of = pick(
         !p.u.is_empty(),
         terms.edac.is_some(),
         has_extra(terms),
         grid.has_one_h(),
+        lanes,
     );
     let mut out = RateArrays::take(p);
     let pr: &Particles<D> = p;
@@ -115,8 +139,22 @@ type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate>, &mut R
 /// The loop compiled for this combination of the optional term groups (energy equation, EDAC,
 /// the rarer rest) and of fixed h (every particle's the same, as in the liquid presets: no
 /// second kernel, no per-pair h_b, one radius test), so that a scene pays nothing per pair for
-/// the groups it does not enable.
-fn pick<const D: usize>(energy: bool, edac: bool, extra: bool, fixed_h: bool) -> RunRates<D> {
+/// the groups it does not enable. The plain combination (neither EDAC nor the rest, one h)
+/// evaluates its pairs four at a time (`packed.rs`) unless `lanes` says otherwise.
+fn pick<const D: usize>(
+    energy: bool,
+    edac: bool,
+    extra: bool,
+    fixed_h: bool,
+    lanes: Lanes,
+) -> RunRates<D> {
+    if lanes == Lanes::Packed && !edac && !extra && fixed_h {
+        return if energy {
+            packed::run_rates::<D, true>
+        } else {
+            packed::run_rates::<D, false>
+        };
+    }
     match (energy, edac, extra, fixed_h) {
         (false, false, false, false) => run_rates::<D, false, false, false, false>,
         (false, false, false, true) => run_rates::<D, false, false, false, true>,

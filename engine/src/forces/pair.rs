@@ -1,6 +1,8 @@
 //! What the pair loop computes once per particle a ([`Own`]) and once per pair a–b ([`Pair`]),
 //! and that every term reads instead of recomputing it.
 
+use wide::f64x4;
+
 use crate::kernel::Kernel;
 use crate::vector::Vector;
 
@@ -63,6 +65,23 @@ pub struct Pair<const D: usize> {
     /// Specific internal energies (0 without an energy equation).
     pub u_a: f64,
     pub u_b: f64,
+}
+
+/// Four pairs a–b of one particle a, one per lane, as the plain loop evaluates them
+/// (`packed.rs`): the fields of [`Pair`] that an artificial viscosity reads, the same values.
+#[derive(Debug, Clone, Copy)]
+pub struct PairLanes {
+    pub r2: f64x4,
+    pub vr: f64x4,
+    pub h_a: f64x4,
+    pub h_b: f64x4,
+    pub h_mean: f64x4,
+    pub rho_a: f64x4,
+    pub rho_b: f64x4,
+    pub rho_mean: f64x4,
+    pub c_a: f64x4,
+    pub c_b: f64x4,
+    pub c_mean: f64x4,
 }
 
 impl<const D: usize> Default for Pair<D> {

@@ -3,7 +3,9 @@
 //! of each combination of term groups (`forces/mod.rs`), so a term costs what its arithmetic
 //! costs, and a term that is off is `None` and never called.
 
-use super::pair::{Own, Pair};
+use wide::f64x4;
+
+use super::pair::{Own, Pair, PairLanes};
 
 /// A term with its own part of the pair loop, as PySPH's equations have `loop`/`post_loop`:
 /// what it reads of particle a before a's pairs, what it does per pair, and what it gives a's
@@ -40,4 +42,9 @@ pub trait PairTerm<const D: usize> {
 pub trait PiTerm {
     /// `Π_ab` of the pair.
     fn pi<const D: usize>(&self, pair: &Pair<D>) -> f64;
+
+    /// `Π_ab` of four pairs, one per lane, for the plain loop's lanes (`packed.rs`): in each
+    /// lane the same operations in the same order as [`PiTerm::pi`], so the same value bit
+    /// for bit.
+    fn pi_lanes(&self, pairs: &PairLanes) -> f64x4;
 }

@@ -3,7 +3,9 @@
 //! loop calls the terms that are on for a particle ([`On`]), in the order of the contract of
 //! `forces/mod.rs`. A new term of the pair loop is registered here.
 
-use super::pair::{Own, Pair};
+use wide::f64x4;
+
+use super::pair::{Own, Pair, PairLanes};
 use super::rates::rate_fields;
 use super::term::{PairTerm, PiTerm};
 use crate::kernel::Kernel;
@@ -92,6 +94,24 @@ impl<'a, const D: usize> LoopTerms<'a, D> {
             edac: terms.edac.map(|t| t.in_loop(unit)),
             gravity: terms.gravity.map(|g| g.vector::<D>()),
             wall_viscosity: no_slip,
+        }
+    }
+}
+
+impl<const D: usize> LoopTerms<'_, D> {
+    /// The plain loop's hook before the pressure (`packed.rs`), four pairs at once: what
+    /// [`On::before_pressure`] returns when neither the switches nor the conductivity are on,
+    /// `Π_ab` of the viscosity, and 0 for the lanes of `walls` with free slip.
+    #[inline(always)]
+    pub(super) fn pi_lanes(&self, pairs: &PairLanes, walls: f64x4) -> f64x4 {
+        let pi = match &self.viscosity {
+            Some(visc) => visc.pi_lanes(pairs),
+            None => f64x4::ZERO,
+        };
+        if self.wall_viscosity {
+            pi
+        } else {
+            walls.blend(f64x4::ZERO, pi)
         }
     }
 }

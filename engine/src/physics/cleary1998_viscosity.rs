@@ -7,7 +7,9 @@
 //! `−α c h v_ab·r_ab / (ρ r²)`, so α has the same meaning. The harmonic mean keeps the
 //! viscous flux continuous across density jumps.
 
-use crate::forces::pair::Pair;
+use wide::{f64x4, CmpLe};
+
+use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,5 +29,16 @@ impl PiTerm for Cleary1998 {
         }
         -16.0 * mu_a * mu_b / (s.rho_a * s.rho_b * sum) * s.vr
             / (s.r2 + self.epsilon * s.h_mean * s.h_mean)
+    }
+
+    #[inline(always)]
+    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
+        let c = f64x4::splat;
+        let mu_a = c(0.125) * c(self.alpha) * s.rho_a * s.c_a * s.h_a;
+        let mu_b = c(0.125) * c(self.alpha) * s.rho_b * s.c_b * s.h_b;
+        let sum = mu_a + mu_b;
+        let pi = c(-16.0) * mu_a * mu_b / (s.rho_a * s.rho_b * sum) * s.vr
+            / (s.r2 + c(self.epsilon) * s.h_mean * s.h_mean);
+        sum.cmp_le(f64x4::ZERO).blend(f64x4::ZERO, pi)
     }
 }

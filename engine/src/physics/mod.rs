@@ -24,7 +24,9 @@ pub mod state;
 pub mod switch_state;
 pub mod tait;
 
-use crate::forces::pair::Pair;
+use wide::f64x4;
+
+use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
 use crate::vector::Vector;
 use state::{Rated, TermState};
@@ -84,6 +86,15 @@ impl PiTerm for Viscosity {
             Viscosity::Monaghan1992(v) => v.pi(s),
             Viscosity::Cleary1998(v) => v.pi(s),
             Viscosity::Monaghan1997(v) => v.pi(s),
+        }
+    }
+
+    #[inline(always)]
+    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
+        match self {
+            Viscosity::Monaghan1992(v) => v.pi_lanes(s),
+            Viscosity::Cleary1998(v) => v.pi_lanes(s),
+            Viscosity::Monaghan1997(v) => v.pi_lanes(s),
         }
     }
 }

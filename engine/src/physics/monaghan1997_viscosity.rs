@@ -6,7 +6,9 @@
 //! Written with the signal speed of a Riemann problem between the two particles, it needs no ε
 //! and its energy term is a proper dissipation. α ≈ 1 and β ≈ 2 for shocks.
 
-use crate::forces::pair::Pair;
+use wide::{f64x4, CmpGe, CmpLe};
+
+use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,5 +26,15 @@ impl PiTerm for Monaghan1997 {
         let w = s.vr / s.r2.sqrt();
         let v_sig = s.c_a + s.c_b - self.beta * w;
         -0.5 * self.alpha * v_sig * w / s.rho_mean
+    }
+
+    #[inline(always)]
+    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
+        let c = f64x4::splat;
+        let w = s.vr / s.r2.sqrt();
+        let v_sig = s.c_a + s.c_b - c(self.beta) * w;
+        let pi = c(-0.5) * c(self.alpha) * v_sig * w / s.rho_mean;
+        let off = s.vr.cmp_ge(f64x4::ZERO) | s.r2.cmp_le(f64x4::ZERO);
+        off.blend(f64x4::ZERO, pi)
     }
 }
