@@ -7,13 +7,24 @@
 //! which is exact while the radius is at most half the periodic width.
 
 use rayon::prelude::*;
-use wide::{f32x4, CmpGt, CmpLt};
+use wide::{f32x4, f64x4, CmpGt, CmpLt};
 
 use crate::particles::{Vector, PAR_MIN_LEN};
+use crate::vector::dot_lanes;
 
 /// A pair candidate gathered by [`CellGrid::for_each_pair_buffered`]: its place in the grid's
 /// cell order (its index is `order` there).
 pub type Candidate = u32;
+
+/// The masks of the first 1, 2 and 3 of four lanes.
+const FIRST_LANES: [f64x4; 3] = {
+    const T: f64 = f64::from_bits(u64::MAX);
+    [
+        f64x4::new([T, 0.0, 0.0, 0.0]),
+        f64x4::new([T, T, 0.0, 0.0]),
+        f64x4::new([T, T, T, 0.0]),
+    ]
+};
 
 /// For each 4-bit mask of kept lanes: the kept lanes' offsets in order (then zeros), and how
 /// many there are. Written out by [`left_pack`] at compile time.
@@ -544,6 +555,47 @@ impl<const D: usize> CellGrid<D> {
         self.offer(x, xa, reach * reach, &buf[..n], &mut f);
     }
 
+    /// [`CellGrid::for_each_pair_buffered`] on a grid of one h ([`CellGrid::has_one_h`]), the
+    /// candidates measured four at a time: `f(js, r_ab, r2, within)` gets four candidates'
+    /// indices, their separations from `xa` (axis k in `r_ab[k]`) and `|r_ab|²` in lanes, and
+    /// the mask of the lanes that the scalar search would offer (within the reach, and a
+    /// candidate: a last pack's spare lanes repeat its last one). The same values in the same
+    /// order as the scalar search's.
+    #[inline]
+    pub fn for_each_pack_buffered(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        h_a: f64,
+        zeta: f64,
+        buf: &mut Vec<Candidate>,
+        mut f: impl FnMut(&[usize; 4], &[f64x4; D], f64x4, f64x4),
+    ) {
+        debug_assert!(self.cell_h.is_empty(), "a grid of more than one h");
+        let reach = zeta * h_a.max(self.h_max);
+        let n = self.gather_rows(xa, reach, buf, |_, _| reach);
+        let r2max = f64x4::splat(reach * reach);
+        for places in buf[..n].chunks(4) {
+            let last = places.len() - 1;
+            let mut js = [0usize; 4];
+            let mut d = [[0.0; 4]; D];
+            for (lane, j) in js.iter_mut().enumerate() {
+                *j = self.order[places[lane.min(last)] as usize] as usize;
+                let s = self.separation(xa, &x[*j]);
+                for k in 0..D {
+                    d[k][lane] = s[k];
+                }
+            }
+            let r_ab: [f64x4; D] = std::array::from_fn(|k| f64x4::new(d[k]));
+            let r2 = dot_lanes(&r_ab, &r_ab);
+            let mut within = r2.cmp_lt(r2max);
+            if last < 3 {
+                within &= FIRST_LANES[last];
+            }
+            f(&js, &r_ab, r2, within);
+        }
+    }
+
     /// As [`CellGrid::for_each_within`], the same particles in the same order, through the
     /// rows and the f32 test of [`CellGrid::for_each_pair_buffered`]: for a grid whose
     /// positions are those of `x` and not marked stale.
@@ -874,6 +926,31 @@ mod tests {
                 buffered, cell_by_cell,
                 "buffered pair search of particle {a}"
             );
+            if grid.has_one_h() {
+                // The search in packs of four: the same partners, separations and distances,
+                // bit for bit, in the same order.
+                let bits = |j: usize, r: &Vector<D>, r2: f64| {
+                    (
+                        j,
+                        r.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                        r2.to_bits(),
+                    )
+                };
+                let mut scalar = Vec::new();
+                grid.for_each_pair_buffered(&x, &x[a], ra, 1.0, &mut Vec::new(), |j, r, r2| {
+                    scalar.push(bits(j, &r, r2))
+                });
+                let mut packed = Vec::new();
+                let mut buf = Vec::new();
+                grid.for_each_pack_buffered(&x, &x[a], ra, 1.0, &mut buf, |js, r, r2, within| {
+                    let (r2, mask) = (r2.to_array(), within.move_mask());
+                    for i in (0..4).filter(|i| mask >> i & 1 == 1) {
+                        let r = Vector::<D>::from_fn(|k, _| r[k].to_array()[i]);
+                        packed.push(bits(js[i], &r, r2[i]));
+                    }
+                });
+                assert_eq!(packed, scalar, "pair search in packs of particle {a}");
+            }
             // A search that finds a particle below the limit starts from a cell near one.
             let limit = x.len() / 2;
             let near = grid.near_below(limit, rmax);
@@ -921,9 +998,20 @@ mod tests {
         fn matches_brute_force_2d((p, r, per) in case::<2>()) { check(p, r, per); }
         #[test]
         fn matches_brute_force_3d((p, r, per) in case::<3>()) { check(p, r, per); }
-        /// One radius for all: the grid keeps no per-cell h.
+        /// One radius for all: the grid keeps no per-cell h (and the search in packs of four
+        /// is checked against the scalar one).
+        #[test]
+        fn matches_brute_force_one_radius_1d((p, r, per) in case::<1>()) {
+            let one = vec![r[0]; r.len()];
+            check(p, one, per);
+        }
         #[test]
         fn matches_brute_force_one_radius_2d((p, r, per) in case::<2>()) {
+            let one = vec![r[0]; r.len()];
+            check(p, one, per);
+        }
+        #[test]
+        fn matches_brute_force_one_radius_3d((p, r, per) in case::<3>()) {
             let one = vec![r[0]; r.len()];
             check(p, one, per);
         }

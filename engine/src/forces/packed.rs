@@ -10,13 +10,13 @@
 //! (`PairLoop::rates` with the plain combination's terms; Rust never contracts them into FMA),
 //! so the rates are bit for bit the scalar loop's (tested below), for any thread count.
 
-use wide::{f64x4, CmpLt};
+use wide::{f64x4, CmpGt, CmpLt};
 
 use super::pair::{Own, OwnKernel, PairLanes, Partners};
 use super::terms::{RateRun, Rates};
 use super::PairLoop;
 use crate::neighbours::Candidate;
-use crate::vector::Vector;
+use crate::vector::dot_lanes;
 
 /// The plain loop's rates of the fluid particles of `run` (`ENERGY`: the gas has u).
 pub(super) fn run_rates<const D: usize, const ENERGY: bool>(
@@ -27,37 +27,6 @@ pub(super) fn run_rates<const D: usize, const ENERGY: bool>(
     for k in 0..run.len {
         let r = rates::<D, ENERGY>(ctx, buf, run.start + k);
         run.store(k, r);
-    }
-}
-
-/// Up to four pairs of particle a from the search: the partners and their separations. Lanes
-/// past `len` hold an earlier pack's pairs (or particle 0 at r = 0): computed, never added.
-struct Pack<const D: usize> {
-    len: usize,
-    b: [usize; 4],
-    r_ab: [[f64; 4]; D],
-    r2: [f64; 4],
-}
-
-impl<const D: usize> Pack<D> {
-    fn new() -> Self {
-        Pack {
-            len: 0,
-            b: [0; 4],
-            r_ab: [[0.0; 4]; D],
-            r2: [0.0; 4],
-        }
-    }
-
-    #[inline(always)]
-    fn push(&mut self, b: usize, r_ab: &Vector<D>, r2: f64) {
-        let i = self.len;
-        self.b[i] = b;
-        for k in 0..D {
-            self.r_ab[k][i] = r_ab[k];
-        }
-        self.r2[i] = r2;
-        self.len += 1;
     }
 }
 
@@ -73,30 +42,21 @@ fn rates<const D: usize, const ENERGY: bool>(
     let partners = ctx.partners::<ENERGY>();
     let own = partners.own::<ENERGY>(a);
     let k = OwnKernel::of(kernel, own.h, D);
-    let support2_a = zeta * zeta * own.h * own.h;
+    let support2_a = f64x4::splat(zeta * zeta * own.h * own.h);
     let mut r = Rates::<D>::start();
     r.v_sig = own.c;
     let on = terms.start::<false, false>(&own);
-    let mut pack = Pack::<D>::new();
     ctx.grid
-        .for_each_pair_buffered(&pr.x, &pr.x[a], own.h, zeta, buf, |b, r_ab, r2| {
+        .for_each_pack_buffered(&pr.x, &pr.x[a], own.h, zeta, buf, |js, r_ab, r2, within| {
             // One h: the pair radius is a's own, and every partner within it a's neighbour.
-            if r2 >= support2_a {
-                return;
-            }
-            r.neighbours += 1;
-            if r2 <= 0.0 {
-                return; // self, or a coincident particle: no direction, no force
-            }
-            pack.push(b, &r_ab, r2);
-            if pack.len == 4 {
-                add_pack::<D, ENERGY>(ctx, &partners, &own, &k, &pack, &mut r);
-                pack.len = 0;
+            let neighbours = within & r2.cmp_lt(support2_a);
+            r.neighbours += neighbours.move_mask().count_ones();
+            // Not itself, nor a coincident particle: no direction, no force.
+            let pairs = (neighbours & r2.cmp_gt(f64x4::ZERO)).move_mask();
+            if pairs != 0 {
+                add_pack::<D, ENERGY>(ctx, &partners, &own, &k, js, r_ab, r2, pairs, &mut r);
             }
         });
-    if pack.len > 0 {
-        add_pack::<D, ENERGY>(ctx, &partners, &own, &k, &pack, &mut r);
-    }
     on.finish(terms, &own, &mut r);
     r
 }
@@ -104,23 +64,28 @@ fn rates<const D: usize, const ENERGY: bool>(
 /// A lane mask's "true".
 const TRUE: f64 = f64::from_bits(u64::MAX);
 
-/// Adds the pairs of `pack` into a's rates `r`: the momentum equation's pressure-and-Π term,
-/// the energy equation (`ENERGY`), the continuity equation and the signal velocity, as
-/// [`PairLoop::rates`] does with one h (`∇W(h_b) = ∇W(h_a)`, `F̄ = ∂W/∂r(h_a)`, h̄ = h_a).
+/// Adds the pairs of a with `js` at `r_ab`, `r2` whose lanes are set in `pairs` (bit i for
+/// lane i) into a's rates `r`: the momentum equation's pressure-and-Π term, the energy equation
+/// (`ENERGY`), the continuity equation and the signal velocity, as [`PairLoop::rates`] does
+/// with one h (`∇W(h_b) = ∇W(h_a)`, `F̄ = ∂W/∂r(h_a)`, h̄ = h_a).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn add_pack<const D: usize, const ENERGY: bool>(
     ctx: &PairLoop<'_, D>,
     partners: &Partners<'_, D>,
     own: &Own<D>,
     k: &OwnKernel,
-    pack: &Pack<D>,
+    js: &[usize; 4],
+    r_ab: &[f64x4; D],
+    r2: f64x4,
+    pairs: i32,
     r: &mut Rates<D>,
 ) {
     let c = f64x4::splat;
     let (mut rho_b, mut c_b, mut m_b, mut f_b, mut wall) =
         ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
     let mut v_b = [[0.0; 4]; D];
-    for (i, &b) in pack.b.iter().enumerate() {
+    for (i, &b) in js.iter().enumerate() {
         rho_b[i] = partners.rho[b];
         c_b[i] = partners.c[b];
         m_b[i] = partners.m[b];
@@ -133,13 +98,11 @@ fn add_pack<const D: usize, const ENERGY: bool>(
             wall[i] = TRUE;
         }
     }
-    let r2 = f64x4::new(pack.r2);
     let dist = r2.sqrt();
     let inv_r = c(1.0) / dist;
     let dw = c(k.dw_factor) * k.kernel.dshape_lanes(dist * c(k.hinv), D);
-    let r_ab: [f64x4; D] = std::array::from_fn(|d| f64x4::new(pack.r_ab[d]));
     let v_ab: [f64x4; D] = std::array::from_fn(|d| c(own.v[d]) - f64x4::new(v_b[d]));
-    let vr = dot(&v_ab, &r_ab);
+    let vr = dot_lanes(&v_ab, r_ab);
     let vr_over_r = vr * inv_r;
     let (rho_b, c_b) = (f64x4::new(rho_b), f64x4::new(c_b));
     let lanes = PairLanes {
@@ -169,7 +132,7 @@ fn add_pack<const D: usize, const ENERGY: bool>(
     let drho = (m_b * dw * vr_over_r).to_array();
     let w = vr_over_r.cmp_lt(f64x4::ZERO).blend(vr_over_r, f64x4::ZERO);
     let v_sig = (lanes.c_mean - w).to_array();
-    for i in 0..pack.len {
+    for i in (0..4).filter(|i| pairs >> i & 1 == 1) {
         for d in 0..D {
             r.a[d] -= acc[d][i];
         }
@@ -179,23 +142,6 @@ fn add_pack<const D: usize, const ENERGY: bool>(
         r.drho += drho[i];
         if v_sig[i] > r.v_sig {
             r.v_sig = v_sig[i];
-        }
-    }
-}
-
-/// `v·r` lane by lane, in the order of nalgebra's `dot` for D ≤ 3 (`(x + y) + z`; in 1D
-/// `0 + x`), so that a lane's value is the scalar loop's.
-#[inline(always)]
-fn dot<const D: usize>(v: &[f64x4; D], r: &[f64x4; D]) -> f64x4 {
-    match D {
-        1 => f64x4::ZERO + v[0] * r[0],
-        2 => v[0] * r[0] + v[1] * r[1],
-        _ => {
-            let mut sum = v[0] * r[0] + v[1] * r[1];
-            for d in 2..D {
-                sum += v[d] * r[d];
-            }
-            sum
         }
     }
 }
