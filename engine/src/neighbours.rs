@@ -53,6 +53,9 @@ const fn left_pack() -> [([Candidate; 4], usize); 16] {
 pub struct NearCells<'a, const D: usize> {
     grid: &'a CellGrid<D>,
     near: Vec<bool>,
+    /// Per cell, the end of its places whose particles are of the kind (below the limit, which
+    /// come first in a cell).
+    kind_end: Vec<u32>,
 }
 
 impl<const D: usize> NearCells<'_, D> {
@@ -60,6 +63,47 @@ impl<const D: usize> NearCells<'_, D> {
     #[inline]
     pub fn may_meet(&self, xa: &Vector<D>) -> bool {
         self.near[self.grid.cell_of(xa)]
+    }
+
+    /// [`CellGrid::for_each_within_below`] for this kind: the same particles, separations and
+    /// order, each cell's particles of the kind tested four at a time from the grid's f32
+    /// positions (as the pair search's rows are) into `buf` before they are measured exactly.
+    /// For a grid whose positions are those of `x` and not marked stale.
+    #[inline]
+    pub fn for_each_within_buffered(
+        &self,
+        x: &[Vector<D>],
+        xa: &Vector<D>,
+        radius: f64,
+        buf: &mut Vec<Candidate>,
+        mut f: impl FnMut(usize, Vector<D>, f64),
+    ) {
+        let grid = self.grid;
+        assert_eq!(
+            grid.xs[0].len(),
+            grid.order.len(),
+            "a search on a grid whose positions are stale"
+        );
+        let ranges = grid.ranges(xa, radius);
+        let a: [f32x4; D] = std::array::from_fn(|k| f32x4::splat((xa[k] - grid.lo[k]) as f32));
+        // Rounded up past the f32 rounding of the square (relative 2⁻²⁴), as the rows'.
+        let limit = ((radius + grid.slack) * (1.0 + 1e-6)).powi(2) as f32;
+        let mut n = 0;
+        grid.for_each_cell(&ranges, |cell, _| {
+            let (s, e) = (grid.start[cell] as usize, self.kind_end[cell] as usize);
+            if s == e {
+                return;
+            }
+            if buf.len() < n + (e - s) {
+                buf.resize(n + (e - s), 0);
+            }
+            n = if grid.any_periodic {
+                grid.gather::<true>(&a, s..e, limit, buf, n)
+            } else {
+                grid.gather::<false>(&a, s..e, limit, buf, n)
+            };
+        });
+        grid.offer(x, xa, radius * radius, &buf[..n], &mut f);
     }
 }
 
@@ -355,12 +399,21 @@ impl<const D: usize> CellGrid<D> {
     /// finds nothing, so it need not be made.
     pub fn near_below(&self, limit: usize, radius: f64) -> NearCells<'_, D> {
         let ncells = self.start.len() - 1;
-        let mut near: Vec<bool> = (0..ncells)
-            .map(|c| {
-                let s = self.start[c] as usize;
-                s < self.start[c + 1] as usize && (self.order[s] as usize) < limit
-            })
-            .collect();
+        let mut kind_end = Vec::with_capacity(ncells);
+        let mut near = Vec::with_capacity(ncells);
+        for c in 0..ncells {
+            let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
+            // Most cells hold one kind: one comparison each at either end.
+            let below = if s == e || self.order[s] as usize >= limit {
+                0
+            } else if (self.order[e - 1] as usize) < limit {
+                e - s
+            } else {
+                self.order[s..e].partition_point(|&j| (j as usize) < limit)
+            };
+            kind_end.push((s + below) as u32);
+            near.push(below > 0);
+        }
         let mut stride = 1;
         for k in 0..D {
             let n = self.dims[k];
@@ -387,7 +440,11 @@ impl<const D: usize> CellGrid<D> {
             }
             stride *= n;
         }
-        NearCells { grid: self, near }
+        NearCells {
+            grid: self,
+            near,
+            kind_end,
+        }
     }
 
     /// Squared distance from `xa` to the nearest point of cell `coords` (minimum image).
@@ -954,8 +1011,18 @@ mod tests {
             // A search that finds a particle below the limit starts from a cell near one.
             let limit = x.len() / 2;
             let near = grid.near_below(limit, rmax);
-            let mut below = 0;
-            grid.for_each_within_below(&x, &x[a], ra, limit, |_, _, _| below += 1);
+            let mut below = Vec::new();
+            grid.for_each_within_below(&x, &x[a], ra, limit, |j, r, r2| below.push((j, r, r2)));
+            // Through the f32 test: the same particles, separations and order.
+            let mut buffered = Vec::new();
+            near.for_each_within_buffered(&x, &x[a], ra, &mut Vec::new(), |j, r, r2| {
+                buffered.push((j, r, r2))
+            });
+            assert_eq!(
+                buffered, below,
+                "buffered search below {limit} of particle {a}"
+            );
+            let below = below.len();
             assert!(
                 below == 0 || near.may_meet(&x[a]),
                 "particle {a} is near {below}"

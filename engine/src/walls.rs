@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::CellGrid;
+use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::{cut, Particles, Vector};
 use crate::physics::adami2012_wall::WallSums;
 use crate::physics::{Eos, Terms};
@@ -69,14 +69,14 @@ pub fn update<const D: usize>(
     // Most wall particles of a 3D tank have no fluid within reach: their search is not made.
     let reach = kernel.support() * h[n..n + nw].iter().copied().fold(0.0, f64::max);
     let near_fluid = grid.near_below(n, reach);
-    let state_of = |w: usize| {
+    let state_of = |w: usize, buf: &mut Vec<Candidate>| {
         let h = h[w];
         let mut sums = WallSums::<D>::new();
         let mut u_sum = 0.0;
         // Fluid only (indices below n): cells of wall particles are skipped at once.
         let support = kernel.support() * h;
         if near_fluid.may_meet(&x[w]) {
-            grid.for_each_within_below(x, &x[w], support, n, |f, r_wf, r2| {
+            near_fluid.for_each_within_buffered(x, &x[w], support, buf, |f, r_wf, r2| {
                 let wf = kernel.w(r2.sqrt(), h, D);
                 sums.add(wf, p_f[f], rho_f[f], &r_wf, &vel[f]);
                 if has_u {
@@ -178,9 +178,15 @@ struct WallRun<'a, const D: usize> {
 type WallState<const D: usize> = (f64, Option<f64>, f64, f64, Vector<D>);
 
 impl<const D: usize> WallRun<'_, D> {
-    fn fill(self, n: usize, state_of: &(impl Fn(usize) -> WallState<D> + Sync)) {
+    fn fill(
+        self,
+        n: usize,
+        state_of: &(impl Fn(usize, &mut Vec<Candidate>) -> WallState<D> + Sync),
+    ) {
+        // The candidates' buffer of the fluid search, one per task.
+        let mut buf = Vec::new();
         for k in 0..self.p.len() {
-            let (pw, rho, c, u, v_wall) = state_of(n + self.start + k);
+            let (pw, rho, c, u, v_wall) = state_of(n + self.start + k, &mut buf);
             self.p[k] = pw;
             if let Some(rho) = rho {
                 self.rho[k] = rho;
