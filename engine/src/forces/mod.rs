@@ -35,7 +35,7 @@ use crate::particles::Particles;
 use crate::physics::Terms;
 use crate::vector::Vector;
 use pair::{OwnKernel, Partners};
-use terms::{has_extra, LoopTerms, RateArrays, RateRun, Rates};
+use terms::{extra_is_delta_only, has_extra, LoopTerms, RateArrays, RateRun, Rates};
 
 /// Computes `a`, `du`, `drho`, `v_sig`, the neighbour counts and the terms' rates of the fluid
 /// particles from the state in `p` and the velocities `vel` (fluid and ghosts). Each task
@@ -76,6 +76,7 @@ fn compute_with<const D: usize>(
         !p.u.is_empty(),
         terms.edac.is_some(),
         has_extra(terms),
+        extra_is_delta_only(terms),
         grid.has_one_h(),
         lanes,
     );
@@ -139,20 +140,23 @@ type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate>, &mut R
 /// The loop compiled for this combination of the optional term groups (energy equation, EDAC,
 /// the rarer rest) and of fixed h (every particle's the same, as in the liquid presets: no
 /// second kernel, no per-pair h_b, one radius test), so that a scene pays nothing per pair for
-/// the groups it does not enable. The plain combination (neither EDAC nor the rest, one h)
-/// evaluates its pairs four at a time (`packed.rs`) unless `lanes` says otherwise.
+/// the groups it does not enable. The plain combination (neither EDAC nor the rest but
+/// δ-SPH, one h) evaluates its pairs four at a time (`packed.rs`) unless `lanes` says
+/// otherwise.
 fn pick<const D: usize>(
     energy: bool,
     edac: bool,
     extra: bool,
+    delta_only: bool,
     fixed_h: bool,
     lanes: Lanes,
 ) -> RunRates<D> {
-    if lanes == Lanes::Packed && !edac && !extra && fixed_h {
-        return if energy {
-            packed::run_rates::<D, true>
-        } else {
-            packed::run_rates::<D, false>
+    if lanes == Lanes::Packed && !edac && (!extra || delta_only) && fixed_h {
+        return match (energy, extra) {
+            (false, false) => packed::run_rates::<D, false, false>,
+            (false, true) => packed::run_rates::<D, false, true>,
+            (true, false) => packed::run_rates::<D, true, false>,
+            (true, true) => packed::run_rates::<D, true, true>,
         };
     }
     match (energy, edac, extra, fixed_h) {

@@ -1,5 +1,5 @@
 //! The pair loop's plain combination, four pairs at a time: no EDAC and none of the rarer terms
-//! (switches, conductivity, physical viscosity, δ-SPH, XSPH, transport velocity), and one h
+//! (switches, conductivity, physical viscosity, XSPH, transport velocity) but δ-SPH, and one h
 //! for every particle: the liquid presets and the dam breaks. A particle's pairs are taken from
 //! the search in packs of four; a pack's geometry, kernel gradient, `Π_ab` and contributions
 //! are computed in SIMD lanes (`wide::f64x4`: two SSE2 registers in the portable build, one AVX
@@ -18,21 +18,22 @@ use super::PairLoop;
 use crate::neighbours::Candidate;
 use crate::vector::dot_lanes;
 
-/// The plain loop's rates of the fluid particles of `run` (`ENERGY`: the gas has u).
-pub(super) fn run_rates<const D: usize, const ENERGY: bool>(
+/// The plain loop's rates of the fluid particles of `run` (`ENERGY`: the gas has u; `DELTA`:
+/// δ-SPH is on).
+pub(super) fn run_rates<const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     buf: &mut Vec<Candidate>,
     run: &mut RateRun<'_, D>,
 ) {
     for k in 0..run.len {
-        let r = rates::<D, ENERGY>(ctx, buf, run.start + k);
+        let r = rates::<D, ENERGY, DELTA>(ctx, buf, run.start + k);
         run.store(k, r);
     }
 }
 
 /// The rates of fluid particle `a`: [`PairLoop::rates`] for the plain combination.
 #[inline(always)]
-fn rates<const D: usize, const ENERGY: bool>(
+fn rates<const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     buf: &mut Vec<Candidate>,
     a: usize,
@@ -54,7 +55,7 @@ fn rates<const D: usize, const ENERGY: bool>(
             // Not itself, nor a coincident particle: no direction, no force.
             let pairs = (neighbours & r2.cmp_gt(f64x4::ZERO)).move_mask();
             if pairs != 0 {
-                add_pack::<D, ENERGY>(ctx, &partners, &own, &k, js, r_ab, r2, pairs, &mut r);
+                add_pack::<D, ENERGY, DELTA>(ctx, &partners, &own, &k, js, r_ab, r2, pairs, &mut r);
             }
         });
     on.finish(terms, &own, &mut r);
@@ -70,7 +71,7 @@ const TRUE: f64 = f64::from_bits(u64::MAX);
 /// with one h (`∇W(h_b) = ∇W(h_a)`, `F̄ = ∂W/∂r(h_a)`, h̄ = h_a).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_pack<const D: usize, const ENERGY: bool>(
+fn add_pack<const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     partners: &Partners<'_, D>,
     own: &Own<D>,
@@ -105,8 +106,12 @@ fn add_pack<const D: usize, const ENERGY: bool>(
     let vr = dot_lanes(&v_ab, r_ab);
     let vr_over_r = vr * inv_r;
     let (rho_b, c_b) = (f64x4::new(rho_b), f64x4::new(c_b));
+    let (f_a, f_b, m_b) = (c(own.f), f64x4::new(f_b), f64x4::new(m_b));
     let lanes = PairLanes {
         r2,
+        r: dist,
+        f_mean: dw,
+        m_b,
         vr,
         h_a: c(own.h),
         h_b: c(own.h),
@@ -118,8 +123,8 @@ fn add_pack<const D: usize, const ENERGY: bool>(
         c_b,
         c_mean: c(0.5) * (c(own.c) + c_b),
     };
-    let pi = ctx.terms.pi_lanes(&lanes, f64x4::new(wall));
-    let (f_a, f_b, m_b) = (c(own.f), f64x4::new(f_b), f64x4::new(m_b));
+    let wall = f64x4::new(wall);
+    let pi = ctx.terms.pi_lanes(&lanes, wall);
     // The pressure and Π in one scalar, as the scalar loop sums it.
     let scalar = f_a * dw + f_b * dw + pi * dw;
     let coef = m_b * scalar * inv_r;
@@ -130,6 +135,13 @@ fn add_pack<const D: usize, const ENERGY: bool>(
         [0.0; 4]
     };
     let drho = (m_b * dw * vr_over_r).to_array();
+    // δ-SPH after the continuity equation, none from a wall partner.
+    let delta = if DELTA {
+        ctx.terms.delta_lanes(&lanes).map(f64x4::to_array)
+    } else {
+        None
+    };
+    let walls = wall.move_mask();
     let w = vr_over_r.cmp_lt(f64x4::ZERO).blend(vr_over_r, f64x4::ZERO);
     let v_sig = (lanes.c_mean - w).to_array();
     for i in (0..4).filter(|i| pairs >> i & 1 == 1) {
@@ -140,6 +152,11 @@ fn add_pack<const D: usize, const ENERGY: bool>(
             r.du += du[i];
         }
         r.drho += drho[i];
+        if let Some(delta) = &delta {
+            if walls >> i & 1 == 0 {
+                r.drho += delta[i];
+            }
+        }
         if v_sig[i] > r.v_sig {
             r.v_sig = v_sig[i];
         }
@@ -304,12 +321,24 @@ mod tests {
         for kernel in Kernel::ALL {
             for viscosity in viscosities() {
                 for slip in [WallSlip::NoSlip, WallSlip::FreeSlip] {
-                    assert_packed_is_scalar::<2>(&tank(2, kernel, viscosity, slip));
+                    let mut scene = tank(2, kernel, viscosity, slip);
+                    assert_packed_is_scalar::<2>(&scene);
+                    // With δ-SPH, the one rarer term the lanes carry.
+                    scene.terms.delta_sph = Some(DeltaSph {
+                        delta: 0.1,
+                        c0: 20.0,
+                    });
+                    assert_packed_is_scalar::<2>(&scene);
                 }
             }
         }
         for viscosity in viscosities() {
-            let scene = tank(3, Kernel::WendlandC2, viscosity, WallSlip::NoSlip);
+            let mut scene = tank(3, Kernel::WendlandC2, viscosity, WallSlip::NoSlip);
+            assert_packed_is_scalar::<3>(&scene);
+            scene.terms.delta_sph = Some(DeltaSph {
+                delta: 0.1,
+                c0: 20.0,
+            });
             assert_packed_is_scalar::<3>(&scene);
         }
     }
@@ -359,7 +388,7 @@ mod tests {
     }
 
     #[test]
-    fn every_viscositys_lanes_are_its_scalar_pi_bit_for_bit() {
+    fn every_viscositys_and_delta_sphs_lanes_are_their_scalar_values_bit_for_bit() {
         // Approaching and receding pairs, a zero separation, and particles of different
         // densities and sound speeds.
         let mut seed = 12345u64;
@@ -377,6 +406,9 @@ mod tests {
                     let r2 = if i == 3 { 0.0 } else { 0.01 * next() };
                     crate::forces::pair::Pair {
                         r2,
+                        r: r2.sqrt(),
+                        f_mean: -100.0 * next(),
+                        m_b: 0.5 + next(),
                         vr: next() - 0.5,
                         h_a: h,
                         h_b: h,
@@ -395,6 +427,9 @@ mod tests {
                 };
                 let lanes = PairLanes {
                     r2: lane(|p| p.r2),
+                    r: lane(|p| p.r),
+                    f_mean: lane(|p| p.f_mean),
+                    m_b: lane(|p| p.m_b),
                     vr: lane(|p| p.vr),
                     h_a: lane(|p| p.h_a),
                     h_b: lane(|p| p.h_b),
@@ -410,6 +445,15 @@ mod tests {
                 for (pair, got) in pairs.iter().zip(got) {
                     let want = viscosity.pi(pair);
                     assert_eq!(got.to_bits(), want.to_bits(), "{viscosity:?} {pair:?}");
+                }
+                let delta = DeltaSph {
+                    delta: 0.1,
+                    c0: 20.0,
+                };
+                let got = delta.drho_lanes(&lanes).to_array();
+                // The lanes at r > 0 (the loop's pairs; at r = 0 both divide by zero).
+                for (pair, got) in pairs.iter().zip(got).take(3) {
+                    assert_eq!(got.to_bits(), delta.drho(pair).to_bits(), "δ-SPH {pair:?}");
                 }
             }
         }

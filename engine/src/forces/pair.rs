@@ -68,10 +68,14 @@ pub struct Pair<const D: usize> {
 }
 
 /// Four pairs a–b of one particle a, one per lane, as the plain loop evaluates them
-/// (`packed.rs`): the fields of [`Pair`] that an artificial viscosity reads, the same values.
+/// (`packed.rs`): the fields of [`Pair`] that its terms (an artificial viscosity, δ-SPH) read,
+/// the same values.
 #[derive(Debug, Clone, Copy)]
 pub struct PairLanes {
     pub r2: f64x4,
+    pub r: f64x4,
+    pub f_mean: f64x4,
+    pub m_b: f64x4,
     pub vr: f64x4,
     pub h_a: f64x4,
     pub h_b: f64x4,

@@ -39,6 +39,16 @@ rate_fields! {
     dp: f64 = 0.0, in |p| p.states.edac.as_mut().map(|s| &mut s.dp);
 }
 
+/// Whether δ-SPH is the only one of the rarer terms the scene enables: the plain loop's
+/// lanes (`packed.rs`) then carry it.
+pub(super) fn extra_is_delta_only(terms: &Terms) -> bool {
+    terms.delta_sph.is_some()
+        && !has_extra(&Terms {
+            delta_sph: None,
+            ..*terms
+        })
+}
+
 /// Whether the scene enables one of the rarer terms (the `EXTRA` group of `forces/mod.rs`).
 pub(super) fn has_extra(terms: &Terms) -> bool {
     terms.viscosity_switch.is_some()
@@ -113,6 +123,14 @@ impl<const D: usize> LoopTerms<'_, D> {
         } else {
             walls.blend(f64x4::ZERO, pi)
         }
+    }
+
+    /// δ-SPH's contributions to `dρ` of four pairs (`None` when it is off), to be added after
+    /// the continuity equation's, as [`On::after_pressure`] adds them; the wall partners'
+    /// lanes are the caller's to skip.
+    #[inline(always)]
+    pub(super) fn delta_lanes(&self, pairs: &PairLanes) -> Option<f64x4> {
+        self.delta_sph.map(|t| t.drho_lanes(pairs))
     }
 }
 

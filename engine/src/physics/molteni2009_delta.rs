@@ -6,7 +6,9 @@
 //! which damps the high-frequency pressure noise of weakly compressible SPH. δ ≈ 0.1. In a
 //! hydrostatic column it also diffuses the physical density gradient slightly (Fourtakas 2019).
 
-use crate::forces::pair::{Own, Pair};
+use wide::f64x4;
+
+use crate::forces::pair::{Own, Pair, PairLanes};
 use crate::forces::term::PairTerm;
 
 /// δ-SPH density diffusion.
@@ -22,6 +24,17 @@ impl DeltaSph {
     #[inline(always)]
     pub fn drho<const D: usize>(&self, s: &Pair<D>) -> f64 {
         2.0 * self.delta * s.h_mean * self.c0 * (s.rho_a - s.rho_b) / s.r * s.f_mean * s.m_b
+            / s.rho_b
+    }
+
+    /// [`DeltaSph::drho`] of four pairs, one per lane: the same operations in the same order,
+    /// so the same value bit for bit.
+    #[inline(always)]
+    pub fn drho_lanes(&self, s: &PairLanes) -> f64x4 {
+        let c = f64x4::splat;
+        c(2.0) * c(self.delta) * s.h_mean * c(self.c0) * (s.rho_a - s.rho_b) / s.r
+            * s.f_mean
+            * s.m_b
             / s.rho_b
     }
 }
