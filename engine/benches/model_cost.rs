@@ -65,6 +65,7 @@ fn liquid_3d(n: usize) -> Scene {
                 max_steps: u64::MAX,
             },
             shepard_every: None,
+            precision: Default::default(),
         },
         terms: Terms {
             eos: Eos::Tait(Tait {

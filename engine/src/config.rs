@@ -32,6 +32,18 @@ pub enum Integrator {
     LeapfrogKdk,
 }
 
+/// The float type of the pair loop's arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// Everything in f64: bit for bit the same on any thread count.
+    #[default]
+    F64,
+    /// The pairs' arithmetic (kernel gradient, `Π_ab`, the contributions) in f32, from
+    /// separations formed in f64; positions, time, the particles' state and the sums of the
+    /// rates stay f64. Only the plain pair loop (`forces/packed.rs`) has it.
+    Mixed,
+}
+
 /// Time-step control.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeControl {
@@ -61,6 +73,8 @@ pub struct Numerics {
     /// With the continuity density: re-initialise it by a Shepard-normalised summation every
     /// k steps.
     pub shepard_every: Option<u32>,
+    /// The float type of the pair loop's arithmetic.
+    pub precision: Precision,
 }
 
 /// Everything the engine needs besides the initial particles: the domain in `D` dimensions,

@@ -14,8 +14,8 @@
 //! write them with support H = 2h. The kernel is a plain enum so the hot loops are not generic
 //! over it.
 
+use crate::lane::Lane;
 use std::f64::consts::PI;
-use wide::{f64x4, CmpGe, CmpGt, CmpLt};
 
 /// A smoothing kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -131,9 +131,9 @@ impl Kernel {
     /// lane the same operations in the same order as [`Kernel::shape`]'s, so the same value
     /// bit for bit; a branch not taken is computed and discarded.
     #[inline(always)]
-    pub fn dshape_lanes(self, q: f64x4, d: usize) -> f64x4 {
-        let zero = f64x4::ZERO;
-        let c = f64x4::splat;
+    pub fn dshape_lanes<L: Lane>(self, q: L, d: usize) -> L {
+        let zero = L::ZERO;
+        let c = L::splat;
         match self {
             Kernel::CubicSpline => {
                 let inner = q * (c(9.0) * q - c(12.0));
@@ -240,6 +240,7 @@ pub struct KernelValue {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wide::{f32x4, f64x4};
 
     /// ∫ g(r) dV over all space by the midpoint rule in the radial coordinate, with the
     /// d-dimensional shell measure (2, 2πr, 4πr²).
@@ -319,6 +320,39 @@ mod tests {
                     for (q, got) in pack.iter().zip(lanes.to_array()) {
                         let want = k.shape(*q, d).1;
                         assert_eq!(got.to_bits(), want.to_bits(), "{k:?} d={d} q={q}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_f32_lanes_derivative_is_the_scalar_one_to_f32_round_off() {
+        // The same operations in f32 (sph.precision "mixed"): each lane is within a few f32
+        // roundings (2^-24 each) of f'(q), on the scale of f' itself. Near the support's edge
+        // `2 − q` loses the bits q had, so the bound is relative to max |f'|, not to f'(q).
+        for k in Kernel::ALL {
+            for d in 1..=3 {
+                let zeta = k.support();
+                let qs: Vec<f64> = (0..1000).map(|i| i as f64 * 1.1 * zeta / 999.0).collect();
+                let scale = match k {
+                    Kernel::QuinticSpline => 960.0,
+                    _ => qs
+                        .iter()
+                        .map(|&q| k.shape(q, d).1.abs())
+                        .fold(0.0, f64::max),
+                };
+                for pack in qs.chunks(4) {
+                    let q = [pack[0], pack[1], pack[2], pack[3]];
+                    // The lane sees q rounded to f32, as the loop's separations are.
+                    let lanes = k.dshape_lanes(f32x4::new(q.map(|q| q as f32)), d).to_f64();
+                    for (q, got) in q.iter().zip(lanes) {
+                        let want = k.shape(f64::from(*q as f32), d).1;
+                        let err = (got - want).abs() / scale;
+                        assert!(
+                            err < 16.0 * f64::from(f32::EPSILON),
+                            "{k:?} d={d} q={q}: {err:e}"
+                        );
                     }
                 }
             }

@@ -14,6 +14,7 @@ pub mod error;
 pub mod forces;
 mod integrator;
 pub mod kernel;
+pub mod lane;
 pub mod neighbours;
 pub mod particles;
 pub mod physics;
@@ -30,7 +31,9 @@ pub mod walls;
 
 pub use boundary::{Boundary, Domain};
 pub use cancel::Cancel;
-pub use config::{Config, DensityMethod, Integrator, Numerics, SmoothingLength, TimeControl};
+pub use config::{
+    Config, DensityMethod, Integrator, Numerics, Precision, SmoothingLength, TimeControl,
+};
 pub use diagnostics::Diagnostics;
 pub use error::EngineError;
 pub use kernel::Kernel;

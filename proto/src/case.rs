@@ -25,9 +25,9 @@
 use crate::case_spec::{
     BlockKindSpec, BoundarySpec, ConductivitySpec, ConductivitySwitchSpec, DensitySpec, DomainSpec,
     EnergyInjectionSpec, EosSpec, InitialStateSpec, IntegratorSpec, KernelSpec, MotionSpec,
-    PhysicalViscositySpec, PressureSpec, RadialVelocitySpec, ReferenceOf, RiemannStateSpec,
-    ShiftingSpec, SmoothingSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
-    WallSpec,
+    PhysicalViscositySpec, PrecisionSpec, PressureSpec, RadialVelocitySpec, ReferenceOf,
+    RiemannStateSpec, ShiftingSpec, SmoothingSpec, TimeSpec, VelocityFieldSpec, ViscositySpec,
+    ViscositySwitchSpec, WallSpec,
 };
 use crate::error::FieldError;
 use crate::numbers::{short, significant};
@@ -372,6 +372,8 @@ pub struct Sph {
     pub shifting: ShiftingSpec,
     /// How a liquid's pressure is found (EDAC's α in (0, 10], tait equation of state only).
     pub pressure: PressureSpec,
+    /// The float type of the pair loop's arithmetic ("mixed" only for the plain pair loop).
+    pub precision: PrecisionSpec,
 }
 
 /// Recording.

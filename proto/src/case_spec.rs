@@ -28,7 +28,8 @@ pub use reference::{
 };
 pub use region::{CylinderSpec, GeometryFileSpec, MeshSpec, PolygonSpec, RegionSpec, SphereSpec};
 pub use sph::{
-    DensitySpec, IntegratorSpec, KernelSpec, PressureSpec, ShiftingSpec, SmoothingSpec, SphSpec,
+    DensitySpec, IntegratorSpec, KernelSpec, PrecisionSpec, PressureSpec, ShiftingSpec,
+    SmoothingSpec, SphSpec,
 };
 
 use schemars::JsonSchema;

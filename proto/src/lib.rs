@@ -69,9 +69,10 @@ pub use case_spec::{
     BlockKindSpec, BlockSpec, BoundarySpec, BoxSpec, CaseSpec, ConductivitySpec,
     ConductivitySwitchSpec, CylinderSpec, DensitySpec, DomainSpec, EnergyInjectionSpec, EosSpec,
     GeometryFileSpec, InitialStateSpec, IntegratorSpec, KernelSpec, MeshSpec, OutputSpec,
-    PhysicalViscositySpec, PhysicsSpec, PolygonSpec, PressureSpec, RadialVelocitySpec,
-    ReferenceSpec, RegionSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec, SphSpec, SphereSpec,
-    TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec, WallSlipSpec, WallSpec,
+    PhysicalViscositySpec, PhysicsSpec, PolygonSpec, PrecisionSpec, PressureSpec,
+    RadialVelocitySpec, ReferenceSpec, RegionSpec, RiemannStateSpec, ShiftingSpec, SmoothingSpec,
+    SphSpec, SphereSpec, TimeSpec, VelocityFieldSpec, ViscositySpec, ViscositySwitchSpec,
+    WallSlipSpec, WallSpec,
 };
 pub use case_spec::{
     CouetteSpec, DamBreakSpec, HydrostaticSpec, KelvinHelmholtzSpec, LidDrivenCavitySpec, NohSpec,

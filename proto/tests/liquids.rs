@@ -9,8 +9,8 @@ use serde_json::{json, Value};
 use sph_proto::{
     parse_case, parse_case_spec, validate_case, BlockKindSpec, BoundarySpec, Case, CaseSpec,
     ConductivitySpec, CouetteSpec, DamBreakSpec, DensitySpec, EosSpec, FieldError, HydrostaticSpec,
-    LidDrivenCavitySpec, Limits, PhysicalViscositySpec, PoiseuilleSpec, PressureSpec, Reference,
-    ShiftingSpec, TaylorGreenSpec, Thermo, WallSlipSpec,
+    LidDrivenCavitySpec, Limits, PhysicalViscositySpec, PoiseuilleSpec, PrecisionSpec,
+    PressureSpec, Reference, ShiftingSpec, TaylorGreenSpec, Thermo, WallSlipSpec,
 };
 
 const G: f64 = 9.81;
@@ -344,6 +344,25 @@ fn physical_viscosity_and_wall_slip() {
     let mut c = tank();
     c["physics"]["expected_max_speed"] = json!(0.0);
     refused(c, "/physics/expected_max_speed", "must be > 0, got 0");
+}
+
+#[test]
+fn mixed_precision_is_the_plain_pair_loops() {
+    let mut c = tank();
+    c["sph"]["precision"] = json!("mixed");
+    c["sph"]["smoothing_length"] = json!("fixed");
+    assert_eq!(valid(&c).sph.precision, PrecisionSpec::Mixed);
+    assert_eq!(valid(&tank()).sph.precision, PrecisionSpec::F64);
+    c["sph"]["smoothing_length"] = json!("adaptive");
+    refused(c, "/sph/precision", "smoothing_length \"adaptive\"");
+    let mut c = tank();
+    c["sph"]["precision"] = json!("mixed");
+    c["sph"]["smoothing_length"] = json!("fixed");
+    c["sph"]["xsph"] = json!(0.5);
+    refused(c, "/sph/precision", "which xsph does not take");
+    let mut c = tank();
+    c["sph"]["precision"] = json!("f16");
+    malformed(&c.to_string(), "/sph/precision", "unknown variant `f16`");
 }
 
 #[test]

@@ -11,8 +11,8 @@ use sph_engine::scene::region::{Aabb, Cylinder, Polygon, Region, Sphere, Triangl
 use sph_engine::scene::{BlockKind, EnergyInjection, LatticeBlock, RadialVelocity, VelocityField};
 use sph_engine::wall_motion::{Motion, Rotation, Signal, Translation};
 use sph_engine::{
-    Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Numerics, Scene, SmoothingLength,
-    TimeControl,
+    Boundary, DensityMethod, InitialThermo, Integrator, Kernel, Numerics, Precision, Scene,
+    SmoothingLength, TimeControl,
 };
 use sph_proto as proto;
 use std::sync::Arc;
@@ -202,6 +202,10 @@ fn numerics(case: &proto::Case) -> Numerics {
         },
         time: time(&case.time),
         shepard_every: sph.shepard_every,
+        precision: match sph.precision {
+            proto::PrecisionSpec::F64 => Precision::F64,
+            proto::PrecisionSpec::Mixed => Precision::Mixed,
+        },
     }
 }
 

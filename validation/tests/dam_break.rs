@@ -99,7 +99,19 @@ fn run(case: &sph_proto::Case) -> (RunSummary, Fronts, f64) {
 
 #[test]
 fn dam_break_2d_front_follows_martin_and_moyce() {
-    let case = parse(&preset_json("dam_break_2d"));
+    dam_break_2d_front("f64");
+}
+
+/// The same bar with the pairs' arithmetic in f32 (docs/accuracy.md, "Precision").
+#[test]
+fn dam_break_2d_front_in_mixed_precision_follows_martin_and_moyce() {
+    dam_break_2d_front("mixed");
+}
+
+fn dam_break_2d_front(precision: &str) {
+    let mut json = preset_json("dam_break_2d");
+    json["sph"]["precision"] = precision.into();
+    let case = parse(&json);
     let (s, fronts, _) = run(&case);
     assert!((s.last.t - 0.6).abs() < 1e-12);
     assert_eq!(s.particles, 33 * 66);

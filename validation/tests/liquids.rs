@@ -1,5 +1,6 @@
 //! Weakly compressible liquids against their references (issue #4).
 
+use sph_proto::PrecisionSpec;
 use sph_validation::preset_case;
 
 use sph_engine::reference::Hydrostatic;
@@ -7,7 +8,18 @@ use sph_runner::{self as runner, Quiet};
 
 #[test]
 fn hydrostatic_tank_stays_at_rest_with_the_hydrostatic_pressure() {
-    let case = preset_case("hydrostatic_tank_2d");
+    hydrostatic_tank(PrecisionSpec::F64);
+}
+
+/// The same bars with the pairs' arithmetic in f32 (docs/accuracy.md, "Precision").
+#[test]
+fn hydrostatic_tank_in_mixed_precision_stays_at_rest_with_the_hydrostatic_pressure() {
+    hydrostatic_tank(PrecisionSpec::Mixed);
+}
+
+fn hydrostatic_tank(precision: PrecisionSpec) {
+    let mut case = preset_case("hydrostatic_tank_2d");
+    case.sph.precision = precision;
     let s = runner::run(&case, &mut Quiet).unwrap();
     assert!((s.last.t - 2.0).abs() < 1e-12);
     let f = &s.final_frame;
@@ -27,7 +39,8 @@ fn hydrostatic_tank_stays_at_rest_with_the_hydrostatic_pressure() {
     };
     let e = tank.errors(f, 10);
     println!(
-        "hydrostatic tank at t = 2: profile error {:.4} of ρ0 g H, max speed {:.4} of sqrt(gH)",
+        "hydrostatic tank ({precision:?}) at t = 2: profile error {:.4} of ρ0 g H, max speed \
+         {:.4} of sqrt(gH)",
         e.profile, e.max_speed
     );
     // The issue's bars: the bulk pressure profile within 2 % of ρ0 g (H − z) and the speed below

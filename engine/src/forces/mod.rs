@@ -28,8 +28,12 @@ mod terms;
 
 use rayon::prelude::*;
 
+use wide::{f32x4, f64x4};
+
 use crate::cancel::Cancel;
+use crate::config::Precision;
 use crate::kernel::Kernel;
+use crate::lane::Lane;
 use crate::neighbours::{Candidate, CellGrid};
 use crate::particles::Particles;
 use crate::physics::Terms;
@@ -40,23 +44,53 @@ use terms::{extra_is_delta_only, has_extra, LoopTerms, RateArrays, RateRun, Rate
 /// Computes `a`, `du`, `drho`, `v_sig`, the neighbour counts and the terms' rates of the fluid
 /// particles from the state in `p` and the velocities `vel` (fluid and ghosts). Each task
 /// polls `cancel` first and, once it is requested, leaves its particles' rates as they were:
-/// the caller checks `cancel` afterwards and abandons the evaluation.
+/// the caller checks `cancel` afterwards and abandons the evaluation. With
+/// [`Precision::Mixed`] the plain loop's pairs are computed in f32 ([`plain_loop_refusal`]
+/// says why a scene cannot have it).
+#[allow(clippy::too_many_arguments)]
 pub fn compute<const D: usize>(
     p: &mut Particles<D>,
     vel: &[Vector<D>],
     grid: &CellGrid<D>,
     kernel: Kernel,
     terms: &Terms,
+    precision: Precision,
     cancel: Cancel<'_>,
 ) {
-    compute_with(p, vel, grid, kernel, terms, cancel, Lanes::Packed);
+    compute_with(
+        p,
+        vel,
+        grid,
+        kernel,
+        terms,
+        cancel,
+        Lanes::Packed(precision),
+    );
 }
 
-/// Whether the plain combination's pairs are evaluated four at a time (`packed.rs`) or one by
-/// one (the reference the packed loop is tested against).
+/// Why the pairs of a scene with `terms` (on a grid of one h or not) cannot take the plain
+/// loop of `packed.rs`, the one loop with [`Precision::Mixed`]; `None` when they can.
+pub fn plain_loop_refusal(terms: &Terms, one_h: bool) -> Option<&'static str> {
+    if terms.edac.is_some() {
+        Some("the EDAC pressure equation")
+    } else if has_extra(terms) && !extra_is_delta_only(terms) {
+        Some(
+            "a term other than δ-SPH (a switch, conductivity, physical viscosity, XSPH or the              transport velocity)",
+        )
+    } else if !one_h {
+        Some(
+            "particles of different smoothing lengths (an adaptive h, or solid faces whose              lattice was stretched to fit the domain)",
+        )
+    } else {
+        None
+    }
+}
+
+/// Whether the plain combination's pairs are evaluated four at a time (`packed.rs`), in lanes
+/// of the given precision, or one by one (the reference the packed loop is tested against).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Lanes {
-    Packed,
+    Packed(Precision),
     #[cfg_attr(not(test), allow(dead_code))]
     Scalar,
 }
@@ -76,7 +110,7 @@ fn compute_with<const D: usize>(
         !p.u.is_empty(),
         terms.edac.is_some(),
         has_extra(terms),
-        extra_is_delta_only(terms),
+        plain_loop_refusal(terms, grid.has_one_h()).is_none(),
         grid.has_one_h(),
         lanes,
     );
@@ -141,23 +175,20 @@ type RunRates<const D: usize> = fn(&PairLoop<'_, D>, &mut Vec<Candidate>, &mut R
 /// the rarer rest) and of fixed h (every particle's the same, as in the liquid presets: no
 /// second kernel, no per-pair h_b, one radius test), so that a scene pays nothing per pair for
 /// the groups it does not enable. The plain combination (neither EDAC nor the rest but
-/// δ-SPH, one h) evaluates its pairs four at a time (`packed.rs`) unless `lanes` says
-/// otherwise.
+/// δ-SPH, one h: `plain`) evaluates its pairs four at a time (`packed.rs`) unless `lanes`
+/// says otherwise.
 fn pick<const D: usize>(
     energy: bool,
     edac: bool,
     extra: bool,
-    delta_only: bool,
+    plain: bool,
     fixed_h: bool,
     lanes: Lanes,
 ) -> RunRates<D> {
-    if lanes == Lanes::Packed && !edac && (!extra || delta_only) && fixed_h {
-        return match (energy, extra) {
-            (false, false) => packed::run_rates::<D, false, false>,
-            (false, true) => packed::run_rates::<D, false, true>,
-            (true, false) => packed::run_rates::<D, true, false>,
-            (true, true) => packed::run_rates::<D, true, true>,
-        };
+    match lanes {
+        Lanes::Packed(Precision::F64) if plain => return packed_rates::<f64x4, D>(energy, extra),
+        Lanes::Packed(Precision::Mixed) if plain => return packed_rates::<f32x4, D>(energy, extra),
+        _ => {}
     }
     match (energy, edac, extra, fixed_h) {
         (false, false, false, false) => run_rates::<D, false, false, false, false>,
@@ -176,6 +207,16 @@ fn pick<const D: usize>(
         (true, true, false, true) => run_rates::<D, true, true, false, true>,
         (true, true, true, false) => run_rates::<D, true, true, true, false>,
         (true, true, true, true) => run_rates::<D, true, true, true, true>,
+    }
+}
+
+/// The plain loop in lanes `L`, compiled for the energy equation and δ-SPH (`extra`) or not.
+fn packed_rates<L: Lane, const D: usize>(energy: bool, extra: bool) -> RunRates<D> {
+    match (energy, extra) {
+        (false, false) => packed::run_rates::<L, D, false, false>,
+        (false, true) => packed::run_rates::<L, D, false, true>,
+        (true, false) => packed::run_rates::<L, D, true, false>,
+        (true, true) => packed::run_rates::<L, D, true, true>,
     }
 }
 

@@ -10,30 +10,31 @@
 //! (`PairLoop::rates` with the plain combination's terms; Rust never contracts them into FMA),
 //! so the rates are bit for bit the scalar loop's (tested below), for any thread count.
 
-use wide::{f64x4, CmpGt, CmpLt};
+use wide::f64x4;
 
 use super::pair::{Own, OwnKernel, PairLanes, Partners};
 use super::terms::{RateRun, Rates};
 use super::PairLoop;
+use crate::lane::Lane;
 use crate::neighbours::Candidate;
 use crate::vector::dot_lanes;
 
-/// The plain loop's rates of the fluid particles of `run` (`ENERGY`: the gas has u; `DELTA`:
-/// δ-SPH is on).
-pub(super) fn run_rates<const D: usize, const ENERGY: bool, const DELTA: bool>(
+/// The plain loop's rates of the fluid particles of `run`, with the pairs' arithmetic in lanes
+/// `L` (`ENERGY`: the gas has u; `DELTA`: δ-SPH is on).
+pub(super) fn run_rates<L: Lane, const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     buf: &mut Vec<Candidate>,
     run: &mut RateRun<'_, D>,
 ) {
     for k in 0..run.len {
-        let r = rates::<D, ENERGY, DELTA>(ctx, buf, run.start + k);
+        let r = rates::<L, D, ENERGY, DELTA>(ctx, buf, run.start + k);
         run.store(k, r);
     }
 }
 
 /// The rates of fluid particle `a`: [`PairLoop::rates`] for the plain combination.
 #[inline(always)]
-fn rates<const D: usize, const ENERGY: bool, const DELTA: bool>(
+fn rates<L: Lane, const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     buf: &mut Vec<Candidate>,
     a: usize,
@@ -55,23 +56,25 @@ fn rates<const D: usize, const ENERGY: bool, const DELTA: bool>(
             // Not itself, nor a coincident particle: no direction, no force.
             let pairs = (neighbours & r2.cmp_gt(f64x4::ZERO)).move_mask();
             if pairs != 0 {
-                add_pack::<D, ENERGY, DELTA>(ctx, &partners, &own, &k, js, r_ab, r2, pairs, &mut r);
+                add_pack::<L, D, ENERGY, DELTA>(
+                    ctx, &partners, &own, &k, js, r_ab, r2, pairs, &mut r,
+                );
             }
         });
     on.finish(terms, &own, &mut r);
     r
 }
 
-/// A lane mask's "true".
-const TRUE: f64 = f64::from_bits(u64::MAX);
-
 /// Adds the pairs of a with `js` at `r_ab`, `r2` whose lanes are set in `pairs` (bit i for
 /// lane i) into a's rates `r`: the momentum equation's pressure-and-Π term, the energy equation
 /// (`ENERGY`), the continuity equation and the signal velocity, as [`PairLoop::rates`] does
-/// with one h (`∇W(h_b) = ∇W(h_a)`, `F̄ = ∂W/∂r(h_a)`, h̄ = h_a).
+/// with one h (`∇W(h_b) = ∇W(h_a)`, `F̄ = ∂W/∂r(h_a)`, h̄ = h_a). In `f64x4` every lane is
+/// the scalar loop's pair; in `f32x4` the separations are formed in f64 by the search and
+/// rounded, as is everything the pair reads, and the contributions are widened back and
+/// added into the f64 rates.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_pack<const D: usize, const ENERGY: bool, const DELTA: bool>(
+fn add_pack<L: Lane, const D: usize, const ENERGY: bool, const DELTA: bool>(
     ctx: &PairLoop<'_, D>,
     partners: &Partners<'_, D>,
     own: &Own<D>,
@@ -82,9 +85,9 @@ fn add_pack<const D: usize, const ENERGY: bool, const DELTA: bool>(
     pairs: i32,
     r: &mut Rates<D>,
 ) {
-    let c = f64x4::splat;
+    let c = L::splat;
     let (mut rho_b, mut c_b, mut m_b, mut f_b, mut wall) =
-        ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
+        ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4], [false; 4]);
     let mut v_b = [[0.0; 4]; D];
     for (i, &b) in js.iter().enumerate() {
         rho_b[i] = partners.rho[b];
@@ -96,17 +99,19 @@ fn add_pack<const D: usize, const ENERGY: bool, const DELTA: bool>(
             v_b[d][i] = v[d];
         }
         if b >= partners.n_fluid && b < partners.n_persistent {
-            wall[i] = TRUE;
+            wall[i] = true;
         }
     }
+    let r_ab: [L; D] = std::array::from_fn(|d| L::from_f64x4(r_ab[d]));
+    let r2 = L::from_f64x4(r2);
     let dist = r2.sqrt();
     let inv_r = c(1.0) / dist;
     let dw = c(k.dw_factor) * k.kernel.dshape_lanes(dist * c(k.hinv), D);
-    let v_ab: [f64x4; D] = std::array::from_fn(|d| c(own.v[d]) - f64x4::new(v_b[d]));
-    let vr = dot_lanes(&v_ab, r_ab);
+    let v_ab: [L; D] = std::array::from_fn(|d| c(own.v[d]) - L::from_f64(v_b[d]));
+    let vr = dot_lanes(&v_ab, &r_ab);
     let vr_over_r = vr * inv_r;
-    let (rho_b, c_b) = (f64x4::new(rho_b), f64x4::new(c_b));
-    let (f_a, f_b, m_b) = (c(own.f), f64x4::new(f_b), f64x4::new(m_b));
+    let (rho_b, c_b) = (L::from_f64(rho_b), L::from_f64(c_b));
+    let (f_a, f_b, m_b) = (c(own.f), L::from_f64(f_b), L::from_f64(m_b));
     let lanes = PairLanes {
         r2,
         r: dist,
@@ -123,27 +128,27 @@ fn add_pack<const D: usize, const ENERGY: bool, const DELTA: bool>(
         c_b,
         c_mean: c(0.5) * (c(own.c) + c_b),
     };
-    let wall = f64x4::new(wall);
+    let wall = L::mask(wall);
     let pi = ctx.terms.pi_lanes(&lanes, wall);
     // The pressure and Π in one scalar, as the scalar loop sums it.
     let scalar = f_a * dw + f_b * dw + pi * dw;
     let coef = m_b * scalar * inv_r;
-    let acc: [[f64; 4]; D] = std::array::from_fn(|d| (coef * r_ab[d]).to_array());
+    let acc: [[f64; 4]; D] = std::array::from_fn(|d| (coef * r_ab[d]).to_f64());
     let du = if ENERGY {
-        (m_b * (f_a * dw + c(0.5) * pi * dw) * vr_over_r).to_array()
+        (m_b * (f_a * dw + c(0.5) * pi * dw) * vr_over_r).to_f64()
     } else {
         [0.0; 4]
     };
-    let drho = (m_b * dw * vr_over_r).to_array();
+    let drho = (m_b * dw * vr_over_r).to_f64();
     // δ-SPH after the continuity equation, none from a wall partner.
     let delta = if DELTA {
-        ctx.terms.delta_lanes(&lanes).map(f64x4::to_array)
+        ctx.terms.delta_lanes(&lanes).map(L::to_f64)
     } else {
         None
     };
     let walls = wall.move_mask();
-    let w = vr_over_r.cmp_lt(f64x4::ZERO).blend(vr_over_r, f64x4::ZERO);
-    let v_sig = (lanes.c_mean - w).to_array();
+    let w = vr_over_r.cmp_lt(L::ZERO).blend(vr_over_r, L::ZERO);
+    let v_sig = (lanes.c_mean - w).to_f64();
     for i in (0..4).filter(|i| pairs >> i & 1 == 1) {
         for d in 0..D {
             r.a[d] -= acc[d][i];
@@ -168,7 +173,9 @@ mod tests {
     use super::super::{compute_with, Lanes};
     use crate::boundary::Boundary;
     use crate::cancel::Cancel;
-    use crate::config::{DensityMethod, Integrator, Numerics, SmoothingLength, TimeControl};
+    use crate::config::{
+        DensityMethod, Integrator, Numerics, Precision, SmoothingLength, TimeControl,
+    };
     use crate::forces::pair::PairLanes;
     use crate::forces::term::PiTerm;
     use crate::kernel::Kernel;
@@ -232,6 +239,7 @@ mod tests {
                     max_steps: 100_000,
                 },
                 shepard_every: None,
+                precision: Default::default(),
             },
             terms: Terms {
                 eos: Eos::Tait(Tait {
@@ -259,8 +267,11 @@ mod tests {
         }
     }
 
-    /// The rates of `scene` after 15 steps from the packed and the scalar loop, bit for bit.
-    fn assert_packed_is_scalar<const D: usize>(scene: &Scene) {
+    /// The rates of `scene` after 15 steps from each loop of `lanes`.
+    fn rates_after_15_steps<const D: usize>(
+        scene: &Scene,
+        lanes: [Lanes; 2],
+    ) -> [crate::particles::Particles<D>; 2] {
         let mut sim =
             Simulation::<D>::new(scene.config().unwrap(), scene.particles().unwrap()).unwrap();
         for _ in 0..15 {
@@ -276,12 +287,17 @@ mod tests {
         }
         sim.p.refresh_ghosts();
         let vel = sim.velocities_with_ghosts();
-        let rates = |lanes| {
+        lanes.map(|lanes| {
             let mut p = sim.p.clone();
             compute_with(&mut p, &vel, &grid, kernel, &terms, Cancel::NEVER, lanes);
             p
-        };
-        let (packed, scalar) = (rates(Lanes::Packed), rates(Lanes::Scalar));
+        })
+    }
+
+    /// The rates of `scene` after 15 steps from the packed and the scalar loop, bit for bit.
+    fn assert_packed_is_scalar<const D: usize>(scene: &Scene) {
+        let [packed, scalar] =
+            rates_after_15_steps::<D>(scene, [Lanes::Packed(Precision::F64), Lanes::Scalar]);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let what = format!("{D}D {:?} {:?}", scene.numerics.kernel, scene.terms);
         assert!(scalar.neighbours.iter().any(|&k| k > 1), "{what}: no pairs");
@@ -295,6 +311,78 @@ mod tests {
                 .collect::<Vec<_>>()
         };
         assert_eq!(a(&packed), a(&scalar), "{what}");
+    }
+
+    /// The largest difference of the mixed loop's rates from the f64 loop's after 15 steps of
+    /// `scene`, relative to the largest f64 rate of each kind: (a, dρ).
+    fn mixed_error<const D: usize>(scene: &Scene) -> (f64, f64) {
+        let [mixed, full] = rates_after_15_steps::<D>(
+            scene,
+            [
+                Lanes::Packed(Precision::Mixed),
+                Lanes::Packed(Precision::F64),
+            ],
+        );
+        assert_eq!(mixed.neighbours, full.neighbours);
+        let n = full.n_real;
+        let worst = |diff: &dyn Fn(usize) -> f64, size: &dyn Fn(usize) -> f64| {
+            let scale = (0..n).map(size).fold(0.0, f64::max);
+            (0..n).map(diff).fold(0.0, f64::max) / scale
+        };
+        let a = worst(&|i| (mixed.a[i] - full.a[i]).norm(), &|i| full.a[i].norm());
+        let drho = worst(&|i| (mixed.drho[i] - full.drho[i]).abs(), &|i| {
+            full.drho[i].abs()
+        });
+        (a, drho)
+    }
+
+    /// Each pair's contribution in f32 is within some twenty roundings (2^-24 each) of its f64
+    /// value, and the sums stay f64: 64 f32 epsilons of the largest rate leaves room for the
+    /// cancellation of a particle's few dozen pairs (measured: at most 23 epsilons). Nonzero,
+    /// or the f32 lanes did not run.
+    fn assert_mixed_is_f64_to_f32_round_off<const D: usize>(scene: &Scene) {
+        let (a, drho) = mixed_error::<D>(scene);
+        let bound = 64.0 * f64::from(f32::EPSILON);
+        let what = format!(
+            "{D}D {:?} {:?}",
+            scene.numerics.kernel, scene.terms.viscosity
+        );
+        assert!(
+            a > 0.0 && a < bound,
+            "{what}: a off by {a:e} of its largest"
+        );
+        assert!(
+            drho > 0.0 && drho < bound,
+            "{what}: dρ off by {drho:e} of its largest"
+        );
+    }
+
+    #[test]
+    fn the_mixed_loop_gives_the_f64_rates_to_f32_round_off() {
+        for kernel in Kernel::ALL {
+            for viscosity in viscosities() {
+                let mut scene = tank(2, kernel, viscosity, WallSlip::NoSlip);
+                scene.terms.delta_sph = Some(DeltaSph {
+                    delta: 0.1,
+                    c0: 20.0,
+                });
+                assert_mixed_is_f64_to_f32_round_off::<2>(&scene);
+            }
+        }
+        let scene = tank(3, Kernel::WendlandC2, viscosities()[1], WallSlip::FreeSlip);
+        assert_mixed_is_f64_to_f32_round_off::<3>(&scene);
+    }
+
+    #[test]
+    fn mixed_precision_is_refused_for_a_scene_off_the_plain_loop() {
+        let mut scene = tank(2, Kernel::WendlandC2, viscosities()[1], WallSlip::NoSlip);
+        scene.numerics.precision = Precision::Mixed;
+        scene.terms.physical_viscosity = Some(Morris1997 { nu: 1e-3 });
+        let err = Simulation::<2>::new(scene.config().unwrap(), scene.particles().unwrap())
+            .expect_err("refused");
+        assert!(err.to_string().contains("physical viscosity"), "{err}");
+        scene.terms.physical_viscosity = None;
+        assert!(Simulation::<2>::new(scene.config().unwrap(), scene.particles().unwrap()).is_ok());
     }
 
     fn viscosities() -> [Option<Viscosity>; 4] {

@@ -1,8 +1,6 @@
 //! What the pair loop computes once per particle a ([`Own`]) and once per pair a–b ([`Pair`]),
 //! and that every term reads instead of recomputing it.
 
-use wide::f64x4;
-
 use crate::kernel::Kernel;
 use crate::vector::Vector;
 
@@ -71,21 +69,21 @@ pub struct Pair<const D: usize> {
 /// (`packed.rs`): the fields of [`Pair`] that its terms (an artificial viscosity, δ-SPH) read,
 /// the same values.
 #[derive(Debug, Clone, Copy)]
-pub struct PairLanes {
-    pub r2: f64x4,
-    pub r: f64x4,
-    pub f_mean: f64x4,
-    pub m_b: f64x4,
-    pub vr: f64x4,
-    pub h_a: f64x4,
-    pub h_b: f64x4,
-    pub h_mean: f64x4,
-    pub rho_a: f64x4,
-    pub rho_b: f64x4,
-    pub rho_mean: f64x4,
-    pub c_a: f64x4,
-    pub c_b: f64x4,
-    pub c_mean: f64x4,
+pub struct PairLanes<L> {
+    pub r2: L,
+    pub r: L,
+    pub f_mean: L,
+    pub m_b: L,
+    pub vr: L,
+    pub h_a: L,
+    pub h_b: L,
+    pub h_mean: L,
+    pub rho_a: L,
+    pub rho_b: L,
+    pub rho_mean: L,
+    pub c_a: L,
+    pub c_b: L,
+    pub c_mean: L,
 }
 
 impl<const D: usize> Default for Pair<D> {

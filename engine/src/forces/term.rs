@@ -3,7 +3,7 @@
 //! of each combination of term groups (`forces/mod.rs`), so a term costs what its arithmetic
 //! costs, and a term that is off is `None` and never called.
 
-use wide::f64x4;
+use crate::lane::Lane;
 
 use super::pair::{Own, Pair, PairLanes};
 
@@ -46,5 +46,5 @@ pub trait PiTerm {
     /// `Π_ab` of four pairs, one per lane, for the plain loop's lanes (`packed.rs`): in each
     /// lane the same operations in the same order as [`PiTerm::pi`], so the same value bit
     /// for bit.
-    fn pi_lanes(&self, pairs: &PairLanes) -> f64x4;
+    fn pi_lanes<L: Lane>(&self, pairs: &PairLanes<L>) -> L;
 }

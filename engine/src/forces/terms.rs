@@ -3,7 +3,7 @@
 //! loop calls the terms that are on for a particle ([`On`]), in the order of the contract of
 //! `forces/mod.rs`. A new term of the pair loop is registered here.
 
-use wide::f64x4;
+use crate::lane::Lane;
 
 use super::pair::{Own, Pair, PairLanes};
 use super::rates::rate_fields;
@@ -113,15 +113,15 @@ impl<const D: usize> LoopTerms<'_, D> {
     /// [`On::before_pressure`] returns when neither the switches nor the conductivity are on,
     /// `Π_ab` of the viscosity, and 0 for the lanes of `walls` with free slip.
     #[inline(always)]
-    pub(super) fn pi_lanes(&self, pairs: &PairLanes, walls: f64x4) -> f64x4 {
+    pub(super) fn pi_lanes<L: Lane>(&self, pairs: &PairLanes<L>, walls: L) -> L {
         let pi = match &self.viscosity {
             Some(visc) => visc.pi_lanes(pairs),
-            None => f64x4::ZERO,
+            None => L::ZERO,
         };
         if self.wall_viscosity {
             pi
         } else {
-            walls.blend(f64x4::ZERO, pi)
+            walls.blend(L::ZERO, pi)
         }
     }
 
@@ -129,7 +129,7 @@ impl<const D: usize> LoopTerms<'_, D> {
     /// the continuity equation's, as [`On::after_pressure`] adds them; the wall partners'
     /// lanes are the caller's to skip.
     #[inline(always)]
-    pub(super) fn delta_lanes(&self, pairs: &PairLanes) -> Option<f64x4> {
+    pub(super) fn delta_lanes<L: Lane>(&self, pairs: &PairLanes<L>) -> Option<L> {
         self.delta_sph.map(|t| t.drho_lanes(pairs))
     }
 }

@@ -7,7 +7,7 @@
 //! `−α c h v_ab·r_ab / (ρ r²)`, so α has the same meaning. The harmonic mean keeps the
 //! viscous flux continuous across density jumps.
 
-use wide::{f64x4, CmpLe};
+use crate::lane::Lane;
 
 use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
@@ -32,13 +32,13 @@ impl PiTerm for Cleary1998 {
     }
 
     #[inline(always)]
-    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
-        let c = f64x4::splat;
+    fn pi_lanes<L: Lane>(&self, s: &PairLanes<L>) -> L {
+        let c = L::splat;
         let mu_a = c(0.125) * c(self.alpha) * s.rho_a * s.c_a * s.h_a;
         let mu_b = c(0.125) * c(self.alpha) * s.rho_b * s.c_b * s.h_b;
         let sum = mu_a + mu_b;
         let pi = c(-16.0) * mu_a * mu_b / (s.rho_a * s.rho_b * sum) * s.vr
             / (s.r2 + c(self.epsilon) * s.h_mean * s.h_mean);
-        sum.cmp_le(f64x4::ZERO).blend(f64x4::ZERO, pi)
+        sum.cmp_le(L::ZERO).blend(L::ZERO, pi)
     }
 }

@@ -24,7 +24,7 @@ pub mod state;
 pub mod switch_state;
 pub mod tait;
 
-use wide::f64x4;
+use crate::lane::Lane;
 
 use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
@@ -90,7 +90,7 @@ impl PiTerm for Viscosity {
     }
 
     #[inline(always)]
-    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
+    fn pi_lanes<L: Lane>(&self, s: &PairLanes<L>) -> L {
         match self {
             Viscosity::Monaghan1992(v) => v.pi_lanes(s),
             Viscosity::Cleary1998(v) => v.pi_lanes(s),

@@ -6,7 +6,7 @@
 //! which damps the high-frequency pressure noise of weakly compressible SPH. δ ≈ 0.1. In a
 //! hydrostatic column it also diffuses the physical density gradient slightly (Fourtakas 2019).
 
-use wide::f64x4;
+use crate::lane::Lane;
 
 use crate::forces::pair::{Own, Pair, PairLanes};
 use crate::forces::term::PairTerm;
@@ -30,8 +30,8 @@ impl DeltaSph {
     /// [`DeltaSph::drho`] of four pairs, one per lane: the same operations in the same order,
     /// so the same value bit for bit.
     #[inline(always)]
-    pub fn drho_lanes(&self, s: &PairLanes) -> f64x4 {
-        let c = f64x4::splat;
+    pub fn drho_lanes<L: Lane>(&self, s: &PairLanes<L>) -> L {
+        let c = L::splat;
         c(2.0) * c(self.delta) * s.h_mean * c(self.c0) * (s.rho_a - s.rho_b) / s.r
             * s.f_mean
             * s.m_b

@@ -6,7 +6,7 @@
 //! α (bulk, ~1 for shocks) and β (von Neumann–Richtmyer, ~2, against interpenetration) are
 //! dimensionless; ε ≈ 0.01 keeps μ finite as r → 0. Π has units of P/ρ².
 
-use wide::{f64x4, CmpGe};
+use crate::lane::Lane;
 
 use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
@@ -29,10 +29,10 @@ impl PiTerm for Monaghan1992 {
     }
 
     #[inline(always)]
-    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
-        let c = f64x4::splat;
+    fn pi_lanes<L: Lane>(&self, s: &PairLanes<L>) -> L {
+        let c = L::splat;
         let mu = s.h_mean * s.vr / (s.r2 + c(self.epsilon) * s.h_mean * s.h_mean);
         let pi = (c(-self.alpha) * s.c_mean * mu + c(self.beta) * mu * mu) / s.rho_mean;
-        s.vr.cmp_ge(f64x4::ZERO).blend(f64x4::ZERO, pi)
+        s.vr.cmp_ge(L::ZERO).blend(L::ZERO, pi)
     }
 }

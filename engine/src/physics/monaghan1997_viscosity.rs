@@ -6,7 +6,7 @@
 //! Written with the signal speed of a Riemann problem between the two particles, it needs no ε
 //! and its energy term is a proper dissipation. α ≈ 1 and β ≈ 2 for shocks.
 
-use wide::{f64x4, CmpGe, CmpLe};
+use crate::lane::Lane;
 
 use crate::forces::pair::{Pair, PairLanes};
 use crate::forces::term::PiTerm;
@@ -29,12 +29,12 @@ impl PiTerm for Monaghan1997 {
     }
 
     #[inline(always)]
-    fn pi_lanes(&self, s: &PairLanes) -> f64x4 {
-        let c = f64x4::splat;
+    fn pi_lanes<L: Lane>(&self, s: &PairLanes<L>) -> L {
+        let c = L::splat;
         let w = s.vr / s.r2.sqrt();
         let v_sig = s.c_a + s.c_b - c(self.beta) * w;
         let pi = c(-0.5) * c(self.alpha) * v_sig * w / s.rho_mean;
-        let off = s.vr.cmp_ge(f64x4::ZERO) | s.r2.cmp_le(f64x4::ZERO);
-        off.blend(f64x4::ZERO, pi)
+        let off = s.vr.cmp_ge(L::ZERO) | s.r2.cmp_le(L::ZERO);
+        off.blend(L::ZERO, pi)
     }
 }

@@ -261,6 +261,7 @@ impl<const D: usize> Simulation<D> {
             grid,
             self.cfg.numerics.kernel,
             &self.cfg.terms,
+            self.cfg.numerics.precision,
             cancel,
         );
         add_since(&mut self.timing.forces, t);

@@ -2,9 +2,10 @@
 //! lengths, the terms' states, and the first density, force and step-limit evaluation.
 
 use crate::cancel::Cancel;
-use crate::config::{Config, DensityMethod, SmoothingLength};
+use crate::config::{Config, DensityMethod, Precision, SmoothingLength};
 use crate::diagnostics;
 use crate::error::EngineError;
+use crate::forces;
 use crate::integrator::Integrated;
 use crate::particles::{Particles, Vector};
 use crate::physics::{Eos, TermStates};
@@ -97,6 +98,7 @@ impl<const D: usize> Simulation<D> {
         sim.place_walls(0.0);
         cancel.check(0)?;
         sim.update_density(cancel)?;
+        sim.check_precision()?;
         if let Eos::IdealGas(gas) = sim.cfg.terms.eos {
             for (i, th) in thermo.iter().enumerate() {
                 if let InitialThermo::Pressure(p0) = *th {
@@ -121,6 +123,7 @@ impl<const D: usize> Simulation<D> {
     pub fn reevaluate(&mut self) -> Result<(), EngineError> {
         self.place_walls(0.0);
         self.update_density(Cancel::NEVER)?;
+        self.check_precision()?;
         self.with_force_velocities(None, |s, vel| s.update_forces(vel, Cancel::NEVER));
         self.check()?;
         self.next = timestep::next(&self.p, &self.cfg.numerics.time, &self.cfg.terms);
@@ -128,6 +131,25 @@ impl<const D: usize> Simulation<D> {
         diagnostics::check_finite(&now)?;
         self.energy_watch = EnergyWatch::new(&self.cfg, self.p.n_wall, now.total_energy);
         Ok(())
+    }
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Refuses [`Precision::Mixed`] for a scene whose pairs cannot take the plain loop, the one
+    /// loop that has it, rather than run it in f64 unasked. Once the grid is built: whether
+    /// every particle has one h is known only then.
+    fn check_precision(&self) -> Result<(), EngineError> {
+        if self.cfg.numerics.precision == Precision::F64 {
+            return Ok(());
+        }
+        let one_h = self.grid.as_ref().is_some_and(|g| g.has_one_h());
+        match forces::plain_loop_refusal(&self.cfg.terms, one_h) {
+            None => Ok(()),
+            Some(why) => Err(EngineError::InvalidScene(format!(
+                "sph.precision \"mixed\" computes only the plain pair loop in f32, and this \
+                 case has {why}"
+            ))),
+        }
     }
 }
 

@@ -46,6 +46,7 @@ pub fn uniform_gas(d: usize, n: usize, boundary: Boundary) -> Scene {
                 max_steps: 100_000,
             },
             shepard_every: None,
+            precision: Default::default(),
         },
         terms: Terms {
             eos: Eos::IdealGas(IdealGas { gamma: 1.4 }),

@@ -43,6 +43,8 @@ pub struct SphSpec {
     pub shifting: ShiftingSpec,
     /// How a liquid's pressure is found. Default: `"equation_of_state"`.
     pub pressure: PressureSpec,
+    /// The float type of the pair loop's arithmetic. Default: `"f64"`.
+    pub precision: PrecisionSpec,
 }
 
 impl Default for SphSpec {
@@ -60,8 +62,26 @@ impl Default for SphSpec {
             xsph: None,
             shifting: ShiftingSpec::default(),
             pressure: PressureSpec::default(),
+            precision: PrecisionSpec::default(),
         }
     }
+}
+
+/// The float type of the pair loop's arithmetic: a trade of accuracy for speed
+/// (docs/accuracy.md, "Precision").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PrecisionSpec {
+    /// Everything in f64; results bit-identical on any thread count.
+    #[default]
+    F64,
+    /// The pairs' arithmetic (kernel gradient, artificial viscosity, the contributions to the
+    /// rates) in f32, from separations formed in f64; positions, time, the particles' state
+    /// and the sums of the rates stay f64. Only for the plain pair loop: `smoothing_length`
+    /// `"fixed"`, the equation-of-state pressure, no XSPH, shifting, physical viscosity,
+    /// conductivity or switches (δ-SPH is allowed), and one h for every particle. Still
+    /// deterministic on any thread count.
+    Mixed,
 }
 
 /// Smoothing kernel.

@@ -4,7 +4,9 @@
 
 use super::check::Checker;
 use crate::case::Sph;
-use crate::case_spec::{DensitySpec, EosSpec, PressureSpec, ShiftingSpec, SphSpec};
+use crate::case_spec::{
+    DensitySpec, EosSpec, PrecisionSpec, PressureSpec, ShiftingSpec, SmoothingSpec, SphSpec,
+};
 
 pub(super) fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph> {
     let eta = match spec.eta {
@@ -58,6 +60,7 @@ pub(super) fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph>
             alpha.filter(|_| tait).map(|_| spec.pressure)
         }
     };
+    let precision = precision(c, spec);
     Some(Sph {
         kernel: spec.kernel,
         eta: eta?,
@@ -71,7 +74,40 @@ pub(super) fn sph(c: &mut Checker, spec: &SphSpec, eos: &EosSpec) -> Option<Sph>
         xsph: xsph?,
         shifting: shifting?,
         pressure: pressure?,
+        precision: precision?,
     })
+}
+
+/// "mixed" is the plain pair loop's: refused, with the option that stands in its way, for a
+/// case whose numerics take another loop. The physics' rarer terms and the one h are checked
+/// by the engine when it sets the case up.
+fn precision(c: &mut Checker, spec: &SphSpec) -> Option<PrecisionSpec> {
+    if spec.precision == PrecisionSpec::F64 {
+        return Some(spec.precision);
+    }
+    let blockers = [
+        (
+            spec.smoothing_length == SmoothingSpec::Adaptive,
+            "smoothing_length \"adaptive\" (give \"fixed\")",
+        ),
+        (
+            matches!(spec.pressure, PressureSpec::Edac { .. }),
+            "pressure \"edac\"",
+        ),
+        (spec.xsph.is_some(), "xsph"),
+        (spec.shifting != ShiftingSpec::None, "shifting"),
+    ];
+    let mut ok = true;
+    for (_, what) in blockers.iter().filter(|(on, _)| *on) {
+        c.push(
+            "/sph/precision",
+            format!(
+                "\"mixed\" computes only the plain pair loop in f32, which {what} does not take"
+            ),
+        );
+        ok = false;
+    }
+    ok.then_some(spec.precision)
 }
 
 /// The transport velocity takes its background pressure from the tait equation of state.
