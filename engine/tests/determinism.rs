@@ -29,5 +29,16 @@ fn results_are_bit_identical_with_one_and_two_threads() {
         let b = run_with_threads(&scene, 2);
         assert!(a.step > 5);
         assert_eq!(a, b, "{d}D differs between 1 and 2 threads");
+        // The pairs' arithmetic in f32 is as deterministic: one h, the plain loop in f32x4.
+        scene.numerics.smoothing = SmoothingLength::Fixed;
+        scene.terms.conductivity = None;
+        scene.numerics.precision = Precision::Mixed;
+        let a = run_with_threads(&scene, 1);
+        let b = run_with_threads(&scene, 2);
+        assert!(a.step > 5);
+        assert_eq!(
+            a, b,
+            "{d}D in mixed precision differs between 1 and 2 threads"
+        );
     }
 }
