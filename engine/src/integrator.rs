@@ -23,7 +23,7 @@ use crate::boundary::Domain;
 use crate::cancel::Cancel;
 use crate::config::Integrator;
 use crate::error::EngineError;
-use crate::particles::{Particles, PAR_MIN_LEN};
+use crate::particles::{Particles, Vector, PAR_MIN_LEN};
 
 /// What the integrators need of a simulation.
 pub(crate) trait Integrated<const D: usize> {
@@ -122,11 +122,88 @@ fn drift_kick_drift<const D: usize>(
     let rated0 = snapshot(p);
     kick_rated(p, None, half);
     sim.evaluate(half, cancel)?;
-    let p = sim.state().0;
-    kick(p, dt);
-    kick_rated(p, Some(&rated0), dt);
-    drift(sim, half, dt);
+    kick_then_drift(sim, dt, &rated0, half);
     Ok(())
+}
+
+/// The end of a drift–kick–drift step: [`kick`] by `dt`, [`kick_rated`] from `base` by `dt`,
+/// then [`drift`] by `half`. When no term corrects the drift velocity (neither XSPH nor the
+/// transport velocity) they run as one pass over runs of particles: the same operations per
+/// particle in the same order, so the same bits, with one fork and join instead of three, and
+/// each particle's values touched by one thread while they are in its cache.
+fn kick_then_drift<const D: usize>(
+    sim: &mut impl Integrated<D>,
+    dt: f64,
+    base: &[Vec<f64>],
+    half: f64,
+) {
+    let (p, domain) = sim.state();
+    if p.states.xsph.is_some() || p.states.transport.is_some() {
+        kick(p, dt);
+        kick_rated(p, Some(base), dt);
+        drift(sim, half, dt);
+        return;
+    }
+    p.states.before_drift(dt);
+    let n = p.n_real;
+    // x and v out of the particles while `rated` borrows the rest.
+    let (mut x, mut v) = (std::mem::take(&mut p.x), std::mem::take(&mut p.v));
+    let a = std::mem::take(&mut p.a);
+    {
+        let rated = p.rated();
+        let mut runs: Vec<Run<'_, D>> = x[..n]
+            .chunks_mut(PAR_MIN_LEN)
+            .zip(v[..n].chunks_mut(PAR_MIN_LEN))
+            .zip(a[..n].chunks(PAR_MIN_LEN))
+            .map(|((x, v), a)| Run {
+                x,
+                v,
+                a,
+                rated: Vec::with_capacity(rated.len()),
+            })
+            .collect();
+        for (k, r) in rated.into_iter().enumerate() {
+            debug_assert!(r.value.len() <= n, "a rated quantity beyond the fluid");
+            let chunks = r
+                .value
+                .chunks_mut(PAR_MIN_LEN)
+                .zip(r.rate.chunks(PAR_MIN_LEN))
+                .zip(base[k].chunks(PAR_MIN_LEN));
+            for (run, ((value, rate), base)) in runs.iter_mut().zip(chunks) {
+                run.rated.push((value, rate, base, r.bounds));
+            }
+        }
+        runs.into_par_iter().for_each(|run| {
+            for (v, a) in run.v.iter_mut().zip(run.a) {
+                *v += dt * a;
+            }
+            for (value, rate, base, bounds) in run.rated {
+                for ((s, r), b) in value.iter_mut().zip(rate).zip(base) {
+                    let to = b + dt * r;
+                    *s = match bounds {
+                        Some((lo, hi)) => to.clamp(lo, hi),
+                        None => to,
+                    };
+                }
+            }
+            for (x, v) in run.x.iter_mut().zip(run.v.iter_mut()) {
+                let v_drift = *v;
+                *x += half * v_drift;
+                domain.confine(x, v);
+            }
+        });
+    }
+    (p.x, p.v, p.a) = (x, v, a);
+}
+
+/// A run of fluid particles of [`kick_then_drift`]: their positions, velocities and
+/// accelerations, and each rated quantity's values, rates and start-of-step values.
+struct Run<'a, const D: usize> {
+    x: &'a mut [Vector<D>],
+    v: &'a mut [Vector<D>],
+    a: &'a [Vector<D>],
+    #[allow(clippy::type_complexity)]
+    rated: Vec<(&'a mut [f64], &'a [f64], &'a [f64], Option<(f64, f64)>)>,
 }
 
 fn kick_drift_kick<const D: usize>(

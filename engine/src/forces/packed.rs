@@ -133,23 +133,32 @@ fn add_pack<L: Lane, const D: usize, const ENERGY: bool, const DELTA: bool>(
     // The pressure and Π in one scalar, as the scalar loop sums it.
     let scalar = f_a * dw + f_b * dw + pi * dw;
     let coef = m_b * scalar * inv_r;
-    let acc: [[f64; 4]; D] = std::array::from_fn(|d| (coef * r_ab[d]).to_f64());
+    // The lanes of no pair give the additions' neutral values, so that every lane is added
+    // without a branch: +0 to what is subtracted, −0 to what is added (x + (−0) is x for
+    // every x, −0 included, where x + 0 is not), −∞ to the maximum.
+    let on = L::mask(std::array::from_fn(|i| pairs >> i & 1 == 1));
+    let plus = L::splat(-0.0);
+    let acc: [[f64; 4]; D] = std::array::from_fn(|d| on.blend(coef * r_ab[d], L::ZERO).to_f64());
     let du = if ENERGY {
-        (m_b * (f_a * dw + c(0.5) * pi * dw) * vr_over_r).to_f64()
+        on.blend(m_b * (f_a * dw + c(0.5) * pi * dw) * vr_over_r, plus)
+            .to_f64()
     } else {
         [0.0; 4]
     };
-    let drho = (m_b * dw * vr_over_r).to_f64();
+    let drho = on.blend(m_b * dw * vr_over_r, plus).to_f64();
     // δ-SPH after the continuity equation, none from a wall partner.
     let delta = if DELTA {
-        ctx.terms.delta_lanes(&lanes).map(L::to_f64)
+        ctx.terms
+            .delta_lanes(&lanes)
+            .map(|delta| wall.blend(plus, on.blend(delta, plus)).to_f64())
     } else {
         None
     };
-    let walls = wall.move_mask();
     let w = vr_over_r.cmp_lt(L::ZERO).blend(vr_over_r, L::ZERO);
-    let v_sig = (lanes.c_mean - w).to_f64();
-    for i in (0..4).filter(|i| pairs >> i & 1 == 1) {
+    let v_sig = on
+        .blend(lanes.c_mean - w, L::splat(f64::NEG_INFINITY))
+        .to_f64();
+    for i in 0..4 {
         for d in 0..D {
             r.a[d] -= acc[d][i];
         }
@@ -158,9 +167,7 @@ fn add_pack<L: Lane, const D: usize, const ENERGY: bool, const DELTA: bool>(
         }
         r.drho += drho[i];
         if let Some(delta) = &delta {
-            if walls >> i & 1 == 0 {
-                r.drho += delta[i];
-            }
+            r.drho += delta[i];
         }
         if v_sig[i] > r.v_sig {
             r.v_sig = v_sig[i];
