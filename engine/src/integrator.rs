@@ -116,14 +116,79 @@ fn drift_kick_drift<const D: usize>(
     cancel: Cancel<'_>,
 ) -> Result<(), EngineError> {
     let half = 0.5 * dt;
-    drift(sim, half, dt);
+    let rated0 = drift_then_predict(sim, half, dt);
     sim.place_walls(half);
-    let p = sim.state().0;
-    let rated0 = snapshot(p);
-    kick_rated(p, None, half);
     sim.evaluate(half, cancel)?;
     kick_then_drift(sim, dt, &rated0, half);
     Ok(())
+}
+
+/// The start of a drift–kick–drift step: [`drift`] by `half`, then the rated quantities'
+/// [`snapshot`] (returned) and [`kick_rated`] by `half`; in one pass when no term corrects
+/// the drift velocity, as in [`kick_then_drift`].
+fn drift_then_predict<const D: usize>(
+    sim: &mut impl Integrated<D>,
+    half: f64,
+    dt: f64,
+) -> Vec<Vec<f64>> {
+    let p = sim.state().0;
+    if p.states.xsph.is_some() || p.states.transport.is_some() {
+        drift(sim, half, dt);
+        let p = sim.state().0;
+        let rated0 = snapshot(p);
+        kick_rated(p, None, half);
+        return rated0;
+    }
+    let (p, domain) = sim.state();
+    p.states.before_drift(dt);
+    let n = p.n_real;
+    let (mut x, mut v) = (std::mem::take(&mut p.x), std::mem::take(&mut p.v));
+    let rated = p.rated();
+    let mut rated0: Vec<Vec<f64>> = rated.iter().map(|r| vec![0.0; r.value.len()]).collect();
+    {
+        let mut runs: Vec<Run<'_, D>> = x[..n]
+            .chunks_mut(PAR_MIN_LEN)
+            .zip(v[..n].chunks_mut(PAR_MIN_LEN))
+            .map(|(x, v)| Run {
+                x,
+                v,
+                a: &[],
+                rated: Vec::new(),
+                saved: Vec::with_capacity(rated.len()),
+            })
+            .collect();
+        for (r, copy) in rated.into_iter().zip(rated0.iter_mut()) {
+            debug_assert!(r.value.len() <= n, "a rated quantity beyond the fluid");
+            let chunks = r
+                .value
+                .chunks_mut(PAR_MIN_LEN)
+                .zip(r.rate.chunks(PAR_MIN_LEN))
+                .zip(copy.chunks_mut(PAR_MIN_LEN));
+            for (run, ((value, rate), copy)) in runs.iter_mut().zip(chunks) {
+                run.saved.push((value, rate, copy, r.bounds));
+            }
+        }
+        runs.into_par_iter().for_each(|run| {
+            for (x, v) in run.x.iter_mut().zip(run.v.iter_mut()) {
+                let v_drift = *v;
+                *x += half * v_drift;
+                domain.confine(x, v);
+            }
+            for (value, rate, copy, bounds) in run.saved {
+                copy.copy_from_slice(value);
+                for (s, r) in value.iter_mut().zip(rate) {
+                    let to = *s + half * r;
+                    *s = match bounds {
+                        Some((lo, hi)) => to.clamp(lo, hi),
+                        None => to,
+                    };
+                }
+            }
+        });
+    }
+    let p = sim.state().0;
+    (p.x, p.v) = (x, v);
+    rated0
 }
 
 /// The end of a drift–kick–drift step: [`kick`] by `dt`, [`kick_rated`] from `base` by `dt`,
@@ -160,6 +225,7 @@ fn kick_then_drift<const D: usize>(
                 v,
                 a,
                 rated: Vec::with_capacity(rated.len()),
+                saved: Vec::new(),
             })
             .collect();
         for (k, r) in rated.into_iter().enumerate() {
@@ -204,6 +270,10 @@ struct Run<'a, const D: usize> {
     a: &'a [Vector<D>],
     #[allow(clippy::type_complexity)]
     rated: Vec<(&'a mut [f64], &'a [f64], &'a [f64], Option<(f64, f64)>)>,
+    /// [`drift_then_predict`]'s: each rated quantity's values, rates and where its values are
+    /// saved.
+    #[allow(clippy::type_complexity)]
+    saved: Vec<(&'a mut [f64], &'a [f64], &'a mut [f64], Option<(f64, f64)>)>,
 }
 
 fn kick_drift_kick<const D: usize>(
