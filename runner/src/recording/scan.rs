@@ -79,9 +79,41 @@ impl Growing {
             .then(|| self.end.checked_add(RECORD_HEAD as u64 + record_len))
             .flatten();
         if let Some(end) = end.filter(|&end| end <= len) {
+            if head[0] == mcap::records::op::CHUNK && !self.chunk_header_is_written(record_len)? {
+                return Ok(());
+            }
             self.end = end;
         }
         Ok(())
+    }
+
+    /// Whether the chunk at `end`, `record_len` long by its length field, has its real header
+    /// in full: its `compressed_size`, the header's last field, must be what the length leaves
+    /// for the data. The writer overwrites the placeholder header with one `write`, but a read
+    /// racing it can see the new length before the rest (the CI of 2026-12-18 read a chunk
+    /// whose sizes were still the placeholder's `!0`); the bytes land in file order, so a
+    /// consistent last field means the fields before it are written too.
+    fn chunk_header_is_written(&mut self, record_len: u64) -> std::io::Result<bool> {
+        // message_start_time, message_end_time, uncompressed_size, uncompressed_crc, and the
+        // compression name's length.
+        const FIXED: usize = 8 + 8 + 8 + 4 + 4;
+        let mut fixed = [0u8; FIXED];
+        self.file
+            .seek(SeekFrom::Start(self.end + RECORD_HEAD as u64))?;
+        self.file.read_exact(&mut fixed)?;
+        let name_len = u64::from(u32::from_le_bytes(
+            fixed[FIXED - 4..].try_into().expect("4 bytes"),
+        ));
+        let header_len = FIXED as u64 + name_len + 8;
+        if header_len > record_len {
+            return Ok(false);
+        }
+        self.file.seek(SeekFrom::Start(
+            self.end + RECORD_HEAD as u64 + header_len - 8,
+        ))?;
+        let mut size = [0u8; 8];
+        self.file.read_exact(&mut size)?;
+        Ok(u64::from_le_bytes(size) == record_len - header_len)
     }
 }
 
@@ -185,4 +217,57 @@ pub(crate) fn scan_file(
 fn record_length_limit(file_len: u64) -> usize {
     let limit = file_len.saturating_mul(64).max(64 << 20);
     usize::try_from(limit).unwrap_or(usize::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Write;
+
+    use super::*;
+
+    /// A chunk record as the writer leaves it: the length field, then its header with
+    /// `compressed_size` given, then `data`.
+    fn chunk(compressed_size: u64, data: &[u8]) -> Vec<u8> {
+        let name = b"zstd";
+        let header_len = 8 + 8 + 8 + 4 + 4 + name.len() + 8;
+        let mut out = vec![mcap::records::op::CHUNK];
+        out.extend(((header_len + data.len()) as u64).to_le_bytes());
+        out.extend([0u8; 8 + 8 + 8 + 4]);
+        out.extend((name.len() as u32).to_le_bytes());
+        out.extend(name);
+        out.extend(compressed_size.to_le_bytes());
+        out.extend(data);
+        out
+    }
+
+    #[test]
+    fn a_chunk_whose_header_is_half_rewritten_is_not_yet_complete() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("growing.mcap");
+        let data = [7u8; 40];
+        // The length is the real one, the sizes still the placeholder's: the race the writer's
+        // one `write` of the header leaves a reader.
+        let mut bytes = mcap::MAGIC.to_vec();
+        bytes.extend(chunk(!0, &data));
+        std::fs::write(&path, &bytes).unwrap();
+        let mut growing = Growing {
+            file: File::open(&path).unwrap(),
+            pos: 0,
+            end: 0,
+        };
+        growing.advance().unwrap();
+        let start = mcap::MAGIC.len() as u64;
+        assert_eq!(growing.end, start, "the magic");
+        growing.advance().unwrap();
+        assert_eq!(
+            growing.end, start,
+            "a chunk read while its header is rewritten"
+        );
+        // The header finished: the chunk is complete.
+        let mut file = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        file.write_all(&[mcap::MAGIC.to_vec(), chunk(data.len() as u64, &data)].concat())
+            .unwrap();
+        growing.advance().unwrap();
+        assert_eq!(growing.end, bytes.len() as u64);
+    }
 }
