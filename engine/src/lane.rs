@@ -51,6 +51,45 @@ pub trait Lane:
     fn move_mask(self) -> i32;
 }
 
+/// The methods both lane types take from `wide` as they are.
+macro_rules! wide_lane_ops {
+    ($t:ident) => {
+        #[inline(always)]
+        fn select4(bits: [bool; 4], t: Self, f: Self) -> Self {
+            let (t, f) = (t.to_array(), f.to_array());
+            $t::new(std::array::from_fn(|i| if bits[i] { t[i] } else { f[i] }))
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            $t::sqrt(self)
+        }
+        #[inline(always)]
+        fn cmp_lt(self, other: Self) -> Self {
+            CmpLt::cmp_lt(self, other)
+        }
+        #[inline(always)]
+        fn cmp_gt(self, other: Self) -> Self {
+            CmpGt::cmp_gt(self, other)
+        }
+        #[inline(always)]
+        fn cmp_le(self, other: Self) -> Self {
+            CmpLe::cmp_le(self, other)
+        }
+        #[inline(always)]
+        fn cmp_ge(self, other: Self) -> Self {
+            CmpGe::cmp_ge(self, other)
+        }
+        #[inline(always)]
+        fn blend(self, t: Self, f: Self) -> Self {
+            $t::blend(self, t, f)
+        }
+        #[inline(always)]
+        fn move_mask(self) -> i32 {
+            $t::move_mask(self)
+        }
+    };
+}
+
 impl Lane for f64x4 {
     const ZERO: Self = f64x4::ZERO;
     const TRUE: Self = f64x4::new([f64::from_bits(u64::MAX); 4]);
@@ -67,42 +106,10 @@ impl Lane for f64x4 {
         v
     }
     #[inline(always)]
-    fn select4(bits: [bool; 4], t: Self, f: Self) -> Self {
-        let (t, f) = (t.to_array(), f.to_array());
-        f64x4::new(std::array::from_fn(|i| if bits[i] { t[i] } else { f[i] }))
-    }
-    #[inline(always)]
     fn to_f64(self) -> [f64; 4] {
         self.to_array()
     }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64x4::sqrt(self)
-    }
-    #[inline(always)]
-    fn cmp_lt(self, other: Self) -> Self {
-        CmpLt::cmp_lt(self, other)
-    }
-    #[inline(always)]
-    fn cmp_gt(self, other: Self) -> Self {
-        CmpGt::cmp_gt(self, other)
-    }
-    #[inline(always)]
-    fn cmp_le(self, other: Self) -> Self {
-        CmpLe::cmp_le(self, other)
-    }
-    #[inline(always)]
-    fn cmp_ge(self, other: Self) -> Self {
-        CmpGe::cmp_ge(self, other)
-    }
-    #[inline(always)]
-    fn blend(self, t: Self, f: Self) -> Self {
-        f64x4::blend(self, t, f)
-    }
-    #[inline(always)]
-    fn move_mask(self) -> i32 {
-        f64x4::move_mask(self)
-    }
+    wide_lane_ops!(f64x4);
 }
 
 impl Lane for f32x4 {
@@ -121,42 +128,10 @@ impl Lane for f32x4 {
         Self::from_f64(v.to_array())
     }
     #[inline(always)]
-    fn select4(bits: [bool; 4], t: Self, f: Self) -> Self {
-        let (t, f) = (t.to_array(), f.to_array());
-        f32x4::new(std::array::from_fn(|i| if bits[i] { t[i] } else { f[i] }))
-    }
-    #[inline(always)]
     fn to_f64(self) -> [f64; 4] {
         self.to_array().map(f64::from)
     }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32x4::sqrt(self)
-    }
-    #[inline(always)]
-    fn cmp_lt(self, other: Self) -> Self {
-        CmpLt::cmp_lt(self, other)
-    }
-    #[inline(always)]
-    fn cmp_gt(self, other: Self) -> Self {
-        CmpGt::cmp_gt(self, other)
-    }
-    #[inline(always)]
-    fn cmp_le(self, other: Self) -> Self {
-        CmpLe::cmp_le(self, other)
-    }
-    #[inline(always)]
-    fn cmp_ge(self, other: Self) -> Self {
-        CmpGe::cmp_ge(self, other)
-    }
-    #[inline(always)]
-    fn blend(self, t: Self, f: Self) -> Self {
-        f32x4::blend(self, t, f)
-    }
-    #[inline(always)]
-    fn move_mask(self) -> i32 {
-        f32x4::move_mask(self)
-    }
+    wide_lane_ops!(f32x4);
 }
 
 #[cfg(test)]
