@@ -72,6 +72,30 @@ fn drift<const D: usize>(sim: &mut impl Integrated<D>, dt: f64, dt_step: f64) {
         });
 }
 
+/// `x += dt · v` for particles whose drift velocity is `v`, kept in the domain.
+#[inline]
+fn drift_plain<const D: usize>(
+    x: &mut [Vector<D>],
+    v: &mut [Vector<D>],
+    dt: f64,
+    domain: &Domain<D>,
+) {
+    for (x, v) in x.iter_mut().zip(v.iter_mut()) {
+        let v_drift = *v;
+        *x += dt * v_drift;
+        domain.confine(x, v);
+    }
+}
+
+/// `to`, kept within a rated quantity's `bounds`.
+#[inline]
+fn bounded(to: f64, bounds: Option<(f64, f64)>) -> f64 {
+    match bounds {
+        Some((lo, hi)) => to.clamp(lo, hi),
+        None => to,
+    }
+}
+
 /// `v += dt · a` for every fluid particle.
 fn kick<const D: usize>(p: &mut Particles<D>, dt: f64) {
     let n = p.n_real;
@@ -101,11 +125,7 @@ fn kick_rated<const D: usize>(p: &mut Particles<D>, base: Option<&[Vec<f64>]>, d
             .with_min_len(PAR_MIN_LEN)
             .for_each(|(i, (s, r))| {
                 let from = base.map_or(*s, |b| b[i]);
-                let to = from + dt * r;
-                *s = match bounds {
-                    Some((lo, hi)) => to.clamp(lo, hi),
-                    None => to,
-                };
+                *s = bounded(from + dt * r, bounds);
             });
     }
 }
@@ -132,7 +152,7 @@ fn drift_then_predict<const D: usize>(
     dt: f64,
 ) -> Vec<Vec<f64>> {
     let p = sim.state().0;
-    if p.states.xsph.is_some() || p.states.transport.is_some() {
+    if p.states.corrects_drift() {
         drift(sim, half, dt);
         let p = sim.state().0;
         let rated0 = snapshot(p);
@@ -146,15 +166,14 @@ fn drift_then_predict<const D: usize>(
     let rated = p.rated();
     let mut rated0: Vec<Vec<f64>> = rated.iter().map(|r| vec![0.0; r.value.len()]).collect();
     {
-        let mut runs: Vec<Run<'_, D>> = x[..n]
+        let mut runs: Vec<Run<'_, D, &mut [f64]>> = x[..n]
             .chunks_mut(PAR_MIN_LEN)
             .zip(v[..n].chunks_mut(PAR_MIN_LEN))
             .map(|(x, v)| Run {
                 x,
                 v,
                 a: &[],
-                rated: Vec::new(),
-                saved: Vec::with_capacity(rated.len()),
+                rated: Vec::with_capacity(rated.len()),
             })
             .collect();
         for (r, copy) in rated.into_iter().zip(rated0.iter_mut()) {
@@ -165,23 +184,15 @@ fn drift_then_predict<const D: usize>(
                 .zip(r.rate.chunks(PAR_MIN_LEN))
                 .zip(copy.chunks_mut(PAR_MIN_LEN));
             for (run, ((value, rate), copy)) in runs.iter_mut().zip(chunks) {
-                run.saved.push((value, rate, copy, r.bounds));
+                run.rated.push((value, rate, copy, r.bounds));
             }
         }
         runs.into_par_iter().for_each(|run| {
-            for (x, v) in run.x.iter_mut().zip(run.v.iter_mut()) {
-                let v_drift = *v;
-                *x += half * v_drift;
-                domain.confine(x, v);
-            }
-            for (value, rate, copy, bounds) in run.saved {
+            drift_plain(run.x, run.v, half, domain);
+            for (value, rate, copy, bounds) in run.rated {
                 copy.copy_from_slice(value);
                 for (s, r) in value.iter_mut().zip(rate) {
-                    let to = *s + half * r;
-                    *s = match bounds {
-                        Some((lo, hi)) => to.clamp(lo, hi),
-                        None => to,
-                    };
+                    *s = bounded(*s + half * r, bounds);
                 }
             }
         });
@@ -203,7 +214,7 @@ fn kick_then_drift<const D: usize>(
     half: f64,
 ) {
     let (p, domain) = sim.state();
-    if p.states.xsph.is_some() || p.states.transport.is_some() {
+    if p.states.corrects_drift() {
         kick(p, dt);
         kick_rated(p, Some(base), dt);
         drift(sim, half, dt);
@@ -216,7 +227,7 @@ fn kick_then_drift<const D: usize>(
     let a = std::mem::take(&mut p.a);
     {
         let rated = p.rated();
-        let mut runs: Vec<Run<'_, D>> = x[..n]
+        let mut runs: Vec<Run<'_, D, &[f64]>> = x[..n]
             .chunks_mut(PAR_MIN_LEN)
             .zip(v[..n].chunks_mut(PAR_MIN_LEN))
             .zip(a[..n].chunks(PAR_MIN_LEN))
@@ -225,7 +236,6 @@ fn kick_then_drift<const D: usize>(
                 v,
                 a,
                 rated: Vec::with_capacity(rated.len()),
-                saved: Vec::new(),
             })
             .collect();
         for (k, r) in rated.into_iter().enumerate() {
@@ -245,35 +255,24 @@ fn kick_then_drift<const D: usize>(
             }
             for (value, rate, base, bounds) in run.rated {
                 for ((s, r), b) in value.iter_mut().zip(rate).zip(base) {
-                    let to = b + dt * r;
-                    *s = match bounds {
-                        Some((lo, hi)) => to.clamp(lo, hi),
-                        None => to,
-                    };
+                    *s = bounded(b + dt * r, bounds);
                 }
             }
-            for (x, v) in run.x.iter_mut().zip(run.v.iter_mut()) {
-                let v_drift = *v;
-                *x += half * v_drift;
-                domain.confine(x, v);
-            }
+            drift_plain(run.x, run.v, half, domain);
         });
     }
     (p.x, p.v, p.a) = (x, v, a);
 }
 
-/// A run of fluid particles of [`kick_then_drift`]: their positions, velocities and
-/// accelerations, and each rated quantity's values, rates and start-of-step values.
-struct Run<'a, const D: usize> {
+/// A run of fluid particles of the fused passes: their positions, velocities and
+/// accelerations (empty at a step's start), and each rated quantity's values, rates, start of
+/// step `S` (read at the end, written at the start) and bounds.
+struct Run<'a, const D: usize, S> {
     x: &'a mut [Vector<D>],
     v: &'a mut [Vector<D>],
     a: &'a [Vector<D>],
     #[allow(clippy::type_complexity)]
-    rated: Vec<(&'a mut [f64], &'a [f64], &'a [f64], Option<(f64, f64)>)>,
-    /// [`drift_then_predict`]'s: each rated quantity's values, rates and where its values are
-    /// saved.
-    #[allow(clippy::type_complexity)]
-    saved: Vec<(&'a mut [f64], &'a [f64], &'a mut [f64], Option<(f64, f64)>)>,
+    rated: Vec<(&'a mut [f64], &'a [f64], S, Option<(f64, f64)>)>,
 }
 
 fn kick_drift_kick<const D: usize>(

@@ -75,11 +75,13 @@ pub fn plain_loop_refusal(terms: &Terms, one_h: bool) -> Option<&'static str> {
         Some("the EDAC pressure equation")
     } else if has_extra(terms) && !extra_is_delta_only(terms) {
         Some(
-            "a term other than δ-SPH (a switch, conductivity, physical viscosity, XSPH or the              transport velocity)",
+            "a term other than δ-SPH (a switch, conductivity, physical viscosity, XSPH or the \
+             transport velocity)",
         )
     } else if !one_h {
         Some(
-            "particles of different smoothing lengths (an adaptive h, or solid faces whose              lattice was stretched to fit the domain)",
+            "particles of different smoothing lengths (an adaptive h, or solid faces whose \
+             lattice was stretched to fit the domain)",
         )
     } else {
         None

@@ -388,6 +388,7 @@ mod tests {
         let err = Simulation::<2>::new(scene.config().unwrap(), scene.particles().unwrap())
             .expect_err("refused");
         assert!(err.to_string().contains("physical viscosity"), "{err}");
+        assert!(!err.to_string().contains("  "), "{err}");
         scene.terms.physical_viscosity = None;
         assert!(Simulation::<2>::new(scene.config().unwrap(), scene.particles().unwrap()).is_ok());
     }

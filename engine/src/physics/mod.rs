@@ -263,6 +263,12 @@ impl<const D: usize> TermStates<D> {
         each_state!(&*self, s => TermState::<D>::correct_drift(s, i, v));
     }
 
+    /// Whether a state corrects the drift velocity ([`Self::correct_drift`] is not the
+    /// identity): XSPH and the transport velocity.
+    pub fn corrects_drift(&self) -> bool {
+        self.xsph.is_some() || self.transport.is_some()
+    }
+
     /// Bytes held (capacity), for memory reports.
     pub fn bytes(&self) -> usize {
         let mut bytes = 0;
